@@ -1,0 +1,417 @@
+//! Collision-free encoding: region rows (18)–(21), path rows (22)–(25), the Hard model's
+//! links (31)–(32), and our gripper–gripper pairs.
+
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+use super::{Affine, Builder, Model};
+use crate::milp::{ColumnKind, Group, Sense};
+use crate::regions::{pair_regions, Face, PairRegions};
+
+/// Which two kinds of object a collision pair relates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum PairKind {
+    /// Gripper `a` and obstacle `b` (Eqs. 18, 22).
+    EeObs,
+    /// Gripper `a` and delivery `b` (Eqs. 19, 23).
+    EeDlv,
+    /// Delivery `a` and obstacle `b` (Eqs. 20, 24 or 31).
+    DlvObs,
+    /// Delivery `a` and delivery `b` (Eqs. 21, 25 or 32), an ordered pair.
+    DlvDlv,
+    /// Gripper `a` and gripper `b`, `a < b` (ours).
+    EeEe,
+}
+
+impl PairKind {
+    fn groups(self) -> (Group, Group) {
+        match self {
+            PairKind::EeObs => (Group::EeObsRegion18, Group::EeObsPath22),
+            PairKind::EeDlv => (Group::EeDlvRegion19, Group::EeDlvPath23),
+            PairKind::DlvObs => (Group::DlvObsRegion20, Group::DlvObsPath24),
+            PairKind::DlvDlv => (Group::DlvDlvRegion21, Group::DlvDlvPath25),
+            PairKind::EeEe => (Group::EeEeRegion, Group::EeEePath),
+        }
+    }
+
+    fn ident(self) -> &'static str {
+        match self {
+            PairKind::EeObs => "zeo",
+            PairKind::EeDlv => "zed",
+            PairKind::DlvObs => "zdo",
+            PairKind::DlvDlv => "zdd",
+            PairKind::EeEe => "zee",
+        }
+    }
+}
+
+/// One collision pair of the model and its region columns.
+#[derive(Clone, Debug)]
+pub struct PairVars {
+    /// The kinds of the two objects.
+    pub kind: PairKind,
+    /// Index of the moving object (gripper or delivery).
+    pub a: usize,
+    /// Index of the other object.
+    pub b: usize,
+    /// The regions, in difference coordinates `p_a − p_b`.
+    pub regions: PairRegions,
+    /// Range of the difference (min, max) the regions are clipped to.
+    pub d_range: (DVec3, DVec3),
+    /// Region columns `z[r][t]`, one per region of `regions.regions` and step.
+    pub z: Vec<Vec<usize>>,
+    /// Whether `z` are binaries (own choice) or continuous links to a gripper's choice (Hard).
+    pub binary: bool,
+}
+
+/// The difference p_a − p_b at step t, per axis, as affine expressions.
+fn difference(b: &Builder<'_>, kind: PairKind, ia: usize, ib: usize, t: usize) -> [Affine; 3] {
+    let v = &b.vars;
+    [0, 1, 2].map(|a| match kind {
+        PairKind::EeObs => Affine {
+            terms: vec![(v.p_ee[ia][t][a], 1.0)],
+            constant: -b.scene.obstacles[ib].center[a],
+        },
+        PairKind::DlvObs => Affine {
+            terms: vec![(v.p_dlv[ia][t][a], 1.0)],
+            constant: -b.scene.obstacles[ib].center[a],
+        },
+        PairKind::EeDlv => Affine::col(v.p_ee[ia][t][a]).add_col(v.p_dlv[ib][t][a], -1.0),
+        PairKind::DlvDlv => Affine::col(v.p_dlv[ia][t][a]).add_col(v.p_dlv[ib][t][a], -1.0),
+        PairKind::EeEe => Affine::col(v.p_ee[ia][t][a]).add_col(v.p_ee[ib][t][a], -1.0),
+    })
+}
+
+/// Half sizes and centre ranges of both objects of a pair.
+fn pair_geometry(b: &Builder<'_>, kind: PairKind, ia: usize, ib: usize) -> (DVec3, DVec3, DVec3) {
+    let s = b.scene;
+    let (ha, (lo_a, hi_a)) = match kind {
+        PairKind::EeObs | PairKind::EeDlv | PairKind::EeEe => {
+            (s.end_effectors[ia].half_size(), b.ee_range[ia])
+        }
+        PairKind::DlvObs | PairKind::DlvDlv => (s.deliveries[ia].half_size(), b.dlv_range[ia]),
+    };
+    let (hb, (lo_b, hi_b)) = match kind {
+        PairKind::EeObs | PairKind::DlvObs => {
+            let o = &s.obstacles[ib];
+            (0.5 * o.size, (o.center, o.center))
+        }
+        PairKind::EeDlv | PairKind::DlvDlv => (s.deliveries[ib].half_size(), b.dlv_range[ib]),
+        PairKind::EeEe => (s.end_effectors[ib].half_size(), b.ee_range[ib]),
+    };
+    (ha + hb, lo_a - hi_b, hi_a - lo_b)
+}
+
+/// Adds the region columns and rows (18)–(21) of a pair, and its path rows (22)–(25) when the
+/// pair makes its own region choice. Returns `None` when the pair can never collide.
+fn add_pair(
+    b: &mut Builder<'_>,
+    kind: PairKind,
+    ia: usize,
+    ib: usize,
+    binary: bool,
+) -> Option<usize> {
+    let (half_sum, d_min, d_max) = pair_geometry(b, kind, ia, ib);
+    let regions = pair_regions(half_sum, d_min, d_max);
+    if regions.always_clear.is_some() {
+        return None;
+    }
+    let (region_group, path_group) = kind.groups();
+    let n = b.steps;
+    let prefix = format!("{}_{ia}_{ib}", kind.ident());
+    let col_kind = if binary {
+        ColumnKind::Binary
+    } else {
+        ColumnKind::Continuous
+    };
+    let mut z = Vec::new();
+    for region in &regions.regions {
+        let face = region.face.ident();
+        z.push(
+            (0..=n)
+                .map(|t| {
+                    b.col(
+                        format!("{prefix}_{face}_t{t}"),
+                        0.0,
+                        1.0,
+                        col_kind,
+                        region_group,
+                    )
+                })
+                .collect::<Vec<_>>(),
+        );
+    }
+    for t in 0..=n {
+        let d = difference(b, kind, ia, ib, t);
+        for (r, region) in regions.regions.iter().enumerate() {
+            let a = region.face.axis();
+            let zc = z[r][t];
+            let name = format!(
+                "{}_{prefix}_{}_t{t}",
+                region_group.ident(),
+                region.face.ident()
+            );
+            // z = 1 ⇒ the difference is in the region; z = 0 leaves it anywhere in its range.
+            // The big-M is the distance from the region's bound to the far end of the range.
+            if region.face.is_minus() {
+                let lhs = d[a].clone().add_col(zc, d_max[a] - region.bound);
+                b.row(
+                    region_group,
+                    name,
+                    lhs,
+                    Sense::Le,
+                    Affine::constant(d_max[a]),
+                );
+            } else {
+                let lhs = d[a].clone().add_col(zc, -(region.bound - d_min[a]));
+                b.row(
+                    region_group,
+                    name,
+                    lhs,
+                    Sense::Ge,
+                    Affine::constant(d_min[a]),
+                );
+            }
+        }
+    }
+    if binary {
+        // (22)–(25): ∨_r (z_{r,t} ∧ z_{r,t+1}) = 1, by Eqs. (2)–(3): an auxiliary
+        // w_{r,t} ≤ z_{r,t}, w_{r,t} ≤ z_{r,t+1} per region and Σ_r w_{r,t} ≥ 1.
+        for t in 0..n {
+            let mut any = Affine::default();
+            for (r, region) in regions.regions.iter().enumerate() {
+                let w = b.col(
+                    format!("w{prefix}_{}_t{t}", region.face.ident()),
+                    0.0,
+                    1.0,
+                    ColumnKind::Continuous,
+                    path_group,
+                );
+                let name = format!(
+                    "{}_{prefix}_{}_t{t}",
+                    path_group.ident(),
+                    region.face.ident()
+                );
+                b.row(
+                    path_group,
+                    format!("{name}_a"),
+                    Affine::col(w),
+                    Sense::Le,
+                    Affine::col(z[r][t]),
+                );
+                b.row(
+                    path_group,
+                    format!("{name}_b"),
+                    Affine::col(w),
+                    Sense::Le,
+                    Affine::col(z[r][t + 1]),
+                );
+                any = any.add_col(w, 1.0);
+            }
+            b.row(
+                path_group,
+                format!("{}_{prefix}_t{t}", path_group.ident()),
+                any,
+                Sense::Ge,
+                Affine::constant(1.0),
+            );
+        }
+    }
+    b.vars.pairs.push(PairVars {
+        kind,
+        a: ia,
+        b: ib,
+        regions,
+        d_range: (d_min, d_max),
+        z,
+        binary,
+    });
+    Some(b.vars.pairs.len() - 1)
+}
+
+/// The column of `face` of pair `index`, at step t, if the pair has that region.
+fn face_col(b: &Builder<'_>, index: usize, face: Face, t: usize) -> Option<usize> {
+    let pair = &b.vars.pairs[index];
+    pair.regions
+        .regions
+        .iter()
+        .position(|r| r.face == face)
+        .map(|r| pair.z[r][t])
+}
+
+/// θ_{i,j,t} of Eqs. (31)–(32): θ^cry as printed, or θ^gsp + θ^plc ("held": pick, carry and
+/// place steps) by default; see the module docs of `formulation`.
+fn held(b: &Builder<'_>, i: usize, j: usize, t: usize) -> Affine {
+    if b.options.paper_exact {
+        Affine::col(b.vars.carry[i][j][t])
+    } else {
+        Affine::col(b.vars.grasp[i][j][t]).add_col(b.vars.place[i][j][t], 1.0)
+    }
+}
+
+/// Eqs. (31)/(32): y_{r,t} = ∨_i (z^{ee}_{i,r,t} ∧ θ_{i,j,t}) for every region r of the
+/// delivery pair `dlv_pair`, where `ee_pairs[i]` is gripper i's pair with the same other object.
+fn link(b: &mut Builder<'_>, group: Group, dlv_pair: usize, j: usize, ee_pairs: &[usize]) {
+    let n = b.steps;
+    let pair = b.vars.pairs[dlv_pair].clone();
+    let prefix = format!("{}_{}_{}", group.ident(), pair.a, pair.b);
+    for t in 0..=n {
+        for (r, region) in pair.regions.regions.iter().enumerate() {
+            let y = Affine::col(pair.z[r][t]);
+            let face = region.face.ident();
+            let mut ands = Vec::new();
+            for (i, &ee_pair) in ee_pairs.iter().enumerate() {
+                let theta = held(b, i, j, t);
+                let Some(gz) = face_col(b, ee_pair, region.face, t) else {
+                    continue;
+                };
+                let gz = Affine::col(gz);
+                if ee_pairs.len() == 1 {
+                    ands.push(None);
+                    let name = format!("{prefix}_{face}_t{t}");
+                    b.row(group, format!("{name}_a"), y.clone(), Sense::Le, gz.clone());
+                    b.row(
+                        group,
+                        format!("{name}_b"),
+                        y.clone(),
+                        Sense::Le,
+                        theta.clone(),
+                    );
+                    b.row(
+                        group,
+                        format!("{name}_c"),
+                        y.clone(),
+                        Sense::Ge,
+                        gz.plus(&theta, 1.0).plus(&Affine::constant(-1.0), 1.0),
+                    );
+                } else {
+                    let w = b.col(
+                        format!("l{prefix}_{face}_i{i}_t{t}"),
+                        0.0,
+                        1.0,
+                        ColumnKind::Continuous,
+                        group,
+                    );
+                    let wa = Affine::col(w);
+                    let name = format!("{prefix}_{face}_i{i}_t{t}");
+                    b.row(
+                        group,
+                        format!("{name}_a"),
+                        wa.clone(),
+                        Sense::Le,
+                        gz.clone(),
+                    );
+                    b.row(
+                        group,
+                        format!("{name}_b"),
+                        wa.clone(),
+                        Sense::Le,
+                        theta.clone(),
+                    );
+                    b.row(
+                        group,
+                        format!("{name}_c"),
+                        wa.clone(),
+                        Sense::Ge,
+                        gz.plus(&theta, 1.0).plus(&Affine::constant(-1.0), 1.0),
+                    );
+                    b.row(group, format!("{name}_or"), y.clone(), Sense::Ge, wa);
+                    ands.push(Some(w));
+                }
+            }
+            if ee_pairs.len() > 1 || ands.is_empty() {
+                // y ≤ Σ_i w_i (an empty sum: no gripper can use this face, so y = 0).
+                let mut sum = Affine::default();
+                for w in ands.into_iter().flatten() {
+                    sum = sum.add_col(w, 1.0);
+                }
+                b.row(
+                    group,
+                    format!("{prefix}_{face}_t{t}_sum"),
+                    y,
+                    Sense::Le,
+                    sum,
+                );
+            }
+        }
+        // A gripper may not use, while holding the delivery, a face whose region the held
+        // delivery cannot be in at all.
+        for (i, &ee_pair) in ee_pairs.iter().enumerate() {
+            let ee_regions = b.vars.pairs[ee_pair].regions.regions.clone();
+            for region in ee_regions
+                .iter()
+                .filter(|r| pair.regions.region(r.face).is_none())
+            {
+                if let Some(gz) = face_col(b, ee_pair, region.face, t) {
+                    let theta = held(b, i, j, t);
+                    let name = format!("{prefix}_{}_i{i}_t{t}_no", region.face.ident());
+                    b.row(
+                        group,
+                        name,
+                        Affine::col(gz).plus(&theta, 1.0),
+                        Sense::Le,
+                        Affine::constant(1.0),
+                    );
+                }
+            }
+        }
+    }
+}
+
+pub(super) fn add(b: &mut Builder<'_>) {
+    let n_ee = b.scene.end_effectors.len();
+    let n_dlv = b.scene.deliveries.len();
+    let n_obs = b.scene.obstacles.len();
+    // Gripper pairs: always their own binaries, in every model.
+    let mut ee_obs = vec![vec![None; n_obs]; n_ee];
+    let mut ee_dlv = vec![vec![None; n_dlv]; n_ee];
+    for i in 0..n_ee {
+        for k in 0..n_obs {
+            ee_obs[i][k] = add_pair(b, PairKind::EeObs, i, k, true);
+        }
+        for j in 0..n_dlv {
+            ee_dlv[i][j] = add_pair(b, PairKind::EeDlv, i, j, true);
+        }
+    }
+    for i1 in 0..n_ee {
+        for i2 in (i1 + 1)..n_ee {
+            add_pair(b, PairKind::EeEe, i1, i2, true);
+        }
+    }
+    // J_route (Eq. 33): the gripper's regions below a delivery and beside it along y.
+    for pair in &b.vars.pairs {
+        if pair.kind == PairKind::EeDlv {
+            for (r, region) in pair.regions.regions.iter().enumerate() {
+                if matches!(region.face, Face::ZMinus | Face::YMinus | Face::YPlus) {
+                    b.vars.route.extend(pair.z[r].iter().copied());
+                }
+            }
+        }
+    }
+    // Delivery pairs: own binaries in Baseline; in Hard, links to the holding gripper's
+    // choice, unless some gripper can never meet the other object (nothing to link to).
+    let hard = b.options.model != Model::Baseline;
+    for j in 0..n_dlv {
+        for k in 0..n_obs {
+            let partners: Option<Vec<usize>> = (0..n_ee).map(|i| ee_obs[i][k]).collect();
+            let linked = hard && partners.is_some();
+            if let Some(p) = add_pair(b, PairKind::DlvObs, j, k, !linked) {
+                if let (true, Some(partners)) = (linked, partners) {
+                    link(b, Group::DlvObsLink31, p, j, &partners);
+                }
+            }
+        }
+        for j2 in 0..n_dlv {
+            if j2 == j {
+                continue;
+            }
+            let partners: Option<Vec<usize>> = (0..n_ee).map(|i| ee_dlv[i][j2]).collect();
+            let linked = hard && partners.is_some();
+            if let Some(p) = add_pair(b, PairKind::DlvDlv, j, j2, !linked) {
+                if let (true, Some(partners)) = (linked, partners) {
+                    link(b, Group::DlvDlvLink32, p, j, &partners);
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,48 @@
+//! The objective: J_time (Eq. 28), J_dist (Eq. 29) and J_route (Eq. 33).
+
+use super::{Builder, Model};
+
+/// Adds the objective coefficients; returns the weight given to each J_route column.
+pub(super) fn add(b: &mut Builder<'_>) -> f64 {
+    let n = b.steps;
+    let steps_plus_one = (n + 1) as f64;
+    // (28) J_time = Σ_t ¬C_t / (N+1) = 1 − Σ_t C_t / (N+1).
+    b.milp.objective_constant += 1.0;
+    for t in 0..=n {
+        b.milp.objective[b.vars.complete[t]] -= 1.0 / steps_plus_one;
+    }
+    // (29) J_dist = Σ_t Σ_i w_t ‖u_{i,t}‖₁ with
+    // w_t = (1+α)^{t/N − 1} / ((N+1)² Σ_i ‖v̄_i‖₁), so that J_dist < 1/(N+1).
+    let alpha = b.scene.planning.alpha;
+    let speed_sum: f64 = b
+        .scene
+        .end_effectors
+        .iter()
+        .map(|e| e.max_speed.element_sum())
+        .sum();
+    for t in 0..n {
+        let w = (1.0 + alpha).powf(t as f64 / n as f64 - 1.0)
+            / (steps_plus_one * steps_plus_one * speed_sum);
+        for i in 0..b.vars.speed_slack.len() {
+            for a in 0..3 {
+                b.milp.objective[b.vars.speed_slack[i][t][a]] += w;
+            }
+        }
+    }
+    if b.options.model != Model::HardSoft {
+        return 0.0;
+    }
+    // (33) J_route. As printed each column weighs 1, more than all of J_time. Our default
+    // weight keeps J_dist + J_route below 1/(N+1): J_dist < N/(N+1)², which leaves
+    // 1/(N+1)² for J_route, shared by its columns.
+    let count = b.vars.route.len();
+    let weight = if b.options.paper_exact {
+        1.0
+    } else {
+        1.0 / (steps_plus_one * steps_plus_one * (count as f64 + 1.0))
+    };
+    for &c in &b.vars.route {
+        b.milp.objective[c] += weight;
+    }
+    weight
+}

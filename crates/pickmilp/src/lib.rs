@@ -1,0 +1,99 @@
+//! PickMILP's core: robotic pick-and-place planned as one mixed-integer linear program, after
+//! Kogo, Takaya and Oyama, "Fast MILP-based Task and Motion Planning for Pick-and-Place with
+//! Hard/Soft Constraints of Collision-Free Route".
+//!
+//! Data flows one way:
+//! [`Scene`] (validated) → [`formulation::build`] (one [`Model`]) → [`Milp`] (solver-neutral)
+//! → a [`solver::MilpSolver`] backend → [`solver::MilpSolution`] → [`Plan`] →
+//! [`verify()`] (an independent geometric check; never the MILP itself).
+//!
+//! This crate knows no UI and builds for `wasm32-unknown-unknown`; HiGHS is behind the
+//! `highs` feature, microlp is always there.
+
+pub mod export;
+pub mod formulation;
+pub mod geometry;
+pub mod milp;
+pub mod plan;
+pub mod presets;
+pub mod regions;
+pub mod scene;
+pub mod solver;
+pub mod verify;
+
+pub use formulation::{Model, ModelOptions};
+pub use milp::Milp;
+pub use plan::{Action, Plan};
+pub use scene::{Scene, SceneError, SceneErrorKind};
+pub use solver::{SolveOptions, SolveStatus, SolverKind};
+pub use verify::{verify, Verification};
+
+/// Why [`solve`] could not run (as opposed to a solve that ran and found no plan, which is a
+/// [`Plan`] with a [`SolveStatus`]).
+#[derive(Debug, thiserror::Error)]
+pub enum PlanError {
+    /// The scene is invalid.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// The backend could not run.
+    #[error(transparent)]
+    Solver(#[from] solver::SolverError),
+}
+
+/// What to solve with.
+#[derive(Clone, Debug)]
+pub struct SolveRequest {
+    /// Model and its variant.
+    pub model: ModelOptions,
+    /// Backend.
+    pub solver: SolverKind,
+    /// Backend settings.
+    pub options: SolveOptions,
+}
+
+impl Default for SolveRequest {
+    fn default() -> Self {
+        Self {
+            model: ModelOptions::default(),
+            solver: SolverKind::default_for_build(),
+            options: SolveOptions::default(),
+        }
+    }
+}
+
+/// Tolerance of the row-by-row check of a solver's answer against our own MILP.
+pub const MILP_CHECK_TOLERANCE: f64 = 1e-5;
+
+/// Builds the model, solves it and verifies the plan. The returned plan's `verified` says
+/// whether [`verify()`] accepted it; when it did not, `violations` says why, and such a plan
+/// must not be shown or written as valid.
+pub fn solve(
+    scene: &Scene,
+    request: &SolveRequest,
+    progress: &mut dyn FnMut(&solver::Progress),
+) -> Result<Plan, PlanError> {
+    let formulation = formulation::build(scene, request.model)?;
+    let backend = request.solver.backend()?;
+    let solution = backend.solve(&formulation.milp, &request.options, progress)?;
+    let mut plan = plan::extract(scene, &formulation, &solution, request.solver);
+    if let Some(values) = solution
+        .values
+        .as_ref()
+        .filter(|_| solution.status.has_solution())
+    {
+        // Don't trust the solver: its answer must satisfy our own rows before we read a plan
+        // from it, and the plan must pass the geometric verifier.
+        let broken = formulation.milp.check(values, MILP_CHECK_TOLERANCE);
+        plan.violations.extend(
+            broken
+                .iter()
+                .take(10)
+                .map(|v| format!("solver answer breaks {} by {:.2e}", v.name, v.amount)),
+        );
+        let verdict = verify(scene, &plan);
+        plan.violations
+            .extend(verdict.violations.iter().map(ToString::to_string));
+        plan.verified = plan.violations.is_empty();
+    }
+    Ok(plan)
+}

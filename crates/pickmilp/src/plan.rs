@@ -1,0 +1,274 @@
+//! The plan: the gripper trajectories, the deliveries' positions and the actions per step,
+//! the objective's parts and the solve's stats, as written in `pickmilp-plan/1` files.
+
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+use crate::formulation::{Formulation, Model};
+use crate::scene::Scene;
+use crate::solver::{MilpSolution, SolveStats, SolveStatus, SolverKind};
+
+/// The format tag every plan file carries.
+pub const PLAN_FORMAT: &str = "pickmilp-plan/1";
+
+/// What a gripper does at a step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Action {
+    /// Moving without a delivery.
+    Move,
+    /// First step of a grasp: the gripper is at b^off above the resting delivery.
+    Pick,
+    /// The delivery hangs at b^on below the gripper.
+    Carry,
+    /// First step after a grasp: the delivery rests on its target, the gripper at b^off above.
+    Place,
+}
+
+impl Action {
+    /// Whether the gripper holds its delivery at this step (pick or carry): the delivery
+    /// moves with it over the segment to the next step.
+    pub fn is_grasping(self) -> bool {
+        matches!(self, Action::Pick | Action::Carry)
+    }
+}
+
+/// A gripper's state at one step.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EndEffectorState {
+    /// Centre (m).
+    pub position: DVec3,
+    /// What it does.
+    pub action: Action,
+    /// The delivery concerned (its name), for every action but `move`.
+    pub delivery: Option<String>,
+}
+
+/// The world at one step.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlanStep {
+    /// Step index, 0..=N.
+    pub t: usize,
+    /// One entry per gripper, in scene order.
+    pub end_effectors: Vec<EndEffectorState>,
+    /// Centre of each delivery, in scene order (m).
+    pub deliveries: Vec<DVec3>,
+}
+
+/// A plan, as written by `pickmilp solve`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Plan {
+    /// Always [`PLAN_FORMAT`].
+    pub format: String,
+    /// How the solve ended.
+    pub status: SolveStatus,
+    /// The model solved.
+    pub model: Model,
+    /// Whether the model was built exactly as printed in the paper.
+    #[serde(default)]
+    pub paper_exact: bool,
+    /// The backend.
+    pub solver: SolverKind,
+    /// Time step (s).
+    pub dt: f64,
+    /// Objective value reported by the solver.
+    pub objective: Option<f64>,
+    /// J_time (Eq. 28): steps before every delivery rests on its target, over N + 1.
+    pub j_time: Option<f64>,
+    /// J_dist (Eq. 29) of the trajectory.
+    pub j_dist: Option<f64>,
+    /// J_route (Eq. 33) as weighted in the objective; 0 for models without it.
+    pub j_route: Option<f64>,
+    /// First step from which every delivery rests on its target for good.
+    pub completion_step: Option<usize>,
+    /// What the solve measured.
+    pub stats: SolveStats,
+    /// Whether [`crate::verify`] accepted the plan.
+    pub verified: bool,
+    /// What the verifier rejected, when it did.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub violations: Vec<String>,
+    /// The backend's message when the status is `error`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub message: Option<String>,
+    /// States t = 0..=N; empty when there is no solution.
+    pub steps: Vec<PlanStep>,
+}
+
+impl Plan {
+    /// Reads a plan file.
+    pub fn from_json(text: &str) -> Result<Plan, serde_json::Error> {
+        serde_json::from_str(text)
+    }
+
+    /// The plan as pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// Completion time in seconds, when there is a plan.
+    pub fn completion_secs(&self) -> Option<f64> {
+        self.completion_step.map(|c| c as f64 * self.dt)
+    }
+
+    /// The human-readable action list: one line per pick and place.
+    pub fn action_lines(&self, scene: &Scene) -> Vec<String> {
+        let mut lines = Vec::new();
+        for step in &self.steps {
+            for (i, ee) in step.end_effectors.iter().enumerate() {
+                let verb = match ee.action {
+                    Action::Pick => "picks",
+                    Action::Place => "places",
+                    Action::Move | Action::Carry => continue,
+                };
+                let gripper = scene.end_effectors.get(i).map_or("?", |e| e.name.as_str());
+                let delivery = ee.delivery.as_deref().unwrap_or("?");
+                lines.push(format!(
+                    "t={:.1} s  {gripper} {verb} {delivery}",
+                    step.t as f64 * self.dt
+                ));
+            }
+        }
+        lines
+    }
+}
+
+/// Whether a solution value of a binary column is 1.
+fn is_on(x: f64) -> bool {
+    x > 0.5
+}
+
+/// The distance term of Eq. (29) for a trajectory, from the positions themselves.
+pub fn distance_term(scene: &Scene, steps: &[PlanStep]) -> f64 {
+    let n = scene.steps();
+    let n1 = (n + 1) as f64;
+    let speed_sum: f64 = scene
+        .end_effectors
+        .iter()
+        .map(|e| e.max_speed.element_sum())
+        .sum();
+    let mut total = 0.0;
+    for t in 0..n.min(steps.len().saturating_sub(1)) {
+        let w =
+            (1.0 + scene.planning.alpha).powf(t as f64 / n as f64 - 1.0) / (n1 * n1 * speed_sum);
+        for i in 0..scene.end_effectors.len() {
+            let moved = steps[t + 1].end_effectors[i].position - steps[t].end_effectors[i].position;
+            total += w * moved.abs().element_sum() / scene.planning.dt;
+        }
+    }
+    total
+}
+
+/// Reads the plan out of a MILP solution. `verified` is left false: the caller runs the
+/// verifier.
+pub fn extract(
+    scene: &Scene,
+    formulation: &Formulation,
+    solution: &MilpSolution,
+    solver: SolverKind,
+) -> Plan {
+    let mut plan = Plan {
+        format: PLAN_FORMAT.to_string(),
+        status: solution.status,
+        model: formulation.options.model,
+        paper_exact: formulation.options.paper_exact,
+        solver,
+        dt: scene.planning.dt,
+        objective: solution.objective,
+        j_time: None,
+        j_dist: None,
+        j_route: None,
+        completion_step: None,
+        stats: solution.stats.clone(),
+        verified: false,
+        violations: Vec::new(),
+        message: solution.message.clone(),
+        steps: Vec::new(),
+    };
+    let Some(x) = solution
+        .values
+        .as_ref()
+        .filter(|_| solution.status.has_solution())
+    else {
+        return plan;
+    };
+    let v = &formulation.vars;
+    let n = scene.steps();
+    let n_ee = scene.end_effectors.len();
+    let n_dlv = scene.deliveries.len();
+    let vec3 = |cols: &[usize; 3]| DVec3::new(x[cols[0]], x[cols[1]], x[cols[2]]);
+    let grasped = |i: usize, j: usize, t: usize| -> bool { t <= n && is_on(x[v.grasp[i][j][t]]) };
+    let mut steps: Vec<PlanStep> = Vec::with_capacity(n + 1);
+    for t in 0..=n {
+        let end_effectors = (0..n_ee)
+            .map(|i| {
+                let held_now = (0..n_dlv).find(|&j| grasped(i, j, t));
+                let held_before = if t > 0 {
+                    (0..n_dlv).find(|&j| grasped(i, j, t - 1))
+                } else {
+                    None
+                };
+                let (action, delivery) = match (held_now, held_before) {
+                    (Some(j), Some(jp)) if j == jp => (Action::Carry, Some(j)),
+                    (Some(j), _) => (Action::Pick, Some(j)),
+                    (None, Some(jp)) => (Action::Place, Some(jp)),
+                    (None, None) => (Action::Move, None),
+                };
+                EndEffectorState {
+                    position: vec3(&v.p_ee[i][t]),
+                    action,
+                    delivery: delivery.map(|j| scene.deliveries[j].name.clone()),
+                }
+            })
+            .collect();
+        let deliveries = (0..n_dlv)
+            .map(|j| {
+                let held_before = t > 0 && (0..n_ee).any(|i| grasped(i, j, t - 1));
+                if t == 0 {
+                    scene.deliveries[j].start
+                } else if !held_before {
+                    // Not grasped over the last segment: it rests where it was (Eq. 13); copy
+                    // the position exactly rather than the solver's value within tolerance.
+                    steps[t - 1].deliveries[j]
+                } else {
+                    vec3(&v.p_dlv[j][t])
+                }
+            })
+            .collect();
+        steps.push(PlanStep {
+            t,
+            end_effectors,
+            deliveries,
+        });
+    }
+    let completion = completion_step(scene, &steps);
+    plan.completion_step = completion;
+    plan.j_time = completion.map(|c| c as f64 / (n + 1) as f64);
+    plan.j_dist = Some(distance_term(scene, &steps));
+    plan.j_route =
+        Some(formulation.route_weight * v.route.iter().filter(|&&c| is_on(x[c])).count() as f64);
+    plan.steps = steps;
+    plan
+}
+
+/// Tolerance for "on its target" when reading a plan (m).
+const AT_TARGET_TOLERANCE_M: f64 = 1e-5;
+
+/// First step from which every delivery rests on its target, not held, to the end.
+fn completion_step(scene: &Scene, steps: &[PlanStep]) -> Option<usize> {
+    let done = |s: &PlanStep| {
+        scene.deliveries.iter().enumerate().all(|(j, d)| {
+            let held = s
+                .end_effectors
+                .iter()
+                .any(|e| e.action.is_grasping() && e.delivery.as_deref() == Some(d.name.as_str()));
+            !held && (s.deliveries[j] - d.target).abs().max_element() <= AT_TARGET_TOLERANCE_M
+        })
+    };
+    let last_not_done = steps.iter().rposition(|s| !done(s));
+    match last_not_done {
+        None => Some(0),
+        Some(t) if t + 1 < steps.len() => Some(t + 1),
+        Some(_) => None,
+    }
+}

@@ -1,0 +1,422 @@
+//! Parsing and validation of scenes, with errors that name the field and the reason.
+
+use glam::DVec3;
+
+use super::{
+    Scene, MAX_DELIVERIES, MAX_END_EFFECTORS, MAX_OBSTACLES, MAX_STEPS, SCENE_FORMAT,
+    SCENE_TOLERANCE_M,
+};
+use crate::geometry::Aabb;
+
+/// What is wrong with a scene; tests and the app match on it, people read the message.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SceneErrorKind {
+    /// The text is not JSON (the message has the line and column).
+    Syntax,
+    /// A field the format does not have.
+    UnknownField,
+    /// A field the format needs is absent.
+    MissingField,
+    /// A value of the wrong type or length (a string for a number, two coordinates for three).
+    WrongType,
+    /// `format` is not `pickmilp-scene/1`.
+    Format,
+    /// A number is NaN or infinite.
+    NonFinite,
+    /// A size, speed or time step that must be positive is not.
+    NonPositive,
+    /// A margin or weight that must not be negative is.
+    Negative,
+    /// `planning.steps` is zero or above [`MAX_STEPS`].
+    Steps,
+    /// No gripper, no delivery, or more objects than the documented caps.
+    Count,
+    /// A name is empty or used twice.
+    Name,
+    /// The workspace's `min` is not below its `max` on every axis.
+    Workspace,
+    /// A box (at its start, target or fixed place) is not inside the workspace.
+    OutsideWorkspace,
+    /// Two boxes overlap at the start.
+    Overlap,
+    /// A target overlaps an obstacle or another target.
+    TargetOverlap,
+    /// The MILP this scene needs would exceed the documented size limit.
+    TooLarge,
+}
+
+/// Why a scene was refused: the field (a path such as `deliveries[1].size`) and the reason.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{field}: {message}")]
+pub struct SceneError {
+    /// The kind of problem.
+    pub kind: SceneErrorKind,
+    /// Path of the offending field, `$` for the whole document.
+    pub field: String,
+    /// The reason, in words.
+    pub message: String,
+}
+
+impl SceneError {
+    fn new(kind: SceneErrorKind, field: impl Into<String>, message: impl Into<String>) -> Self {
+        Self {
+            kind,
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+}
+
+/// Deserialises the JSON, mapping serde's errors to field paths and kinds.
+pub(super) fn parse(text: &str) -> Result<Scene, SceneError> {
+    let mut deserializer = serde_json::Deserializer::from_str(text);
+    let scene: Scene = serde_path_to_error::deserialize(&mut deserializer).map_err(|err| {
+        let path = err.path().to_string();
+        let inner = err.into_inner();
+        let (line, column) = (inner.line(), inner.column());
+        let full = inner.to_string();
+        let message = match full.rfind(" at line ") {
+            Some(cut) => full[..cut].to_string(),
+            None => full.clone(),
+        };
+        let field = if path.is_empty() || path == "." {
+            "$".to_string()
+        } else {
+            path
+        };
+        let located = format!("{message} (line {line}, column {column})");
+        match inner.classify() {
+            serde_json::error::Category::Data => {
+                let kind = if message.starts_with("unknown field") {
+                    SceneErrorKind::UnknownField
+                } else if message.starts_with("missing field") {
+                    SceneErrorKind::MissingField
+                } else {
+                    SceneErrorKind::WrongType
+                };
+                SceneError::new(kind, field, located)
+            }
+            _ => SceneError::new(
+                SceneErrorKind::Syntax,
+                "$",
+                format!("not valid JSON: {message} (line {line}, column {column})"),
+            ),
+        }
+    })?;
+    // Trailing characters after the document are a syntax error too.
+    deserializer.end().map_err(|err| {
+        SceneError::new(
+            SceneErrorKind::Syntax,
+            "$",
+            format!(
+                "not valid JSON: trailing characters (line {}, column {})",
+                err.line(),
+                err.column()
+            ),
+        )
+    })?;
+    Ok(scene)
+}
+
+fn finite(field: &str, v: DVec3) -> Result<(), SceneError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(SceneError::new(
+            SceneErrorKind::NonFinite,
+            field,
+            format!("{v} is not a finite vector"),
+        ))
+    }
+}
+
+fn positive(field: &str, v: DVec3, what: &str) -> Result<(), SceneError> {
+    finite(field, v)?;
+    if v.min_element() > 0.0 {
+        Ok(())
+    } else {
+        Err(SceneError::new(
+            SceneErrorKind::NonPositive,
+            field,
+            format!(
+                "{what} must be positive on every axis, got [{}, {}, {}]",
+                v.x, v.y, v.z
+            ),
+        ))
+    }
+}
+
+fn inside(field: &str, what: &str, b: &Aabb, scene: &Scene) -> Result<(), SceneError> {
+    let ws = &scene.workspace;
+    if b.is_inside(ws.min, ws.max, SCENE_TOLERANCE_M) {
+        Ok(())
+    } else {
+        Err(SceneError::new(
+            SceneErrorKind::OutsideWorkspace,
+            field,
+            format!(
+                "{what} spans {:?}..{:?}, outside the workspace {:?}..{:?}",
+                b.min().to_array(),
+                b.max().to_array(),
+                ws.min.to_array(),
+                ws.max.to_array()
+            ),
+        ))
+    }
+}
+
+fn overlaps(a: &Aabb, b: &Aabb) -> bool {
+    a.penetration_depth(b) > SCENE_TOLERANCE_M
+}
+
+/// Everything checked, in order: the first problem found is reported.
+pub(super) fn validate(scene: &Scene) -> Result<(), SceneError> {
+    use SceneErrorKind as K;
+    if scene.format != SCENE_FORMAT {
+        return Err(SceneError::new(
+            K::Format,
+            "format",
+            format!("expected \"{SCENE_FORMAT}\", got \"{}\"", scene.format),
+        ));
+    }
+    // Counts first: they bound all later work.
+    if scene.end_effectors.is_empty() {
+        return Err(SceneError::new(
+            K::Count,
+            "end_effectors",
+            "at least one gripper is needed",
+        ));
+    }
+    if scene.deliveries.is_empty() {
+        return Err(SceneError::new(
+            K::Count,
+            "deliveries",
+            "at least one delivery is needed",
+        ));
+    }
+    for (field, n, cap) in [
+        (
+            "end_effectors",
+            scene.end_effectors.len(),
+            MAX_END_EFFECTORS,
+        ),
+        ("deliveries", scene.deliveries.len(), MAX_DELIVERIES),
+        ("obstacles", scene.obstacles.len(), MAX_OBSTACLES),
+    ] {
+        if n > cap {
+            return Err(SceneError::new(
+                K::Count,
+                field,
+                format!("{n} given, at most {cap} are supported"),
+            ));
+        }
+    }
+    let p = &scene.planning;
+    if !p.dt.is_finite() {
+        return Err(SceneError::new(
+            K::NonFinite,
+            "planning.dt",
+            "must be a finite number",
+        ));
+    }
+    if p.dt <= 0.0 {
+        return Err(SceneError::new(
+            K::NonPositive,
+            "planning.dt",
+            format!("must be positive, got {}", p.dt),
+        ));
+    }
+    if p.steps == 0 || p.steps > MAX_STEPS {
+        return Err(SceneError::new(
+            K::Steps,
+            "planning.steps",
+            format!("must be between 1 and {MAX_STEPS}, got {}", p.steps),
+        ));
+    }
+    if !p.alpha.is_finite() {
+        return Err(SceneError::new(
+            K::NonFinite,
+            "planning.alpha",
+            "must be a finite number",
+        ));
+    }
+    if p.alpha < 0.0 {
+        return Err(SceneError::new(
+            K::Negative,
+            "planning.alpha",
+            format!("must not be negative, got {}", p.alpha),
+        ));
+    }
+
+    let ws = &scene.workspace;
+    finite("workspace.min", ws.min)?;
+    finite("workspace.max", ws.max)?;
+    if (ws.max - ws.min).min_element() <= 0.0 {
+        return Err(SceneError::new(
+            K::Workspace,
+            "workspace",
+            "min must be below max on every axis",
+        ));
+    }
+
+    // Names: non-empty and unique within each kind.
+    let mut names = std::collections::HashSet::new();
+    let all_names = scene
+        .end_effectors
+        .iter()
+        .enumerate()
+        .map(|(i, e)| (format!("end_effectors[{i}].name"), &e.name))
+        .chain(
+            scene
+                .deliveries
+                .iter()
+                .enumerate()
+                .map(|(j, d)| (format!("deliveries[{j}].name"), &d.name)),
+        )
+        .chain(
+            scene
+                .obstacles
+                .iter()
+                .enumerate()
+                .map(|(k, o)| (format!("obstacles[{k}].name"), &o.name)),
+        );
+    for (field, name) in all_names {
+        if name.trim().is_empty() {
+            return Err(SceneError::new(K::Name, field, "must not be empty"));
+        }
+        if !names.insert(name.as_str()) {
+            return Err(SceneError::new(
+                K::Name,
+                field,
+                format!("\"{name}\" is used by another object"),
+            ));
+        }
+    }
+
+    // Numbers of each object.
+    for (i, e) in scene.end_effectors.iter().enumerate() {
+        positive(&format!("end_effectors[{i}].size"), e.size, "size")?;
+        finite(&format!("end_effectors[{i}].start"), e.start)?;
+        positive(
+            &format!("end_effectors[{i}].max_speed"),
+            e.max_speed,
+            "max_speed",
+        )?;
+    }
+    for (j, d) in scene.deliveries.iter().enumerate() {
+        positive(&format!("deliveries[{j}].size"), d.size, "size")?;
+        finite(&format!("deliveries[{j}].start"), d.start)?;
+        finite(&format!("deliveries[{j}].target"), d.target)?;
+        finite(&format!("deliveries[{j}].margin"), d.margin)?;
+        if d.margin.min_element() < 0.0 {
+            return Err(SceneError::new(
+                K::Negative,
+                format!("deliveries[{j}].margin"),
+                format!("must not be negative, got {:?}", d.margin.to_array()),
+            ));
+        }
+    }
+    for (k, o) in scene.obstacles.iter().enumerate() {
+        finite(&format!("obstacles[{k}].center"), o.center)?;
+        positive(&format!("obstacles[{k}].size"), o.size, "size")?;
+    }
+
+    // Inside the workspace.
+    for (i, e) in scene.end_effectors.iter().enumerate() {
+        inside(
+            &format!("end_effectors[{i}].start"),
+            "the gripper",
+            &e.start_box(),
+            scene,
+        )?;
+    }
+    for (j, d) in scene.deliveries.iter().enumerate() {
+        inside(
+            &format!("deliveries[{j}].start"),
+            "the delivery",
+            &d.start_box(),
+            scene,
+        )?;
+        inside(
+            &format!("deliveries[{j}].target"),
+            "the delivery at its target",
+            &d.target_box(),
+            scene,
+        )?;
+    }
+    for (k, o) in scene.obstacles.iter().enumerate() {
+        inside(&format!("obstacles[{k}]"), "the obstacle", &o.aabb(), scene)?;
+    }
+
+    // No overlaps at the start, among every object.
+    let start_boxes: Vec<(String, &str, Aabb)> = scene
+        .end_effectors
+        .iter()
+        .enumerate()
+        .map(|(i, e)| {
+            (
+                format!("end_effectors[{i}].start"),
+                e.name.as_str(),
+                e.start_box(),
+            )
+        })
+        .chain(scene.deliveries.iter().enumerate().map(|(j, d)| {
+            (
+                format!("deliveries[{j}].start"),
+                d.name.as_str(),
+                d.start_box(),
+            )
+        }))
+        .chain(
+            scene
+                .obstacles
+                .iter()
+                .enumerate()
+                .map(|(k, o)| (format!("obstacles[{k}]"), o.name.as_str(), o.aabb())),
+        )
+        .collect();
+    for (a, (_, name_a, box_a)) in start_boxes.iter().enumerate() {
+        for (field_b, name_b, box_b) in &start_boxes[a + 1..] {
+            if overlaps(box_a, box_b) {
+                return Err(SceneError::new(
+                    K::Overlap,
+                    field_b.clone(),
+                    format!(
+                        "\"{name_b}\" overlaps \"{name_a}\" at the start by {:.4} m",
+                        box_a.penetration_depth(box_b)
+                    ),
+                ));
+            }
+        }
+    }
+
+    // Targets: clear of obstacles and of each other.
+    for (j, d) in scene.deliveries.iter().enumerate() {
+        let target = d.target_box();
+        for o in &scene.obstacles {
+            if overlaps(&target, &o.aabb()) {
+                return Err(SceneError::new(
+                    K::TargetOverlap,
+                    format!("deliveries[{j}].target"),
+                    format!(
+                        "the target of \"{}\" overlaps the obstacle \"{}\"",
+                        d.name, o.name
+                    ),
+                ));
+            }
+        }
+        for other in &scene.deliveries[..j] {
+            if overlaps(&target, &other.target_box()) {
+                return Err(SceneError::new(
+                    K::TargetOverlap,
+                    format!("deliveries[{j}].target"),
+                    format!(
+                        "the target of \"{}\" overlaps the target of \"{}\"",
+                        d.name, other.name
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,179 @@
+//! microlp: the pure-Rust backend, available in every build including wasm32.
+//!
+//! microlp has no callbacks, but its searches can be interrupted by a time budget and
+//! resumed without losing state. We run it in short slices: between slices we report
+//! progress, check for cancellation and the overall time limit, and note when the first
+//! feasible solution appeared (to the resolution of one slice).
+//!
+//! Version: microlp 0.6, chosen by measurement: on these models it was about 5x faster
+//! than 0.7 on the prototype (see ARCHITECTURE.md and the closing notes).
+
+use std::time::Duration;
+
+use microlp::{
+    ComparisonOp, OptimizationDirection, Problem, ResumeOptions, SolveOutcome, TerminationReason,
+};
+use web_time::Instant;
+
+use super::{
+    validate_options, MilpSolution, MilpSolver, Progress, SolveOptions, SolveStats, SolveStatus,
+    SolverError, SolverKind,
+};
+use crate::milp::{ColumnKind, Milp, Sense};
+
+/// Length of one uninterrupted slice of the search.
+const SLICE: Duration = Duration::from_millis(50);
+
+/// The microlp backend.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct MicrolpSolver;
+
+fn error(stats: SolveStats, message: String) -> MilpSolution {
+    MilpSolution {
+        status: SolveStatus::Error,
+        values: None,
+        objective: None,
+        stats,
+        message: Some(message),
+    }
+}
+
+impl MilpSolver for MicrolpSolver {
+    fn kind(&self) -> SolverKind {
+        SolverKind::Microlp
+    }
+
+    fn version(&self) -> String {
+        "microlp 0.6".to_string()
+    }
+
+    fn solve(
+        &self,
+        milp: &Milp,
+        options: &SolveOptions,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<MilpSolution, SolverError> {
+        validate_options(options)?;
+        let mut stats = SolveStats::for_model(milp);
+        let started = Instant::now();
+        let mut problem = Problem::new(OptimizationDirection::Minimize);
+        let vars: Vec<microlp::Variable> = milp
+            .columns
+            .iter()
+            .zip(&milp.objective)
+            .map(|(col, &cost)| match col.kind {
+                ColumnKind::Binary if col.lower == 0.0 && col.upper == 1.0 => {
+                    problem.add_binary_var(cost)
+                }
+                ColumnKind::Binary => problem
+                    .add_integer_var(cost, (col.lower.round() as i32, col.upper.round() as i32)),
+                ColumnKind::Continuous => problem.add_var(cost, (col.lower, col.upper)),
+            })
+            .collect();
+        for row in &milp.rows {
+            let expr: Vec<(microlp::Variable, f64)> =
+                row.terms.iter().map(|&(c, a)| (vars[c], a)).collect();
+            let op = match row.sense {
+                Sense::Le => ComparisonOp::Le,
+                Sense::Ge => ComparisonOp::Ge,
+                Sense::Eq => ComparisonOp::Eq,
+            };
+            problem.add_constraint(expr, op, row.rhs);
+        }
+        let deadline = options
+            .time_limit_secs
+            .map(|s| started + Duration::from_secs_f64(s));
+        let slice = |now: Instant| -> Duration {
+            match deadline {
+                Some(d) => SLICE
+                    .min(d.saturating_duration_since(now))
+                    .max(Duration::from_millis(1)),
+                None => SLICE,
+            }
+        };
+        let mut solve_options = microlp::SolveOptions::default();
+        solve_options.time_limit = Some(slice(Instant::now()));
+        solve_options.mip_gap = options.mip_rel_gap;
+        let mut outcome: SolveOutcome = match problem.solve_with(solve_options) {
+            Ok(o) => o,
+            Err(e) => return Ok(finish_error(stats, started, e)),
+        };
+        let status = loop {
+            let now = Instant::now();
+            let seconds = now.duration_since(started).as_secs_f64();
+            let s = outcome.stats();
+            if outcome.solution().is_some() && stats.first_plan_seconds.is_none() {
+                stats.first_plan_seconds = Some(seconds);
+            }
+            let incumbent = outcome
+                .solution()
+                .map(|sol| sol.objective() + milp.objective_constant);
+            progress(&Progress {
+                seconds,
+                primal_bound: incumbent,
+                dual_bound: s.best_bound.map(|b| b + milp.objective_constant),
+                nodes: Some(s.nodes_solved),
+            });
+            match outcome.termination_reason() {
+                TerminationReason::ProvenOptimal | TerminationReason::MipGap => {
+                    break SolveStatus::Optimal
+                }
+                // Time and node limits, and any reason a later microlp adds: stop or resume.
+                _ => {
+                    let out_of_time = deadline.is_some_and(|d| now >= d);
+                    if options.is_cancelled() || out_of_time {
+                        break match (outcome.solution().is_some(), options.is_cancelled()) {
+                            (true, _) => SolveStatus::Feasible,
+                            (false, true) => SolveStatus::Cancelled,
+                            (false, false) => SolveStatus::TimeLimit,
+                        };
+                    }
+                    let mut resume = ResumeOptions::default();
+                    resume.time_limit = Some(slice(now));
+                    resume.mip_gap = Some(options.mip_rel_gap);
+                    outcome = match outcome.resume_with(resume) {
+                        Ok(o) => o,
+                        Err(e) => return Ok(finish_error(stats, started, e)),
+                    };
+                }
+            }
+        };
+        let s = outcome.stats();
+        stats.seconds = started.elapsed().as_secs_f64();
+        stats.nodes = Some(s.nodes_solved);
+        stats.lp_iterations = Some(s.lp_iterations);
+        stats.mip_gap = s.gap;
+        let Some(solution) = outcome.solution() else {
+            return Ok(MilpSolution {
+                status,
+                values: None,
+                objective: None,
+                stats,
+                message: None,
+            });
+        };
+        let values: Vec<f64> = vars.iter().map(|&v| solution.var_value(v)).collect();
+        let objective = solution.objective() + milp.objective_constant;
+        Ok(MilpSolution {
+            status,
+            values: Some(values),
+            objective: Some(objective),
+            stats,
+            message: None,
+        })
+    }
+}
+
+fn finish_error(mut stats: SolveStats, started: Instant, e: microlp::Error) -> MilpSolution {
+    stats.seconds = started.elapsed().as_secs_f64();
+    match e {
+        microlp::Error::Infeasible => MilpSolution {
+            status: SolveStatus::Infeasible,
+            values: None,
+            objective: None,
+            stats,
+            message: None,
+        },
+        other => error(stats, format!("microlp: {other}")),
+    }
+}

@@ -1,0 +1,239 @@
+//! End-to-end solves: both backends agree, every plan is verified, the models agree on
+//! J_time, the paper-exact Hard model's gaps are caught by the verifier, infeasibility is
+//! proven, exported files mean what our model means, and solves are deterministic.
+
+use pickmilp::formulation::{self, Model, ModelOptions};
+use pickmilp::presets::preset;
+use pickmilp::solver::{SolveOptions, SolveStatus, SolverKind};
+use pickmilp::{solve, Plan, Scene, SolveRequest};
+
+fn load(name: &str) -> Scene {
+    if let Some(scene) = preset(name) {
+        return scene.expect("valid preset");
+    }
+    let path = format!(
+        "{}/../../tests/scenes/{name}.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    Scene::from_json(&std::fs::read_to_string(&path).expect("test scene"))
+        .expect("valid test scene")
+}
+
+fn run(scene: &Scene, model: Model, paper_exact: bool, solver: SolverKind, gap: f64) -> Plan {
+    let request = SolveRequest {
+        model: ModelOptions { model, paper_exact },
+        solver,
+        options: SolveOptions {
+            mip_rel_gap: gap,
+            time_limit_secs: Some(120.0),
+            ..SolveOptions::default()
+        },
+    };
+    solve(scene, &request, &mut |_| {}).expect("solve runs")
+}
+
+fn verified(plan: &Plan) -> &Plan {
+    assert_eq!(plan.status, SolveStatus::Optimal, "{:?}", plan.message);
+    assert!(
+        plan.verified,
+        "plan failed verification: {:?}",
+        plan.violations
+    );
+    plan
+}
+
+/// Scenes small enough for microlp in a test run.
+const SMALL: &[&str] = &["one-delivery", "low-shelf"];
+
+#[test]
+fn both_backends_find_the_same_optimum_on_small_scenes() {
+    for name in SMALL {
+        let scene = load(name);
+        for model in [Model::Baseline, Model::Hard, Model::HardSoft] {
+            let highs = run(&scene, model, false, SolverKind::Highs, 1e-7);
+            let micro = run(&scene, model, false, SolverKind::Microlp, 1e-7);
+            let (h, m) = (
+                verified(&highs).objective.unwrap_or(f64::NAN),
+                verified(&micro).objective.unwrap_or(f64::NAN),
+            );
+            assert!(
+                (h - m).abs() <= 1e-6 * h.abs().max(1.0),
+                "{name} {model:?}: highs {h} vs microlp {m}"
+            );
+            assert_eq!(
+                highs.completion_step, micro.completion_step,
+                "{name} {model:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn default_scene_models_agree_on_completion_and_hard_halves_the_binaries() {
+    let scene = load("two-deliveries-wall");
+    let plans: Vec<Plan> = [Model::Baseline, Model::Hard, Model::HardSoft]
+        .into_iter()
+        .map(|m| run(&scene, m, false, SolverKind::Highs, 1e-4))
+        .collect();
+    for p in &plans {
+        verified(p);
+    }
+    assert_eq!(plans[0].completion_step, plans[1].completion_step);
+    assert_eq!(
+        plans[1].completion_step, plans[2].completion_step,
+        "Hard+Soft must keep the optimal completion time"
+    );
+    let ratio = plans[1].stats.binaries as f64 / plans[0].stats.binaries as f64;
+    assert!(
+        (0.4..0.6).contains(&ratio),
+        "Hard/Baseline binaries {ratio}"
+    );
+    // The paper's printed Hard model keeps the same binaries: the fix only changes rows.
+    let exact = formulation::build(
+        &scene,
+        ModelOptions {
+            model: Model::Hard,
+            paper_exact: true,
+        },
+    )
+    .expect("builds");
+    assert_eq!(exact.milp.binaries(), plans[1].stats.binaries);
+}
+
+#[test]
+fn presets_solve_to_verified_plans() {
+    for name in ["two-grippers", "tall-wall", "low-shelf", "one-delivery"] {
+        let plan = run(&load(name), Model::Hard, false, SolverKind::Highs, 1e-4);
+        verified(&plan);
+        assert!(
+            plan.steps.iter().any(|s| s
+                .end_effectors
+                .iter()
+                .any(|e| e.action == pickmilp::Action::Pick)),
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn paper_exact_hard_lifts_through_a_neighbour_and_the_verifier_catches_it() {
+    let scene = load("lift-through");
+    for model in [Model::Hard, Model::HardSoft] {
+        let exact = run(&scene, model, true, SolverKind::Highs, 1e-4);
+        assert_eq!(exact.status, SolveStatus::Optimal);
+        assert!(!exact.verified, "the printed model's plan should collide");
+        assert!(
+            exact
+                .violations
+                .iter()
+                .any(|v| v.contains("A and B collide")),
+            "{:?}",
+            exact.violations
+        );
+        let fixed = run(&scene, model, false, SolverKind::Highs, 1e-4);
+        verified(&fixed);
+        let baseline = run(&scene, Model::Baseline, false, SolverKind::Highs, 1e-4);
+        assert_eq!(verified(&baseline).completion_step, fixed.completion_step);
+        assert!(
+            exact.completion_step < fixed.completion_step,
+            "the shortcut is what made it faster"
+        );
+    }
+}
+
+#[test]
+fn a_swap_is_proven_infeasible_and_the_paper_model_overlaps() {
+    let scene = load("swap");
+    for model in [Model::Baseline, Model::Hard, Model::HardSoft] {
+        let plan = run(&scene, model, false, SolverKind::Highs, 1e-4);
+        assert_eq!(plan.status, SolveStatus::Infeasible, "{model:?}");
+        assert!(plan.steps.is_empty());
+    }
+    let exact = run(&scene, Model::Hard, true, SolverKind::Highs, 1e-4);
+    assert!(
+        exact.status.has_solution() && !exact.verified,
+        "{:?}",
+        exact.status
+    );
+}
+
+#[test]
+fn exported_lp_and_mps_have_our_optimum() {
+    let scene = load("low-shelf");
+    for model in [Model::Baseline, Model::HardSoft] {
+        let options = ModelOptions {
+            model,
+            paper_exact: false,
+        };
+        let f = formulation::build(&scene, options).expect("builds");
+        let ours = run(&scene, model, false, SolverKind::Highs, 1e-9)
+            .objective
+            .expect("optimum");
+        let dir = std::env::temp_dir().join(format!("pickmilp-export-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        for (ext, text) in [
+            ("lp", pickmilp::export::to_lp(&f.milp, "t")),
+            ("mps", pickmilp::export::to_mps(&f.milp, "t")),
+        ] {
+            let path = dir.join(format!("model-{}.{ext}", model.name()));
+            std::fs::write(&path, text).expect("write");
+            let opts = SolveOptions {
+                mip_rel_gap: 1e-9,
+                ..SolveOptions::default()
+            };
+            let (status, objective) =
+                pickmilp::solver::solve_model_file(&path, &opts).expect("HiGHS reads it");
+            assert_eq!(status, SolveStatus::Optimal, "{ext}");
+            let theirs = objective.expect("objective");
+            assert!(
+                (ours - theirs).abs() < 1e-7,
+                "{ext} {model:?}: ours {ours}, file {theirs}"
+            );
+        }
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
+
+#[test]
+fn same_scene_same_model_same_solver_same_plan() {
+    let scene = load("two-grippers");
+    let a = run(&scene, Model::Hard, false, SolverKind::Highs, 1e-4);
+    let b = run(&scene, Model::Hard, false, SolverKind::Highs, 1e-4);
+    assert_eq!(a.steps, b.steps);
+    assert_eq!(a.objective, b.objective);
+    let scene = load("one-delivery");
+    let a = run(&scene, Model::Hard, false, SolverKind::Microlp, 1e-4);
+    let b = run(&scene, Model::Hard, false, SolverKind::Microlp, 1e-4);
+    assert_eq!(a.steps, b.steps);
+}
+
+#[test]
+fn a_plan_round_trips_through_json() {
+    let plan = run(
+        &load("one-delivery"),
+        Model::Hard,
+        false,
+        SolverKind::Highs,
+        1e-4,
+    );
+    let again = Plan::from_json(&plan.to_json()).expect("reads back");
+    assert_eq!(plan, again);
+}
+
+#[test]
+fn time_limit_without_a_plan_is_reported_as_such() {
+    // microlp finds no plan for two deliveries over a wall in a fraction of a second.
+    let scene = load("two-deliveries-wall");
+    let request = SolveRequest {
+        model: ModelOptions::default(),
+        solver: SolverKind::Microlp,
+        options: SolveOptions {
+            time_limit_secs: Some(0.3),
+            ..SolveOptions::default()
+        },
+    };
+    let plan = solve(&scene, &request, &mut |_| {}).expect("runs");
+    assert_eq!(plan.status, SolveStatus::TimeLimit);
+    assert!(plan.stats.seconds < 5.0);
+    assert!(plan.steps.is_empty() && !plan.verified);
+}

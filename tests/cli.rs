@@ -1,0 +1,168 @@
+//! The `pickmilp` command as a user runs it: exit codes, messages, files.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn pickmilp(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_pickmilp"))
+        .args(args)
+        .output()
+        .expect("runs pickmilp")
+}
+
+fn code(out: &Output) -> i32 {
+    out.status.code().expect("exited, not killed")
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn repo(path: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(path)
+        .to_string_lossy()
+        .into_owned()
+}
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("pickmilp-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir.join(name)
+}
+
+#[test]
+fn solve_writes_a_verified_plan_and_check_accepts_it() {
+    let plan = temp("one.json");
+    let scene = repo("assets/scenes/one-delivery.json");
+    let out = pickmilp(&["solve", &scene, "--out", plan.to_str().unwrap_or_default()]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let err = stderr(&out);
+    assert!(
+        err.contains("gripper picks A") && err.contains("gripper places A"),
+        "{err}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&plan).expect("plan written")).expect("JSON");
+    assert_eq!(json["format"], "pickmilp-plan/1");
+    assert_eq!(json["verified"], true);
+    assert_eq!(json["steps"].as_array().map(Vec::len), Some(11));
+    let out = pickmilp(&["check", &scene, plan.to_str().unwrap_or_default()]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+
+    // Tamper with the plan: the checker refuses it with exit 5.
+    let mut tampered = json.clone();
+    tampered["steps"][10]["deliveries"][0][0] = serde_json::json!(0.1);
+    let bad = temp("tampered.json");
+    std::fs::write(&bad, tampered.to_string()).expect("write");
+    let out = pickmilp(&["check", &scene, bad.to_str().unwrap_or_default()]);
+    assert_eq!(code(&out), 5, "{}", stderr(&out));
+    assert!(stderr(&out).contains("not valid"));
+}
+
+#[test]
+fn microlp_solves_the_one_delivery_scene() {
+    let out = pickmilp(&["solve", "--preset", "one-delivery", "--solver", "microlp"]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("plan on stdout");
+    assert_eq!(json["solver"], "microlp");
+    assert_eq!(json["verified"], true);
+}
+
+#[test]
+fn invalid_input_exits_2_naming_the_field() {
+    let broken = temp("broken.json");
+    std::fs::write(
+        &broken,
+        "{\"format\": \"pickmilp-scene/1\",\n \"name\": 3 }",
+    )
+    .expect("write");
+    let out = pickmilp(&["solve", broken.to_str().unwrap_or_default()]);
+    assert_eq!(code(&out), 2);
+    assert!(stderr(&out).contains("name"), "{}", stderr(&out));
+
+    let text = std::fs::read_to_string(repo("assets/scenes/one-delivery.json")).expect("read");
+    let negative = temp("negative.json");
+    std::fs::write(
+        &negative,
+        text.replace(
+            "\"size\": [0.05, 0.05, 0.05]",
+            "\"size\": [0.05, -0.05, 0.05]",
+        ),
+    )
+    .expect("write");
+    let out = pickmilp(&["solve", negative.to_str().unwrap_or_default()]);
+    assert_eq!(code(&out), 2);
+    assert!(
+        stderr(&out).contains("deliveries[0].size"),
+        "{}",
+        stderr(&out)
+    );
+
+    let syntax = temp("syntax.json");
+    std::fs::write(&syntax, "{\n\n  oops").expect("write");
+    let out = pickmilp(&["solve", syntax.to_str().unwrap_or_default()]);
+    assert_eq!(code(&out), 2);
+    assert!(stderr(&out).contains("line 3"), "{}", stderr(&out));
+
+    let out = pickmilp(&["solve", "/no/such/scene.json"]);
+    assert_eq!(code(&out), 2);
+    let out = pickmilp(&["solve", "--preset", "nope"]);
+    assert_eq!(code(&out), 2);
+    assert!(stderr(&out).contains("two-deliveries-wall"));
+    let out = pickmilp(&["solve", "--preset", "one-delivery", "--time-limit", "-1"]);
+    assert_eq!(code(&out), 2, "{}", stderr(&out));
+    let out = pickmilp(&["solve", "--model", "fastest"]);
+    assert_eq!(code(&out), 2);
+}
+
+#[test]
+fn infeasible_exits_3_and_time_limit_exits_4() {
+    let out = pickmilp(&["solve", &repo("tests/scenes/swap.json")]);
+    assert_eq!(code(&out), 3, "{}", stderr(&out));
+    assert!(stderr(&out).contains("infeasible"));
+    let out = pickmilp(&["solve", "--solver", "microlp", "--time-limit", "0.3"]);
+    assert_eq!(code(&out), 4, "{}", stderr(&out));
+}
+
+#[test]
+fn an_unverified_plan_exits_5_and_is_not_written() {
+    let plan = temp("never.json");
+    let out = pickmilp(&[
+        "solve",
+        &repo("tests/scenes/lift-through.json"),
+        "--paper-exact",
+        "--out",
+        plan.to_str().unwrap_or_default(),
+    ]);
+    assert_eq!(code(&out), 5, "{}", stderr(&out));
+    assert!(stderr(&out).contains("collide"));
+    assert!(!plan.exists());
+}
+
+#[test]
+fn export_writes_lp_and_mps() {
+    let scene = repo("assets/scenes/one-delivery.json");
+    let out = pickmilp(&["export", &scene, "--model", "baseline", "--format", "lp"]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let lp = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        lp.contains("Minimize") && lp.contains("Binaries") && lp.contains("e24_"),
+        "baseline has path rows (24)"
+    );
+    let out = pickmilp(&["export", &scene, "--model", "hard", "--format", "mps"]);
+    assert_eq!(code(&out), 0);
+    let mps = String::from_utf8_lossy(&out.stdout);
+    assert!(mps.contains("ROWS") && mps.contains("ENDATA") && !mps.contains("e24_"));
+}
+
+#[test]
+fn counts_and_presets_list() {
+    let out = pickmilp(&["counts"]);
+    assert_eq!(code(&out), 0);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("(31)") && text.contains("total"));
+    let out = pickmilp(&["presets"]);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("low-shelf"));
+}
