@@ -5,8 +5,10 @@
 //! progress, check for cancellation and the overall time limit, and note when the first
 //! feasible solution appeared (to the resolution of one slice).
 //!
-//! Version: microlp 0.6, chosen by measurement: on these models it was about 5x faster
-//! than 0.7 on the prototype (see ARCHITECTURE.md and the closing notes).
+//! Version: microlp 0.7, chosen by measurement on this project's models (release build, one
+//! solve at a time; 0.7 vs 0.6): one-delivery 0.05 vs 0.08 s, low-shelf 0.01 vs 0.05 s,
+//! lift-through 1.4 vs 17.0 s, one box over the wall with 15 steps 0.44 vs 0.83 s, tall-wall
+//! 13.8 vs 10.4 s. (On the project's earlier prototype formulation 0.6 had been faster.)
 
 use std::time::Duration;
 
@@ -44,7 +46,7 @@ impl MilpSolver for MicrolpSolver {
     }
 
     fn version(&self) -> String {
-        "microlp 0.6".to_string()
+        "microlp 0.7".to_string()
     }
 
     fn solve(
