@@ -9,6 +9,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::Context;
+
+mod bench;
 use clap::{Parser, Subcommand, ValueEnum};
 use pickmilp::formulation::{self, ModelOptions};
 use pickmilp::plan::Plan;
@@ -131,6 +133,8 @@ enum Command {
     },
     /// List the bundled scenes.
     Presets,
+    /// Reproduce the paper's evaluation: random instances, every model, figures and a summary.
+    Bench(bench::BenchArgs),
 }
 
 /// An error with the exit code it maps to.
@@ -368,6 +372,18 @@ fn run(cli: Cli) -> Result<(), Failure> {
         Command::Counts { scene } => {
             let scene = scene_or_default(scene.as_deref(), None)?;
             print_counts(&scene).map_err(Failure::invalid)
+        }
+        Command::Bench(args) => {
+            let command = std::env::args().collect::<Vec<_>>().join(" ");
+            let summary = bench::run(args, command).map_err(|e| match e {
+                bench::BenchError::Invalid(e) => Failure::invalid(format!("{e:#}")),
+                bench::BenchError::Failed(e) => Failure {
+                    code: EXIT_FAILURE,
+                    message: format!("{e:#}"),
+                },
+            })?;
+            eprintln!("report written: {}", summary.display());
+            Ok(())
         }
         Command::Presets => {
             for (name, json) in PRESETS {

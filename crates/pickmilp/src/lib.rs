@@ -13,6 +13,7 @@
 pub mod export;
 pub mod formulation;
 pub mod geometry;
+pub mod instances;
 pub mod milp;
 pub mod plan;
 pub mod presets;

@@ -1,0 +1,333 @@
+//! The report's figures as SVG, one per figure of the paper's evaluation (Figs. 6–9).
+
+use std::path::Path;
+
+use plotters::coord::ranged1d::SegmentValue;
+use plotters::prelude::*;
+
+use super::stats::{kde, mean_ci99, mean_gap_curve, GapTrace};
+
+/// Figure size in pixels.
+const SIZE: (u32, u32) = (800, 520);
+/// Title font.
+const TITLE: (&str, u32) = ("sans-serif", 22);
+
+type DrawResult = Result<(), Box<dyn std::error::Error>>;
+
+fn colour(i: usize) -> RGBColor {
+    const COLOURS: [RGBColor; 6] = [
+        RGBColor(31, 119, 180),
+        RGBColor(255, 127, 14),
+        RGBColor(44, 160, 44),
+        RGBColor(214, 39, 40),
+        RGBColor(148, 103, 189),
+        RGBColor(140, 86, 75),
+    ];
+    COLOURS[i % COLOURS.len()]
+}
+
+/// One named series of values (a model variant).
+pub struct Series<'a> {
+    /// Legend label.
+    pub label: &'a str,
+    /// The values.
+    pub values: Vec<f64>,
+}
+
+/// The category axis of `n` series. Plotters' segmented range `a..b` has a segment for
+/// every value of `a..=b`, so the range ends at `n − 1`.
+fn category_range(
+    n: usize,
+) -> plotters::coord::ranged1d::SegmentedCoord<plotters::coord::types::RangedCoordusize> {
+    (0..n.max(2) - 1).into_segmented()
+}
+
+fn upper(max: f64) -> f64 {
+    if max.is_finite() && max > 0.0 {
+        max * 1.1
+    } else {
+        1.0
+    }
+}
+
+/// Boxplot of a value per series (Fig. 6/7, panel 1).
+pub fn boxplot(path: &Path, title: &str, y_desc: &str, series: &[Series<'_>]) -> DrawResult {
+    let root = SVGBackend::new(path, SIZE).into_drawing_area();
+    root.fill(&WHITE)?;
+    let max = series
+        .iter()
+        .flat_map(|s| s.values.iter().copied())
+        .fold(0.0, f64::max);
+    let n = series.len();
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, TITLE)
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(category_range(n), 0.0f32..upper(max) as f32)?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_desc("model")
+        .y_desc(y_desc)
+        .x_label_formatter(&|v| match v {
+            SegmentValue::CenterOf(i) => series
+                .get(*i)
+                .map_or(String::new(), |s| s.label.to_string()),
+            _ => String::new(),
+        })
+        .draw()?;
+    for (i, s) in series.iter().enumerate() {
+        if s.values.is_empty() {
+            continue;
+        }
+        let q = Quartiles::new(&s.values);
+        chart.draw_series(std::iter::once(
+            Boxplot::new_vertical(SegmentValue::CenterOf(i), &q)
+                .width(40)
+                .style(colour(i)),
+        ))?;
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// Histogram (translucent bars) with a kernel density estimate (solid line) per series
+/// (Fig. 6/7, panel 2).
+pub fn histogram_kde(path: &Path, title: &str, x_desc: &str, series: &[Series<'_>]) -> DrawResult {
+    let root = SVGBackend::new(path, SIZE).into_drawing_area();
+    root.fill(&WHITE)?;
+    let max = upper(
+        series
+            .iter()
+            .flat_map(|s| s.values.iter().copied())
+            .fold(0.0, f64::max),
+    );
+    const BINS: usize = 20;
+    let width = max / BINS as f64;
+    let xs: Vec<f64> = (0..=200).map(|i| max * i as f64 / 200.0).collect();
+    let mut densities = Vec::new();
+    let mut peak: f64 = 0.0;
+    for s in series {
+        let mut counts = [0usize; BINS];
+        for &v in &s.values {
+            counts[((v / width) as usize).min(BINS - 1)] += 1;
+        }
+        let n = s.values.len().max(1) as f64;
+        let hist: Vec<f64> = counts.iter().map(|&c| c as f64 / (n * width)).collect();
+        let density = kde(&s.values, &xs);
+        peak = hist.iter().chain(&density).copied().fold(peak, f64::max);
+        densities.push((hist, density));
+    }
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, TITLE)
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..max, 0.0..upper(peak))?;
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc("density (1/s)")
+        .draw()?;
+    for (i, (s, (hist, density))) in series.iter().zip(&densities).enumerate() {
+        let c = colour(i);
+        chart.draw_series(hist.iter().enumerate().map(|(b, &h)| {
+            Rectangle::new(
+                [(b as f64 * width, 0.0), ((b + 1) as f64 * width, h)],
+                c.mix(0.25).filled(),
+            )
+        }))?;
+        chart
+            .draw_series(LineSeries::new(
+                xs.iter().copied().zip(density.iter().copied()),
+                c.stroke_width(2),
+            ))?
+            .label(s.label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
+
+/// Mean relative MIP gap over time with its 99 % confidence band (Fig. 6/7, panel 3).
+pub fn gap_over_time(
+    path: &Path,
+    title: &str,
+    series: &[(&str, Vec<GapTrace>)],
+    horizon_secs: f64,
+) -> DrawResult {
+    let root = SVGBackend::new(path, SIZE).into_drawing_area();
+    root.fill(&WHITE)?;
+    let horizon = horizon_secs.max(1e-3);
+    let grid: Vec<f64> = (0..=200).map(|i| horizon * i as f64 / 200.0).collect();
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, TITLE)
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..horizon, 0.0..105.0)?;
+    chart
+        .configure_mesh()
+        .x_desc("time (s)")
+        .y_desc("relative MIP gap (%)")
+        .draw()?;
+    for (i, (label, traces)) in series.iter().enumerate() {
+        if traces.is_empty() {
+            continue;
+        }
+        let c = colour(i);
+        let curve = mean_gap_curve(traces, &grid);
+        let band: Vec<(f64, f64)> = curve
+            .iter()
+            .map(|&(t, m, hw)| (t, 100.0 * (m + hw).min(1.0)))
+            .chain(
+                curve
+                    .iter()
+                    .rev()
+                    .map(|&(t, m, hw)| (t, 100.0 * (m - hw).max(0.0))),
+            )
+            .collect();
+        chart.draw_series(std::iter::once(Polygon::new(band, c.mix(0.2).filled())))?;
+        chart
+            .draw_series(LineSeries::new(
+                curve.iter().map(|&(t, m, _)| (t, 100.0 * m)),
+                c.stroke_width(2),
+            ))?
+            .label(*label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
+
+/// Bar chart of the mean per series with 99 % confidence intervals (Fig. 6/7, panels 4–5).
+pub fn bars_ci(path: &Path, title: &str, y_desc: &str, series: &[Series<'_>]) -> DrawResult {
+    let root = SVGBackend::new(path, SIZE).into_drawing_area();
+    root.fill(&WHITE)?;
+    let stats: Vec<(f64, f64)> = series
+        .iter()
+        .map(|s| mean_ci99(&s.values).unwrap_or((0.0, 0.0)))
+        .collect();
+    let max = stats.iter().map(|(m, h)| m + h).fold(0.0, f64::max);
+    let n = series.len();
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, TITLE)
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(80)
+        .build_cartesian_2d(category_range(n), 0.0..upper(max))?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_desc("model")
+        .y_desc(y_desc)
+        .x_label_formatter(&|v| match v {
+            SegmentValue::CenterOf(i) => series
+                .get(*i)
+                .map_or(String::new(), |s| s.label.to_string()),
+            _ => String::new(),
+        })
+        .draw()?;
+    for (i, &(m, hw)) in stats.iter().enumerate() {
+        let c = colour(i);
+        let mut bar = Rectangle::new(
+            [
+                (SegmentValue::Exact(i), 0.0),
+                (SegmentValue::Exact(i + 1), m),
+            ],
+            c.mix(0.8).filled(),
+        );
+        bar.set_margin(0, 0, 25, 25);
+        chart.draw_series(std::iter::once(bar))?;
+        chart.draw_series(std::iter::once(ErrorBar::new_vertical(
+            SegmentValue::CenterOf(i),
+            (m - hw).max(0.0),
+            m,
+            m + hw,
+            BLACK.stroke_width(3),
+            16,
+        )))?;
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// Values of one series at each N_stp of a sweep.
+pub type SweepPoints = Vec<(u64, Vec<f64>)>;
+
+/// A value against N_stp per series, mean with its 99 % band (Figs. 8–9).
+pub fn sweep(path: &Path, title: &str, y_desc: &str, series: &[(&str, SweepPoints)]) -> DrawResult {
+    let root = SVGBackend::new(path, SIZE).into_drawing_area();
+    root.fill(&WHITE)?;
+    let steps: Vec<u64> = series
+        .iter()
+        .flat_map(|(_, pts)| pts.iter().map(|(n, _)| *n))
+        .collect();
+    let (lo, hi) = (
+        steps.iter().copied().min().unwrap_or(0) as f64,
+        steps.iter().copied().max().unwrap_or(1) as f64,
+    );
+    let curves: Vec<Vec<(f64, f64, f64)>> = series
+        .iter()
+        .map(|(_, pts)| {
+            pts.iter()
+                .filter_map(|(n, v)| mean_ci99(v).map(|(m, hw)| (*n as f64, m, hw)))
+                .collect()
+        })
+        .collect();
+    let max = curves
+        .iter()
+        .flatten()
+        .map(|(_, m, hw)| m + hw)
+        .fold(0.0, f64::max);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, TITLE)
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(lo..hi.max(lo + 1.0), 0.0..upper(max))?;
+    chart
+        .configure_mesh()
+        .x_desc("N_stp (steps)")
+        .y_desc(y_desc)
+        .draw()?;
+    for (i, ((label, _), curve)) in series.iter().zip(&curves).enumerate() {
+        let c = colour(i);
+        let band: Vec<(f64, f64)> = curve
+            .iter()
+            .map(|&(x, m, hw)| (x, m + hw))
+            .chain(curve.iter().rev().map(|&(x, m, hw)| (x, (m - hw).max(0.0))))
+            .collect();
+        chart.draw_series(std::iter::once(Polygon::new(band, c.mix(0.2).filled())))?;
+        chart
+            .draw_series(LineSeries::new(
+                curve.iter().map(|&(x, m, _)| (x, m)),
+                c.stroke_width(2),
+            ))?
+            .label(*label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+        chart.draw_series(
+            curve
+                .iter()
+                .map(|&(x, m, _)| Circle::new((x, m), 3, c.filled())),
+        )?;
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}

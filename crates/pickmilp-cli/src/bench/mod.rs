@@ -1,0 +1,449 @@
+//! `pickmilp bench`: the paper's evaluation (Sec. V), rerun on this machine.
+//!
+//! It generates seeded random instances (written to `DIR/instances/` so that anyone can rerun
+//! them or give them to another solver), solves each with every requested model, verifies
+//! every plan, and writes `results.csv` (one row per solve), `progress.csv` (the bounds over
+//! time), the figures as SVG and `summary.md`. It is resumable: rows already in `results.csv`
+//! are not solved again.
+
+mod figures;
+mod rows;
+mod stats;
+mod summary;
+
+use std::collections::{HashSet, VecDeque};
+use std::fs::{self, OpenOptions};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::{mpsc, Mutex};
+
+use anyhow::{bail, Context};
+use indicatif::{ProgressBar, ProgressStyle};
+use pickmilp::formulation::{Model, ModelOptions};
+use pickmilp::instances::{generate, instance_seed, PAPER_RANGES, STEPS_PER_DELIVERY};
+use pickmilp::solver::{SolveOptions, SolverKind, DEFAULT_MIP_REL_GAP};
+use pickmilp::SolveRequest;
+
+use rows::{Key, ProgressRow, ResultRow, PROGRESS_COLUMNS, RESULT_COLUMNS};
+
+/// The options of `pickmilp bench`.
+#[derive(clap::Args, Debug)]
+pub struct BenchArgs {
+    /// Numbers of deliveries, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "2,3")]
+    deliveries: Vec<usize>,
+    /// Instances per number of deliveries.
+    #[arg(long, default_value_t = 200)]
+    instances: usize,
+    /// Models, comma-separated: baseline, hard, hard-soft.
+    #[arg(long, value_delimiter = ',', default_value = "baseline,hard,hard-soft")]
+    models: Vec<String>,
+    /// Solve the models exactly as printed in the paper instead of this project's defaults.
+    #[arg(long, conflicts_with = "variants")]
+    paper_exact: bool,
+    /// Variants, comma-separated: fixed (this project's default), paper (as printed).
+    #[arg(long, value_delimiter = ',')]
+    variants: Option<Vec<String>>,
+    /// Backend: highs or microlp.
+    #[arg(long, default_value = "highs")]
+    solver: String,
+    /// Threads per solve.
+    #[arg(long, default_value_t = 1)]
+    threads: usize,
+    /// Time limit per solve (s); the paper used 300.
+    #[arg(long, default_value_t = 300.0)]
+    time_limit: f64,
+    /// Relative MIP gap at which a solve counts as optimal.
+    #[arg(long, default_value_t = DEFAULT_MIP_REL_GAP)]
+    mip_gap: f64,
+    /// N_stp per delivery (the paper: 15).
+    #[arg(long, default_value_t = STEPS_PER_DELIVERY, conflicts_with = "sweep_steps")]
+    steps_per_delivery: u64,
+    /// Sweep N_stp over LO:HI:STEP (for every number of deliveries), as in Figs. 8–9.
+    #[arg(long)]
+    sweep_steps: Option<String>,
+    /// Base seed of the instance generator.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Solves run at once. Above 1 the timings contend for the cores and the summary says so.
+    #[arg(long, default_value_t = 1)]
+    jobs: usize,
+    /// Report directory.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// One solve to do.
+#[derive(Clone, Debug)]
+struct Job {
+    key: Key,
+    deliveries: usize,
+    scene: pickmilp::Scene,
+    model: ModelOptions,
+}
+
+/// The settings of a run, as the summary reports them.
+pub struct Settings {
+    /// The command line.
+    pub command: String,
+    /// Backend name and version.
+    pub solver: String,
+    /// Threads per solve.
+    pub threads: usize,
+    /// Time limit per solve (s).
+    pub time_limit: f64,
+    /// Relative MIP gap.
+    pub mip_gap: f64,
+    /// Parallel solves.
+    pub jobs: usize,
+    /// Base seed.
+    pub seed: u64,
+    /// Whether a sweep was run.
+    pub sweep: bool,
+}
+
+fn parse_sweep(text: &str) -> anyhow::Result<Vec<u64>> {
+    let parts: Vec<&str> = text.split(':').collect();
+    let [lo, hi, step] = parts.as_slice() else {
+        bail!("--sweep-steps must be LO:HI:STEP, got {text:?}")
+    };
+    let (lo, hi, step): (u64, u64, u64) = (lo.parse()?, hi.parse()?, step.parse()?);
+    if step == 0 || lo == 0 || lo > hi {
+        bail!("--sweep-steps needs 0 < LO <= HI and STEP > 0, got {text:?}");
+    }
+    Ok((lo..=hi).step_by(step as usize).collect())
+}
+
+fn read_results(path: &Path) -> anyhow::Result<Vec<ResultRow>> {
+    if !path.exists() {
+        return Ok(Vec::new());
+    }
+    let text = fs::read_to_string(path)?;
+    let mut lines = text.lines();
+    let Some(header) = lines.next() else {
+        return Ok(Vec::new());
+    };
+    let header: Vec<&str> = header.split(',').collect();
+    if header != RESULT_COLUMNS {
+        bail!(
+            "{} has other columns than this version writes; use another --out",
+            path.display()
+        );
+    }
+    lines
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+        .map(|(n, l)| {
+            ResultRow::from_csv(&header, l)
+                .map_err(|e| anyhow::anyhow!("{} line {}: {e}", path.display(), n + 2))
+        })
+        .collect()
+}
+
+fn read_progress(path: &Path) -> anyhow::Result<Vec<ProgressRow>> {
+    if !path.exists() {
+        return Ok(Vec::new());
+    }
+    fs::read_to_string(path)?
+        .lines()
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| ProgressRow::from_csv(l).map_err(|e| anyhow::anyhow!("{}: {e}", path.display())))
+        .collect()
+}
+
+fn append_line(path: &Path, header: &[&str], line: &str) -> anyhow::Result<()> {
+    let new = !path.exists();
+    let mut f = OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(path)
+        .with_context(|| format!("cannot open {}", path.display()))?;
+    if new {
+        writeln!(f, "{}", header.join(","))?;
+    }
+    writeln!(f, "{line}")?;
+    Ok(())
+}
+
+fn solve_job(
+    job: &Job,
+    solver: SolverKind,
+    options: &SolveOptions,
+) -> anyhow::Result<(ResultRow, Vec<ProgressRow>)> {
+    let request = SolveRequest {
+        model: job.model,
+        solver,
+        options: options.clone(),
+    };
+    let mut progress = Vec::new();
+    let plan = pickmilp::solve(&job.scene, &request, &mut |p| {
+        progress.push(ProgressRow {
+            key: job.key.clone(),
+            seconds: p.seconds,
+            primal_bound: p.primal_bound,
+            dual_bound: p.dual_bound,
+        });
+    })?;
+    let s = &plan.stats;
+    let row = ResultRow {
+        key: job.key.clone(),
+        deliveries: job.deliveries,
+        status: plan.status.name().to_string(),
+        seconds: s.seconds,
+        first_plan_seconds: s.first_plan_seconds,
+        binaries: s.binaries,
+        binaries_presolved: s.binaries_presolved,
+        constraints: s.constraints,
+        constraints_presolved: s.constraints_presolved,
+        nodes: s.nodes,
+        lp_iterations: s.lp_iterations,
+        mip_gap: s.mip_gap,
+        objective: plan.objective,
+        j_time: plan.j_time,
+        j_dist: plan.j_dist,
+        j_route: plan.j_route,
+        completion_step: plan.completion_step,
+        verified: plan.verified,
+        threads: options.threads,
+        time_limit: options.time_limit_secs.unwrap_or(f64::INFINITY),
+    };
+    Ok((row, progress))
+}
+
+/// Why a bench run stopped.
+pub enum BenchError {
+    /// The arguments are wrong (exit 2).
+    Invalid(anyhow::Error),
+    /// Something failed while running or writing (exit 1).
+    Failed(anyhow::Error),
+}
+
+/// The checked plan of a run.
+struct Prepared {
+    solver: SolverKind,
+    models: Vec<Model>,
+    variants: Vec<bool>,
+    sweep: Option<Vec<u64>>,
+}
+
+fn prepare(args: &BenchArgs) -> anyhow::Result<Prepared> {
+    let solver = SolverKind::from_name(&args.solver).with_context(|| {
+        format!(
+            "--solver: unknown backend {:?} (highs, microlp)",
+            args.solver
+        )
+    })?;
+    if !solver.is_available() {
+        bail!("--solver: {} is not part of this build", solver.name());
+    }
+    let models: Vec<Model> = args
+        .models
+        .iter()
+        .map(|m| {
+            Model::from_name(m).with_context(|| {
+                format!("--models: unknown model {m:?} (baseline, hard, hard-soft)")
+            })
+        })
+        .collect::<anyhow::Result<_>>()?;
+    let variants: Vec<bool> = match (&args.variants, args.paper_exact) {
+        (Some(v), _) => v
+            .iter()
+            .map(|s| match s.as_str() {
+                "fixed" => Ok(false),
+                "paper" => Ok(true),
+                other => bail!("--variants: unknown variant {other:?} (fixed, paper)"),
+            })
+            .collect::<anyhow::Result<_>>()?,
+        (None, paper) => vec![paper],
+    };
+    if args.deliveries.is_empty() || args.deliveries.iter().any(|&d| d == 0 || d > 8) {
+        bail!("--deliveries: each must be between 1 and 8");
+    }
+    if args.instances == 0 || args.jobs == 0 || args.threads == 0 {
+        bail!("--instances, --jobs and --threads must be at least 1");
+    }
+    if !(args.time_limit.is_finite() && args.time_limit > 0.0) {
+        bail!("--time-limit must be a positive number of seconds");
+    }
+    let sweep = args.sweep_steps.as_deref().map(parse_sweep).transpose()?;
+    Ok(Prepared {
+        solver,
+        models,
+        variants,
+        sweep,
+    })
+}
+
+/// Runs the evaluation and writes the report.
+pub fn run(args: BenchArgs, command: String) -> Result<PathBuf, BenchError> {
+    let Prepared {
+        solver,
+        models,
+        variants,
+        sweep,
+    } = prepare(&args).map_err(BenchError::Invalid)?;
+    execute(&args, command, solver, &models, &variants, sweep).map_err(BenchError::Failed)
+}
+
+fn execute(
+    args: &BenchArgs,
+    command: String,
+    solver: SolverKind,
+    models: &[Model],
+    variants: &[bool],
+    sweep: Option<Vec<u64>>,
+) -> anyhow::Result<PathBuf> {
+    let backend = solver.backend()?;
+    let out = args.out.clone();
+    fs::create_dir_all(out.join("instances"))
+        .with_context(|| format!("cannot create {}", out.display()))?;
+    let results_path = out.join("results.csv");
+    let progress_path = out.join("progress.csv");
+
+    // Resume: keep what is done, drop progress rows of solves that did not finish.
+    let done_rows = read_results(&results_path)?;
+    let done: HashSet<Key> = done_rows.iter().map(|r| r.key.clone()).collect();
+    let kept: Vec<ProgressRow> = read_progress(&progress_path)?
+        .into_iter()
+        .filter(|p| done.contains(&p.key))
+        .collect();
+    let mut text = PROGRESS_COLUMNS.join(",") + "\n";
+    for p in &kept {
+        text.push_str(&p.to_csv());
+        text.push('\n');
+    }
+    fs::write(&progress_path, text)?;
+
+    let mut jobs = VecDeque::new();
+    let mut skipped = 0usize;
+    for &d in &args.deliveries {
+        let steps_list = sweep
+            .clone()
+            .unwrap_or_else(|| vec![args.steps_per_delivery * d as u64]);
+        for i in 0..args.instances {
+            let seed = instance_seed(args.seed, d, i);
+            let instance = format!("d{d}-i{i:03}");
+            for &steps in &steps_list {
+                let scene = generate(d, seed, Some(steps), &PAPER_RANGES);
+                let file = out
+                    .join("instances")
+                    .join(format!("{instance}-n{steps}.json"));
+                if !file.exists() {
+                    fs::write(&file, scene.to_json())?;
+                }
+                for &model in models {
+                    for &paper in variants {
+                        // The Baseline is the same either way: it runs once, as `fixed`.
+                        if model == Model::Baseline && paper && variants.contains(&false) {
+                            continue;
+                        }
+                        let paper = paper && model != Model::Baseline;
+                        let key = Key {
+                            instance: instance.clone(),
+                            steps,
+                            model: model.name().into(),
+                            variant: if paper { "paper" } else { "fixed" }.into(),
+                            solver: solver.name().into(),
+                        };
+                        if done.contains(&key) {
+                            skipped += 1;
+                            continue;
+                        }
+                        jobs.push_back(Job {
+                            key,
+                            deliveries: d,
+                            scene: scene.clone(),
+                            model: ModelOptions {
+                                model,
+                                paper_exact: paper,
+                            },
+                        });
+                    }
+                }
+            }
+        }
+    }
+    let options = SolveOptions {
+        time_limit_secs: Some(args.time_limit),
+        threads: args.threads,
+        mip_rel_gap: args.mip_gap,
+        report_presolved_size: solver == SolverKind::Highs,
+        ..SolveOptions::default()
+    };
+    if skipped > 0 {
+        eprintln!(
+            "resuming: {skipped} solves already in {}",
+            results_path.display()
+        );
+    }
+    let bar = ProgressBar::new(jobs.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} solves, {elapsed} elapsed, ETA {eta} {msg}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let queue = Mutex::new(jobs);
+    let (sender, receiver) = mpsc::channel::<anyhow::Result<(ResultRow, Vec<ProgressRow>)>>();
+    let mut failure: Option<anyhow::Error> = None;
+    std::thread::scope(|scope| {
+        for _ in 0..args.jobs {
+            let sender = sender.clone();
+            let (queue, options) = (&queue, &options);
+            scope.spawn(move || loop {
+                let job = match queue.lock() {
+                    Ok(mut q) => q.pop_front(),
+                    Err(_) => None,
+                };
+                let Some(job) = job else { break };
+                if sender.send(solve_job(&job, solver, options)).is_err() {
+                    break;
+                }
+            });
+        }
+        drop(sender);
+        for result in receiver {
+            match result.and_then(|(row, progress)| {
+                bar.set_message(format!(
+                    "last: {} {} {} {:.1} s",
+                    row.key.instance,
+                    row.label(),
+                    row.status,
+                    row.seconds
+                ));
+                for p in &progress {
+                    append_line(&progress_path, PROGRESS_COLUMNS, &p.to_csv())?;
+                }
+                append_line(&results_path, RESULT_COLUMNS, &row.to_csv())
+            }) {
+                Ok(()) => bar.inc(1),
+                Err(e) => {
+                    // Stop handing out work; finished rows stay on disk for a resume.
+                    if let Ok(mut q) = queue.lock() {
+                        q.clear();
+                    }
+                    failure.get_or_insert(e);
+                }
+            }
+        }
+    });
+    bar.finish_and_clear();
+    if let Some(e) = failure {
+        return Err(e);
+    }
+    let settings = Settings {
+        command,
+        solver: backend.version(),
+        threads: args.threads,
+        time_limit: args.time_limit,
+        mip_gap: args.mip_gap,
+        jobs: args.jobs,
+        seed: args.seed,
+        sweep: sweep.is_some(),
+    };
+    let all_rows = read_results(&results_path)?;
+    let progress = read_progress(&progress_path)?;
+    summary::write_report(&out, &settings, &all_rows, &progress)?;
+    Ok(out.join("summary.md"))
+}

@@ -1,0 +1,290 @@
+//! The rows of `results.csv` and `progress.csv`: one per solve, and one per progress report.
+//!
+//! Fields are numbers and identifiers this program writes itself (never a comma or a quote),
+//! so the CSV is written and read by hand; an empty field means "the backend cannot say".
+
+use std::collections::HashMap;
+use std::fmt::Write as _;
+
+/// The columns of `results.csv`, in order.
+pub const RESULT_COLUMNS: &[&str] = &[
+    "instance",
+    "deliveries",
+    "steps",
+    "model",
+    "variant",
+    "solver",
+    "status",
+    "seconds",
+    "first_plan_seconds",
+    "binaries",
+    "binaries_presolved",
+    "constraints",
+    "constraints_presolved",
+    "nodes",
+    "lp_iterations",
+    "mip_gap",
+    "objective",
+    "j_time",
+    "j_dist",
+    "j_route",
+    "completion_step",
+    "verified",
+    "threads",
+    "time_limit",
+];
+
+/// The columns of `progress.csv`.
+pub const PROGRESS_COLUMNS: &[&str] = &[
+    "instance",
+    "steps",
+    "model",
+    "variant",
+    "solver",
+    "seconds",
+    "primal_bound",
+    "dual_bound",
+];
+
+/// What identifies one solve of a run: rerunning skips keys already in `results.csv`.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Key {
+    /// Instance name, e.g. `d2-i007`.
+    pub instance: String,
+    /// N_stp.
+    pub steps: u64,
+    /// Model name.
+    pub model: String,
+    /// `fixed` (this project's default) or `paper` (as printed).
+    pub variant: String,
+    /// Backend name.
+    pub solver: String,
+}
+
+/// One solve.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ResultRow {
+    /// Which solve.
+    pub key: Key,
+    /// Number of deliveries.
+    pub deliveries: usize,
+    /// Status name.
+    pub status: String,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+    /// Seconds to the first feasible plan.
+    pub first_plan_seconds: Option<f64>,
+    /// Binaries as built.
+    pub binaries: usize,
+    /// Binaries after presolve.
+    pub binaries_presolved: Option<usize>,
+    /// Rows as built.
+    pub constraints: usize,
+    /// Rows after presolve.
+    pub constraints_presolved: Option<usize>,
+    /// B&B nodes.
+    pub nodes: Option<u64>,
+    /// Simplex iterations.
+    pub lp_iterations: Option<u64>,
+    /// Final relative gap.
+    pub mip_gap: Option<f64>,
+    /// Objective.
+    pub objective: Option<f64>,
+    /// J_time.
+    pub j_time: Option<f64>,
+    /// J_dist.
+    pub j_dist: Option<f64>,
+    /// J_route.
+    pub j_route: Option<f64>,
+    /// Completion step.
+    pub completion_step: Option<usize>,
+    /// The verifier's verdict.
+    pub verified: bool,
+    /// Threads given to the backend.
+    pub threads: usize,
+    /// Time limit (s).
+    pub time_limit: f64,
+}
+
+fn opt<T: std::fmt::Display>(v: Option<T>) -> String {
+    v.map(|x| x.to_string()).unwrap_or_default()
+}
+
+impl ResultRow {
+    /// The CSV line (without newline).
+    pub fn to_csv(&self) -> String {
+        let k = &self.key;
+        let mut s = String::new();
+        let _ = write!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            k.instance,
+            self.deliveries,
+            k.steps,
+            k.model,
+            k.variant,
+            k.solver,
+            self.status,
+            self.seconds,
+            opt(self.first_plan_seconds),
+            self.binaries,
+            opt(self.binaries_presolved),
+            self.constraints,
+            opt(self.constraints_presolved),
+            opt(self.nodes),
+            opt(self.lp_iterations),
+            opt(self.mip_gap),
+            opt(self.objective),
+            opt(self.j_time),
+            opt(self.j_dist),
+            opt(self.j_route),
+            opt(self.completion_step),
+            self.verified,
+            self.threads,
+            self.time_limit,
+        );
+        s
+    }
+
+    /// Parses a CSV line written by [`ResultRow::to_csv`], given the header's column order.
+    pub fn from_csv(header: &[&str], line: &str) -> Result<ResultRow, String> {
+        let cells: Vec<&str> = line.split(',').collect();
+        if cells.len() != header.len() {
+            return Err(format!(
+                "{} fields, the header has {}",
+                cells.len(),
+                header.len()
+            ));
+        }
+        let map: HashMap<&str, &str> = header.iter().copied().zip(cells).collect();
+        let get = |name: &str| -> Result<&str, String> {
+            map.get(name)
+                .copied()
+                .ok_or_else(|| format!("no column {name}"))
+        };
+        fn num<T: std::str::FromStr>(name: &str, s: &str) -> Result<T, String> {
+            s.parse()
+                .map_err(|_| format!("column {name}: cannot read {s:?}"))
+        }
+        fn opt_num<T: std::str::FromStr>(name: &str, s: &str) -> Result<Option<T>, String> {
+            if s.is_empty() {
+                Ok(None)
+            } else {
+                num(name, s).map(Some)
+            }
+        }
+        Ok(ResultRow {
+            key: Key {
+                instance: get("instance")?.to_string(),
+                steps: num("steps", get("steps")?)?,
+                model: get("model")?.to_string(),
+                variant: get("variant")?.to_string(),
+                solver: get("solver")?.to_string(),
+            },
+            deliveries: num("deliveries", get("deliveries")?)?,
+            status: get("status")?.to_string(),
+            seconds: num("seconds", get("seconds")?)?,
+            first_plan_seconds: opt_num("first_plan_seconds", get("first_plan_seconds")?)?,
+            binaries: num("binaries", get("binaries")?)?,
+            binaries_presolved: opt_num("binaries_presolved", get("binaries_presolved")?)?,
+            constraints: num("constraints", get("constraints")?)?,
+            constraints_presolved: opt_num("constraints_presolved", get("constraints_presolved")?)?,
+            nodes: opt_num("nodes", get("nodes")?)?,
+            lp_iterations: opt_num("lp_iterations", get("lp_iterations")?)?,
+            mip_gap: opt_num("mip_gap", get("mip_gap")?)?,
+            objective: opt_num("objective", get("objective")?)?,
+            j_time: opt_num("j_time", get("j_time")?)?,
+            j_dist: opt_num("j_dist", get("j_dist")?)?,
+            j_route: opt_num("j_route", get("j_route")?)?,
+            completion_step: opt_num("completion_step", get("completion_step")?)?,
+            verified: num("verified", get("verified")?)?,
+            threads: num("threads", get("threads")?)?,
+            time_limit: num("time_limit", get("time_limit")?)?,
+        })
+    }
+
+    /// Whether the solve proved optimality with a verified plan.
+    pub fn is_optimal(&self) -> bool {
+        self.status == "optimal" && self.verified
+    }
+
+    /// The model and variant as one label, e.g. `hard` or `hard (paper)`.
+    pub fn label(&self) -> String {
+        label(&self.key.model, &self.key.variant)
+    }
+}
+
+/// The label of a model variant in tables and figures.
+pub fn label(model: &str, variant: &str) -> String {
+    if variant == "paper" {
+        format!("{model} (paper)")
+    } else {
+        model.to_string()
+    }
+}
+
+/// One progress report of one solve.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ProgressRow {
+    /// Which solve.
+    pub key: Key,
+    /// Seconds since the start of the solve.
+    pub seconds: f64,
+    /// Best objective so far.
+    pub primal_bound: Option<f64>,
+    /// Best bound so far.
+    pub dual_bound: Option<f64>,
+}
+
+impl ProgressRow {
+    /// The CSV line.
+    pub fn to_csv(&self) -> String {
+        let k = &self.key;
+        format!(
+            "{},{},{},{},{},{},{},{}",
+            k.instance,
+            k.steps,
+            k.model,
+            k.variant,
+            k.solver,
+            self.seconds,
+            opt(self.primal_bound),
+            opt(self.dual_bound)
+        )
+    }
+
+    /// Parses [`ProgressRow::to_csv`].
+    pub fn from_csv(line: &str) -> Result<ProgressRow, String> {
+        let c: Vec<&str> = line.split(',').collect();
+        if c.len() != PROGRESS_COLUMNS.len() {
+            return Err(format!(
+                "{} fields, expected {}",
+                c.len(),
+                PROGRESS_COLUMNS.len()
+            ));
+        }
+        let f = |s: &str| -> Result<Option<f64>, String> {
+            if s.is_empty() {
+                Ok(None)
+            } else {
+                s.parse()
+                    .map(Some)
+                    .map_err(|_| format!("cannot read {s:?}"))
+            }
+        };
+        Ok(ProgressRow {
+            key: Key {
+                instance: c[0].into(),
+                steps: c[1]
+                    .parse()
+                    .map_err(|_| format!("cannot read steps {:?}", c[1]))?,
+                model: c[2].into(),
+                variant: c[3].into(),
+                solver: c[4].into(),
+            },
+            seconds: f(c[5])?.unwrap_or(0.0),
+            primal_bound: f(c[6])?,
+            dual_bound: f(c[7])?,
+        })
+    }
+}

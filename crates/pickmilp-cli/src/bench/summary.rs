@@ -1,0 +1,427 @@
+//! `summary.md` and the figures: the machine, the settings, per number of deliveries and model
+//! the medians and quartiles, and the reductions against Baseline beside the paper's.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::Context;
+
+use super::figures::{self, Series};
+use super::rows::{label, Key, ProgressRow, ResultRow};
+use super::stats::{mean, median, quantile, relative_gap, GapTrace};
+use super::Settings;
+
+/// The paper's reported reductions against Baseline (Sec. V-B), in percent:
+/// (deliveries, model, binaries, time, LP iterations).
+const PAPER_REDUCTIONS: &[PaperReduction] = &[
+    PaperReduction {
+        deliveries: 2,
+        model: "hard",
+        binaries: Some(-50.0),
+        time: Some(-23.0),
+        iterations: Some(-31.0),
+    },
+    PaperReduction {
+        deliveries: 2,
+        model: "hard-soft",
+        binaries: Some(-50.0),
+        time: Some(-23.0),
+        iterations: Some(-31.0),
+    },
+    PaperReduction {
+        deliveries: 3,
+        model: "hard",
+        binaries: None,
+        time: Some(-38.0),
+        iterations: Some(-25.0),
+    },
+    PaperReduction {
+        deliveries: 3,
+        model: "hard-soft",
+        binaries: None,
+        time: Some(-46.0),
+        iterations: Some(-30.0),
+    },
+];
+
+/// One reduction the paper reports against its Baseline, in percent (None: not reported).
+struct PaperReduction {
+    deliveries: usize,
+    model: &'static str,
+    binaries: Option<f64>,
+    time: Option<f64>,
+    iterations: Option<f64>,
+}
+
+/// How far (percentage points) our reduction may be from the paper's and still agree.
+const AGREEMENT_PP: f64 = 15.0;
+
+fn deliveries_name(d: usize) -> String {
+    if d == 1 {
+        "1 delivery".into()
+    } else {
+        format!("{d} deliveries")
+    }
+}
+
+fn model_rank(model: &str) -> usize {
+    ["baseline", "hard", "hard-soft"]
+        .iter()
+        .position(|m| *m == model)
+        .unwrap_or(9)
+}
+
+/// The labels present, in model order then fixed before paper.
+fn labels(rows: &[&ResultRow]) -> Vec<(String, String)> {
+    let mut v: Vec<(String, String)> = rows
+        .iter()
+        .map(|r| (r.key.model.clone(), r.key.variant.clone()))
+        .collect();
+    v.sort_by_key(|(m, var)| (model_rank(m), var.clone()));
+    v.dedup();
+    v
+}
+
+fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    format!(
+        "{cpu}, {cores} logical cores, {} {}",
+        std::env::consts::OS,
+        std::env::consts::ARCH
+    )
+}
+
+fn fmt(v: Option<f64>, digits: usize) -> String {
+    v.map_or_else(|| "–".into(), |x| format!("{x:.digits$}"))
+}
+
+fn pct(ours: Option<f64>, base: Option<f64>) -> Option<f64> {
+    match (ours, base) {
+        (Some(o), Some(b)) if b > 0.0 => Some(100.0 * (o / b - 1.0)),
+        _ => None,
+    }
+}
+
+fn agreement(ours: Option<f64>, paper: Option<f64>) -> &'static str {
+    match (ours, paper) {
+        (Some(o), Some(p)) if (o - p).abs() <= AGREEMENT_PP => "yes",
+        (Some(o), Some(p)) if o.signum() == p.signum() => "same direction",
+        (Some(_), Some(_)) => "no",
+        _ => "–",
+    }
+}
+
+fn traces(rows: &[&ResultRow], progress: &BTreeMap<Key, Vec<&ProgressRow>>) -> Vec<GapTrace> {
+    rows.iter()
+        .map(|r| {
+            let points = progress
+                .get(&r.key)
+                .map(|ps| {
+                    ps.iter()
+                        .map(|p| (p.seconds, relative_gap(p.primal_bound, p.dual_bound)))
+                        .collect()
+                })
+                .unwrap_or_default();
+            let final_gap = if r.status == "optimal" {
+                0.0
+            } else {
+                r.mip_gap.map_or(1.0, |g| g.min(1.0))
+            };
+            GapTrace {
+                points,
+                end_seconds: r.seconds,
+                final_gap,
+            }
+        })
+        .collect()
+}
+
+/// Writes `summary.md` and `figures/*.svg` for every row of the run.
+pub fn write_report(
+    out: &Path,
+    settings: &Settings,
+    rows: &[ResultRow],
+    progress: &[ProgressRow],
+) -> anyhow::Result<()> {
+    let fig_dir = out.join("figures");
+    std::fs::create_dir_all(&fig_dir)?;
+    let mut by_key: BTreeMap<Key, Vec<&ProgressRow>> = BTreeMap::new();
+    for p in progress {
+        by_key.entry(p.key.clone()).or_default().push(p);
+    }
+    let mut md = String::new();
+    let _ = writeln!(md, "# PickMILP evaluation\n");
+    let _ = writeln!(md, "Command: `{}`\n", settings.command);
+    let _ = writeln!(md, "- Machine: {}", machine());
+    let _ = writeln!(
+        md,
+        "- Solver: {}, {} thread(s) per solve, time limit {} s, relative MIP gap {}",
+        settings.solver, settings.threads, settings.time_limit, settings.mip_gap
+    );
+    let _ = writeln!(md, "- Instances: seed {}; starts x ∈ [0.05, 0.30], targets x ∈ [0.50, 0.75], |y| ≤ 0.20 m, boxes 5 cm at least 1 cm apart; gripper, wall and workspace of the default scene; dt 0.5 s, speed bound (0.40, 0.20, 0.20) m/s, α = 1", settings.seed);
+    let _ = writeln!(md, "- Variants: `fixed` is this project's default model (pick/place gap closed, J_route scaled below J_time); `(paper)` is the model as printed. The Baseline is the same in both.");
+    if settings.jobs > 1 {
+        let _ = writeln!(md, "\n> **Warning:** {} solves ran at once on {} cores: the timings are contended and not comparable with one-at-a-time runs.", settings.jobs, std::thread::available_parallelism().map_or(0, |n| n.get()));
+    }
+    let _ = writeln!(md, "\nTime is the wall-clock time of the solve; a solve that hit the limit counts at its time. Binaries after presolve are HiGHS's count (– for other backends). Every plan was checked by the independent verifier.\n");
+
+    let mut deliveries: Vec<usize> = rows.iter().map(|r| r.deliveries).collect();
+    deliveries.sort_unstable();
+    deliveries.dedup();
+    for &d in &deliveries {
+        let rows_d: Vec<&ResultRow> = rows.iter().filter(|r| r.deliveries == d).collect();
+        // The main figures use the most common horizon of this number of deliveries.
+        let mut counts: BTreeMap<u64, usize> = BTreeMap::new();
+        for r in &rows_d {
+            *counts.entry(r.key.steps).or_default() += 1;
+        }
+        let main_steps = counts
+            .iter()
+            .max_by_key(|(s, c)| (**c, std::cmp::Reverse(**s)))
+            .map_or(0, |(s, _)| *s);
+        let main: Vec<&ResultRow> = rows_d
+            .iter()
+            .copied()
+            .filter(|r| r.key.steps == main_steps)
+            .collect();
+        let labs = labels(&main);
+        let _ = writeln!(md, "## {}, N_stp = {main_steps}\n", deliveries_name(d));
+        let _ = writeln!(md, "| model | solves | optimal | feasible only | no plan | infeasible | failed verification | time median [q1, q3] (s) | first plan median (s) | binaries | binaries presolved | LP iterations median | nodes median | J_time mean |");
+        let _ = writeln!(
+            md,
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        );
+        let mut per_label: BTreeMap<String, Vec<&ResultRow>> = BTreeMap::new();
+        for (m, v) in &labs {
+            let rs: Vec<&ResultRow> = main
+                .iter()
+                .copied()
+                .filter(|r| &r.key.model == m && &r.key.variant == v)
+                .collect();
+            let secs: Vec<f64> = rs.iter().map(|r| r.seconds).collect();
+            let firsts: Vec<f64> = rs.iter().filter_map(|r| r.first_plan_seconds).collect();
+            let iters: Vec<f64> = rs
+                .iter()
+                .filter_map(|r| r.lp_iterations.map(|x| x as f64))
+                .collect();
+            let nodes: Vec<f64> = rs
+                .iter()
+                .filter_map(|r| r.nodes.map(|x| x as f64))
+                .collect();
+            let bins: Vec<f64> = rs.iter().map(|r| r.binaries as f64).collect();
+            let pre: Vec<f64> = rs
+                .iter()
+                .filter_map(|r| r.binaries_presolved.map(|x| x as f64))
+                .collect();
+            let jt: Vec<f64> = rs
+                .iter()
+                .filter(|r| r.is_optimal())
+                .filter_map(|r| r.j_time)
+                .collect();
+            let count = |f: &dyn Fn(&ResultRow) -> bool| rs.iter().filter(|r| f(r)).count();
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {} | {} | {} | {} | {} [{}, {}] | {} | {} | {} | {} | {} | {} |",
+                label(m, v),
+                rs.len(),
+                count(&|r| r.is_optimal()),
+                count(&|r| r.status == "feasible"),
+                count(&|r| r.status == "time_limit" || r.status == "cancelled"),
+                count(&|r| r.status == "infeasible"),
+                count(&|r| (r.status == "optimal" || r.status == "feasible") && !r.verified),
+                fmt(median(&secs), 2),
+                fmt(quantile(&secs, 0.25), 2),
+                fmt(quantile(&secs, 0.75), 2),
+                fmt(median(&firsts), 2),
+                fmt(mean(&bins), 0),
+                fmt(mean(&pre), 0),
+                fmt(median(&iters), 0),
+                fmt(median(&nodes), 0),
+                fmt(mean(&jt), 4),
+            );
+            per_label.insert(label(m, v), rs);
+        }
+        // Reductions against Baseline.
+        if let Some(base) = per_label.get("baseline") {
+            let base_secs: Vec<f64> = base.iter().map(|r| r.seconds).collect();
+            let bin = |rs: &[&ResultRow]| {
+                mean(
+                    &rs.iter()
+                        .map(|r| r.binaries_presolved.unwrap_or(r.binaries) as f64)
+                        .collect::<Vec<_>>(),
+                )
+            };
+            let iters = |rs: &[&ResultRow]| {
+                mean(
+                    &rs.iter()
+                        .filter_map(|r| r.lp_iterations.map(|x| x as f64))
+                        .collect::<Vec<_>>(),
+                )
+            };
+            let _ = writeln!(md, "\nAgainst Baseline (ours vs the paper's Gurobi figures; \"yes\" = within {AGREEMENT_PP} percentage points):\n");
+            let _ = writeln!(md, "| model | binaries | paper | agree | time (median) | paper | agree | LP iterations (mean) | paper | agree |");
+            let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|");
+            for (m, v) in labs.iter().filter(|(m, _)| m != "baseline") {
+                let rs = &per_label[&label(m, v)];
+                let secs: Vec<f64> = rs.iter().map(|r| r.seconds).collect();
+                let ours = (
+                    pct(bin(rs), bin(base)),
+                    pct(median(&secs), median(&base_secs)),
+                    pct(iters(rs), iters(base)),
+                );
+                let paper = PAPER_REDUCTIONS
+                    .iter()
+                    .find(|p| p.deliveries == d && p.model == m)
+                    .map_or((None, None, None), |p| (p.binaries, p.time, p.iterations));
+                let p = |x: Option<f64>| fmt(x, 0) + if x.is_some() { " %" } else { "" };
+                let _ = writeln!(
+                    md,
+                    "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                    label(m, v),
+                    p(ours.0),
+                    p(paper.0),
+                    agreement(ours.0, paper.0),
+                    p(ours.1),
+                    p(paper.1),
+                    agreement(ours.1, paper.1),
+                    p(ours.2),
+                    p(paper.2),
+                    agreement(ours.2, paper.2),
+                );
+            }
+        }
+        // Figures.
+        let names: Vec<String> = labs.iter().map(|(m, v)| label(m, v)).collect();
+        let series = |f: &dyn Fn(&ResultRow) -> Option<f64>| -> Vec<Series<'_>> {
+            names
+                .iter()
+                .map(|n| Series {
+                    label: n,
+                    values: per_label[n].iter().filter_map(|r| f(r)).collect(),
+                })
+                .collect()
+        };
+        let horizon = main.iter().map(|r| r.seconds).fold(0.0, f64::max);
+        let files = [
+            (
+                format!("time-boxplot-d{d}.svg"),
+                "computation time per model",
+            ),
+            (
+                format!("time-histogram-d{d}.svg"),
+                "computation time: histogram and kernel density",
+            ),
+            (
+                format!("gap-d{d}.svg"),
+                "mean relative MIP gap over time, 99 % confidence band",
+            ),
+            (
+                format!("binaries-d{d}.svg"),
+                "binaries after presolve, mean and 99 % confidence interval",
+            ),
+            (
+                format!("iterations-d{d}.svg"),
+                "LP iterations, mean and 99 % confidence interval",
+            ),
+        ];
+        let title = |what: &str| format!("{} (N_stp = {main_steps}): {what}", deliveries_name(d));
+        figures::boxplot(
+            &fig_dir.join(&files[0].0),
+            &title("time"),
+            "computation time (s)",
+            &series(&|r| Some(r.seconds)),
+        )
+        .map_err(|e| anyhow::anyhow!("{}: {e}", files[0].0))?;
+        figures::histogram_kde(
+            &fig_dir.join(&files[1].0),
+            &title("time"),
+            "computation time (s)",
+            &series(&|r| Some(r.seconds)),
+        )
+        .map_err(|e| anyhow::anyhow!("{}: {e}", files[1].0))?;
+        let gap_series: Vec<(&str, Vec<GapTrace>)> = names
+            .iter()
+            .map(|n| (n.as_str(), traces(&per_label[n], &by_key)))
+            .collect();
+        figures::gap_over_time(
+            &fig_dir.join(&files[2].0),
+            &title("MIP gap"),
+            &gap_series,
+            horizon,
+        )
+        .map_err(|e| anyhow::anyhow!("{}: {e}", files[2].0))?;
+        figures::bars_ci(
+            &fig_dir.join(&files[3].0),
+            &title("binaries"),
+            "binaries after presolve",
+            &series(&|r| Some(r.binaries_presolved.unwrap_or(r.binaries) as f64)),
+        )
+        .map_err(|e| anyhow::anyhow!("{}: {e}", files[3].0))?;
+        figures::bars_ci(
+            &fig_dir.join(&files[4].0),
+            &title("LP iterations"),
+            "simplex iterations",
+            &series(&|r| r.lp_iterations.map(|x| x as f64)),
+        )
+        .map_err(|e| anyhow::anyhow!("{}: {e}", files[4].0))?;
+        let _ = writeln!(md, "\nFigures:\n");
+        for (file, what) in &files {
+            let _ = writeln!(md, "- [{what}](figures/{file})");
+        }
+        if settings.sweep && counts.len() > 1 {
+            let sweep_series =
+                |f: &dyn Fn(&ResultRow) -> Option<f64>| -> Vec<(&str, figures::SweepPoints)> {
+                    labs.iter()
+                        .zip(&names)
+                        .map(|((m, v), n)| {
+                            let pts = counts
+                                .keys()
+                                .map(|&s| {
+                                    let vals = rows_d
+                                        .iter()
+                                        .filter(|r| {
+                                            r.key.steps == s
+                                                && &r.key.model == m
+                                                && &r.key.variant == v
+                                        })
+                                        .filter_map(|r| f(r))
+                                        .collect();
+                                    (s, vals)
+                                })
+                                .collect();
+                            (n.as_str(), pts)
+                        })
+                        .collect()
+                };
+            let t = format!("sweep-time-d{d}.svg");
+            let j = format!("sweep-jtime-d{d}.svg");
+            figures::sweep(
+                &fig_dir.join(&t),
+                &format!("{}: computation time against N_stp", deliveries_name(d)),
+                "computation time (s)",
+                &sweep_series(&|r| Some(r.seconds)),
+            )
+            .map_err(|e| anyhow::anyhow!("{t}: {e}"))?;
+            figures::sweep(
+                &fig_dir.join(&j),
+                &format!("{}: J_time against N_stp", deliveries_name(d)),
+                "J_time",
+                &sweep_series(&|r| if r.is_optimal() { r.j_time } else { None }),
+            )
+            .map_err(|e| anyhow::anyhow!("{j}: {e}"))?;
+            let _ = writeln!(md, "- [computation time against N_stp](figures/{t})\n- [J_time against N_stp (optimal solves)](figures/{j})");
+        }
+        md.push('\n');
+    }
+    std::fs::write(out.join("summary.md"), md).context("cannot write summary.md")?;
+    Ok(())
+}
