@@ -121,7 +121,30 @@ fn invalid_input_exits_2_naming_the_field() {
 fn infeasible_exits_3_and_time_limit_exits_4() {
     let out = pickmilp(&["solve", &repo("tests/scenes/swap.json")]);
     assert_eq!(code(&out), 3, "{}", stderr(&out));
-    assert!(stderr(&out).contains("infeasible"));
+    assert!(
+        stderr(&out).contains("the targets form a cycle (A → B)"),
+        "{}",
+        stderr(&out)
+    );
+    // A horizon shorter than distance over speed allows: the bound is printed; with
+    // --paper-exact the checks are skipped and the solver itself proves it.
+    let text = std::fs::read_to_string(repo("assets/scenes/one-delivery.json")).expect("read");
+    let short = temp("short.json");
+    std::fs::write(&short, text.replace("\"steps\": 10", "\"steps\": 3")).expect("write");
+    let out = pickmilp(&["solve", short.to_str().unwrap_or_default()]);
+    assert_eq!(code(&out), 3, "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("the horizon is too short"),
+        "{}",
+        stderr(&out)
+    );
+    let out = pickmilp(&["solve", short.to_str().unwrap_or_default(), "--paper-exact"]);
+    assert_eq!(code(&out), 3, "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("the solver proved"),
+        "{}",
+        stderr(&out)
+    );
     let out = pickmilp(&["solve", "--solver", "microlp", "--time-limit", "0.3"]);
     assert_eq!(code(&out), 4, "{}", stderr(&out));
 }

@@ -77,6 +77,10 @@ struct ModelArgs {
     /// Build the model exactly as printed in the paper (no pick/place fix, J_route weight 1).
     #[arg(long)]
     paper_exact: bool,
+    /// The fast exact mode: bounds from distances and speeds, a constructive plan as the MIP
+    /// start, and the horizon cut to its completion step (same optimum).
+    #[arg(long)]
+    fast: bool,
 }
 
 #[derive(Subcommand)]
@@ -269,6 +273,8 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 model: ModelOptions {
                     model: model.model.into(),
                     paper_exact: model.paper_exact,
+                    tightened: model.fast,
+                    horizon: None,
                 },
                 solver,
                 options: SolveOptions {
@@ -277,6 +283,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     mip_rel_gap: mip_gap,
                     ..SolveOptions::default()
                 },
+                constructive_start: model.fast,
             };
             let plan = pickmilp::solve(&scene, &request, &mut |_| {}).map_err(|e| match e {
                 pickmilp::PlanError::Scene(e) => Failure::invalid(e),
@@ -302,10 +309,17 @@ fn run(cli: Cli) -> Result<(), Failure> {
                         plan.violations.join("\n  ")
                     ),
                 }),
+                SolveStatus::Infeasible if !plan.reasons.is_empty() => Err(Failure {
+                    code: EXIT_INFEASIBLE,
+                    message: format!(
+                        "no plan exists:\n  {}",
+                        plan.reasons.iter().map(|r| r.message.as_str()).collect::<Vec<_>>().join("\n  ")
+                    ),
+                }),
                 SolveStatus::Infeasible => Err(Failure {
                     code: EXIT_INFEASIBLE,
                     message: format!(
-                        "no plan exists: the solver proved the {} model infeasible for {} steps",
+                        "no plan exists: the solver proved the {} model infeasible for {} steps, and no check before the solve explains why",
                         plan.model.name(),
                         scene.steps()
                     ),
@@ -353,6 +367,8 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let options = ModelOptions {
                 model: model.model.into(),
                 paper_exact: model.paper_exact,
+                tightened: model.fast,
+                horizon: None,
             };
             let f = formulation::build(&scene_value, options).map_err(Failure::invalid)?;
             let title = format!(
@@ -407,6 +423,8 @@ fn print_counts(scene: &Scene) -> Result<(), pickmilp::SceneError> {
                 ModelOptions {
                     model: m,
                     paper_exact: false,
+                    tightened: false,
+                    horizon: None,
                 },
             )
         })

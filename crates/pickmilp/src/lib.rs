@@ -10,9 +10,12 @@
 //! This crate knows no UI and builds for `wasm32-unknown-unknown`; HiGHS is behind the
 //! `highs` feature, microlp is always there.
 
+pub mod bounds;
+pub mod explain;
 pub mod export;
 pub mod formulation;
 pub mod geometry;
+pub mod heuristic;
 pub mod instances;
 pub mod milp;
 pub mod plan;
@@ -50,6 +53,10 @@ pub struct SolveRequest {
     pub solver: SolverKind,
     /// Backend settings.
     pub options: SolveOptions,
+    /// Build a constructive plan first ([`heuristic`]): when the model can represent it, its
+    /// completion step becomes the horizon and the plan the MIP start. Exact: the optimum is
+    /// the one of the full horizon.
+    pub constructive_start: bool,
 }
 
 impl Default for SolveRequest {
@@ -58,6 +65,7 @@ impl Default for SolveRequest {
             model: ModelOptions::default(),
             solver: SolverKind::default_for_build(),
             options: SolveOptions::default(),
+            constructive_start: false,
         }
     }
 }
@@ -68,14 +76,47 @@ pub const MILP_CHECK_TOLERANCE: f64 = 1e-5;
 /// Builds the model, solves it and verifies the plan. The returned plan's `verified` says
 /// whether [`verify()`] accepted it; when it did not, `violations` says why, and such a plan
 /// must not be shown or written as valid.
+///
+/// Unless the model is built `paper_exact` (which reproduces the paper, flaws included), the
+/// cheap checks of [`explain`] run first: when one proves the scene infeasible, the plan comes
+/// back `infeasible` with its reasons and no solver runs.
 pub fn solve(
     scene: &Scene,
     request: &SolveRequest,
     progress: &mut dyn FnMut(&solver::Progress),
 ) -> Result<Plan, PlanError> {
-    let formulation = formulation::build(scene, request.model)?;
+    let mut formulation = formulation::build(scene, request.model)?;
     let backend = request.solver.backend()?;
-    let solution = backend.solve(&formulation.milp, &request.options, progress)?;
+    let mut options = request.options.clone();
+    if !request.model.paper_exact {
+        let reasons = explain::explain(scene);
+        if !reasons.is_empty() {
+            let solution = solver::MilpSolution {
+                status: SolveStatus::Infeasible,
+                values: None,
+                objective: None,
+                stats: solver::SolveStats::for_model(&formulation.milp),
+                message: None,
+            };
+            let mut plan = plan::extract(scene, &formulation, &solution, request.solver);
+            plan.reasons = reasons;
+            return Ok(plan);
+        }
+    }
+    if request.constructive_start {
+        if let Some((steps, completion)) = heuristic::constructive_plan(scene, scene.steps()) {
+            let short = ModelOptions {
+                horizon: Some(completion),
+                ..request.model
+            };
+            let candidate = formulation::build(scene, short)?;
+            if let Some(start) = formulation::assignment(scene, &candidate, &steps[..=completion]) {
+                formulation = candidate;
+                options.mip_start = Some(start);
+            }
+        }
+    }
+    let solution = backend.solve(&formulation.milp, &options, progress)?;
     let mut plan = plan::extract(scene, &formulation, &solution, request.solver);
     if let Some(values) = solution
         .values

@@ -88,6 +88,9 @@ pub struct Plan {
     /// What the verifier rejected, when it did.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub violations: Vec<String>,
+    /// Why there is no plan, when the checks before the solve could tell.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub reasons: Vec<crate::explain::Reason>,
     /// The backend's message when the status is `error`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub message: Option<String>,
@@ -182,6 +185,7 @@ pub fn extract(
         stats: solution.stats.clone(),
         verified: false,
         violations: Vec::new(),
+        reasons: Vec::new(),
         message: solution.message.clone(),
         steps: Vec::new(),
     };
@@ -193,7 +197,7 @@ pub fn extract(
         return plan;
     };
     let v = &formulation.vars;
-    let n = scene.steps();
+    let n = formulation.steps;
     let n_ee = scene.end_effectors.len();
     let n_dlv = scene.deliveries.len();
     let vec3 = |cols: &[usize; 3]| DVec3::new(x[cols[0]], x[cols[1]], x[cols[2]]);
@@ -241,14 +245,29 @@ pub fn extract(
             deliveries,
         });
     }
+    pad_to(&mut steps, scene.steps());
     let completion = completion_step(scene, &steps);
     plan.completion_step = completion;
-    plan.j_time = completion.map(|c| c as f64 / (n + 1) as f64);
+    plan.j_time = completion.map(|c| c as f64 / (scene.steps() + 1) as f64);
     plan.j_dist = Some(distance_term(scene, &steps));
     plan.j_route =
         Some(formulation.route_weight * v.route.iter().filter(|&&c| is_on(x[c])).count() as f64);
     plan.steps = steps;
     plan
+}
+
+/// Extends a plan built over a shorter horizon to `steps + 1` states: everything waits where
+/// it is.
+pub fn pad_to(steps: &mut Vec<PlanStep>, last: usize) {
+    while let Some(prev) = steps.last().filter(|s| s.t < last).cloned() {
+        let mut next = prev;
+        next.t += 1;
+        for e in &mut next.end_effectors {
+            e.action = Action::Move;
+            e.delivery = None;
+        }
+        steps.push(next);
+    }
 }
 
 /// Tolerance for "on its target" when reading a plan (m).

@@ -21,13 +21,19 @@ fn load(name: &str) -> Scene {
 
 fn run(scene: &Scene, model: Model, paper_exact: bool, solver: SolverKind, gap: f64) -> Plan {
     let request = SolveRequest {
-        model: ModelOptions { model, paper_exact },
+        model: ModelOptions {
+            model,
+            paper_exact,
+            tightened: false,
+            horizon: None,
+        },
         solver,
         options: SolveOptions {
             mip_rel_gap: gap,
             time_limit_secs: Some(120.0),
             ..SolveOptions::default()
         },
+        constructive_start: false,
     };
     solve(scene, &request, &mut |_| {}).expect("solve runs")
 }
@@ -94,6 +100,8 @@ fn default_scene_models_agree_on_completion_and_hard_halves_the_binaries() {
         ModelOptions {
             model: Model::Hard,
             paper_exact: true,
+            tightened: false,
+            horizon: None,
         },
     )
     .expect("builds");
@@ -164,6 +172,8 @@ fn exported_lp_and_mps_have_our_optimum() {
         let options = ModelOptions {
             model,
             paper_exact: false,
+            tightened: false,
+            horizon: None,
         };
         let f = formulation::build(&scene, options).expect("builds");
         let ours = run(&scene, model, false, SolverKind::Highs, 1e-9)
@@ -231,9 +241,68 @@ fn time_limit_without_a_plan_is_reported_as_such() {
             time_limit_secs: Some(0.3),
             ..SolveOptions::default()
         },
+        constructive_start: false,
     };
     let plan = solve(&scene, &request, &mut |_| {}).expect("runs");
     assert_eq!(plan.status, SolveStatus::TimeLimit);
     assert!(plan.stats.seconds < 5.0);
     assert!(plan.steps.is_empty() && !plan.verified);
+}
+
+#[test]
+fn cheap_checks_explain_a_swap_and_a_short_horizon_without_solving() {
+    let plan = run(&load("swap"), Model::Hard, false, SolverKind::Highs, 1e-4);
+    assert_eq!(plan.status, SolveStatus::Infeasible);
+    let cycle = plan
+        .reasons
+        .iter()
+        .find(|r| matches!(r.kind, pickmilp::explain::ReasonKind::TargetCycle { .. }));
+    let cycle = cycle.unwrap_or_else(|| panic!("no cycle reason: {:?}", plan.reasons));
+    assert!(cycle.message.contains("A → B"), "{}", cycle.message);
+    assert_eq!(plan.stats.nodes, None, "no solver ran");
+
+    let mut scene = load("two-deliveries-wall");
+    scene.planning.steps = 6;
+    let plan = run(&scene, Model::Hard, false, SolverKind::Highs, 1e-4);
+    assert_eq!(plan.status, SolveStatus::Infeasible);
+    let short = plan.reasons.iter().find_map(|r| match r.kind {
+        pickmilp::explain::ReasonKind::HorizonTooShort { needed, given } => Some((needed, given)),
+        _ => None,
+    });
+    let (needed, given) = short.unwrap_or_else(|| panic!("no horizon reason: {:?}", plan.reasons));
+    assert_eq!(given, 6);
+    assert!(needed > 6 && needed <= 16, "{needed}");
+}
+
+#[test]
+fn tightened_models_keep_the_optimum() {
+    for name in ["one-delivery", "low-shelf", "two-grippers", "tall-wall"] {
+        let scene = load(name);
+        let plain = run(&scene, Model::Hard, false, SolverKind::Highs, 1e-7);
+        let request = SolveRequest {
+            model: ModelOptions {
+                model: Model::Hard,
+                paper_exact: false,
+                tightened: true,
+                horizon: None,
+            },
+            solver: SolverKind::Highs,
+            options: SolveOptions {
+                mip_rel_gap: 1e-7,
+                ..SolveOptions::default()
+            },
+            constructive_start: true,
+        };
+        let tight = solve(&scene, &request, &mut |_| {}).expect("solves");
+        let (a, b) = (
+            verified(&plain).objective.unwrap_or(f64::NAN),
+            verified(&tight).objective.unwrap_or(f64::NAN),
+        );
+        assert!((a - b).abs() <= 1e-6, "{name}: {a} vs {b}");
+        assert_eq!(tight.completion_step, plain.completion_step, "{name}");
+        assert!(
+            tight.stats.binaries <= plain.stats.binaries,
+            "{name}: a shorter horizon has fewer binaries"
+        );
+    }
 }

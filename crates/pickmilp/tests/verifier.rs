@@ -75,6 +75,7 @@ fn plan_from(scene: &Scene, waypoints: &[([f64; 3], Action, Option<usize>)]) -> 
         stats: SolveStats::default(),
         verified: false,
         violations: Vec::new(),
+        reasons: Vec::new(),
         message: None,
         steps,
     }

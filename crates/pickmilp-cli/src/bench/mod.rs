@@ -41,7 +41,8 @@ pub struct BenchArgs {
     /// Solve the models exactly as printed in the paper instead of this project's defaults.
     #[arg(long, conflicts_with = "variants")]
     paper_exact: bool,
-    /// Variants, comma-separated: fixed (this project's default), paper (as printed).
+    /// Variants, comma-separated: fixed (this project's default), paper (as printed), tight
+    /// (fixed plus the bounds distances and speeds imply).
     #[arg(long, value_delimiter = ',')]
     variants: Option<Vec<String>>,
     /// Backend: highs or microlp.
@@ -73,6 +74,33 @@ pub struct BenchArgs {
     out: PathBuf,
 }
 
+/// How a model is built: this project's default, as printed, or with the implied bounds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Variant {
+    /// The project's default model (pick/place gap closed, J_route scaled).
+    Fixed,
+    /// The equations as printed in the paper.
+    Paper,
+    /// `Fixed` plus the bounds distances and speeds imply (`ModelOptions::tightened`).
+    Tight,
+}
+
+impl Variant {
+    fn name(self) -> &'static str {
+        match self {
+            Variant::Fixed => "fixed",
+            Variant::Paper => "paper",
+            Variant::Tight => "tight",
+        }
+    }
+
+    fn from_name(name: &str) -> Option<Variant> {
+        [Variant::Fixed, Variant::Paper, Variant::Tight]
+            .into_iter()
+            .find(|v| v.name() == name)
+    }
+}
+
 /// One solve to do.
 #[derive(Clone, Debug)]
 struct Job {
@@ -80,6 +108,7 @@ struct Job {
     deliveries: usize,
     scene: pickmilp::Scene,
     model: ModelOptions,
+    constructive_start: bool,
 }
 
 /// The settings of a run, as the summary reports them.
@@ -175,6 +204,7 @@ fn solve_job(
         model: job.model,
         solver,
         options: options.clone(),
+        constructive_start: job.constructive_start,
     };
     let mut progress = Vec::new();
     let plan = pickmilp::solve(&job.scene, &request, &mut |p| {
@@ -223,7 +253,7 @@ pub enum BenchError {
 struct Prepared {
     solver: SolverKind,
     models: Vec<Model>,
-    variants: Vec<bool>,
+    variants: Vec<Variant>,
     sweep: Option<Vec<u64>>,
 }
 
@@ -246,16 +276,17 @@ fn prepare(args: &BenchArgs) -> anyhow::Result<Prepared> {
             })
         })
         .collect::<anyhow::Result<_>>()?;
-    let variants: Vec<bool> = match (&args.variants, args.paper_exact) {
+    let variants: Vec<Variant> = match (&args.variants, args.paper_exact) {
         (Some(v), _) => v
             .iter()
-            .map(|s| match s.as_str() {
-                "fixed" => Ok(false),
-                "paper" => Ok(true),
-                other => bail!("--variants: unknown variant {other:?} (fixed, paper)"),
+            .map(|s| {
+                Variant::from_name(s).with_context(|| {
+                    format!("--variants: unknown variant {s:?} (fixed, paper, tight)")
+                })
             })
             .collect::<anyhow::Result<_>>()?,
-        (None, paper) => vec![paper],
+        (None, true) => vec![Variant::Paper],
+        (None, false) => vec![Variant::Fixed],
     };
     if args.deliveries.is_empty() || args.deliveries.iter().any(|&d| d == 0 || d > 8) {
         bail!("--deliveries: each must be between 1 and 8");
@@ -291,7 +322,7 @@ fn execute(
     command: String,
     solver: SolverKind,
     models: &[Model],
-    variants: &[bool],
+    variants: &[Variant],
     sweep: Option<Vec<u64>>,
 ) -> anyhow::Result<PathBuf> {
     let backend = solver.backend()?;
@@ -333,17 +364,22 @@ fn execute(
                     fs::write(&file, scene.to_json())?;
                 }
                 for &model in models {
-                    for &paper in variants {
-                        // The Baseline is the same either way: it runs once, as `fixed`.
-                        if model == Model::Baseline && paper && variants.contains(&false) {
-                            continue;
-                        }
-                        let paper = paper && model != Model::Baseline;
+                    for &variant in variants {
+                        // The Baseline is the same printed or fixed: it runs once, as `fixed`.
+                        let variant = match variant {
+                            Variant::Paper if model == Model::Baseline => {
+                                if variants.contains(&Variant::Fixed) {
+                                    continue;
+                                }
+                                Variant::Fixed
+                            }
+                            v => v,
+                        };
                         let key = Key {
                             instance: instance.clone(),
                             steps,
                             model: model.name().into(),
-                            variant: if paper { "paper" } else { "fixed" }.into(),
+                            variant: variant.name().into(),
                             solver: solver.name().into(),
                         };
                         if done.contains(&key) {
@@ -356,8 +392,11 @@ fn execute(
                             scene: scene.clone(),
                             model: ModelOptions {
                                 model,
-                                paper_exact: paper,
+                                paper_exact: variant == Variant::Paper,
+                                tightened: variant == Variant::Tight,
+                                horizon: None,
                             },
+                            constructive_start: variant == Variant::Tight,
                         });
                     }
                 }

@@ -55,7 +55,7 @@ pub struct Key {
     pub steps: u64,
     /// Model name.
     pub model: String,
-    /// `fixed` (this project's default) or `paper` (as printed).
+    /// `fixed` (this project's default), `paper` (as printed) or `tight` (with implied bounds).
     pub variant: String,
     /// Backend name.
     pub solver: String,
@@ -216,10 +216,9 @@ impl ResultRow {
 
 /// The label of a model variant in tables and figures.
 pub fn label(model: &str, variant: &str) -> String {
-    if variant == "paper" {
-        format!("{model} (paper)")
-    } else {
-        model.to_string()
+    match variant {
+        "fixed" => model.to_string(),
+        other => format!("{model} ({other})"),
     }
 }
 

@@ -65,6 +65,13 @@ fn deliveries_name(d: usize) -> String {
     }
 }
 
+fn variant_rank(variant: &str) -> usize {
+    ["fixed", "tight", "paper"]
+        .iter()
+        .position(|v| *v == variant)
+        .unwrap_or(9)
+}
+
 fn model_rank(model: &str) -> usize {
     ["baseline", "hard", "hard-soft"]
         .iter()
@@ -78,7 +85,7 @@ fn labels(rows: &[&ResultRow]) -> Vec<(String, String)> {
         .iter()
         .map(|r| (r.key.model.clone(), r.key.variant.clone()))
         .collect();
-    v.sort_by_key(|(m, var)| (model_rank(m), var.clone()));
+    v.sort_by_key(|(m, var)| (model_rank(m), variant_rank(var)));
     v.dedup();
     v
 }
@@ -168,7 +175,7 @@ pub fn write_report(
         settings.solver, settings.threads, settings.time_limit, settings.mip_gap
     );
     let _ = writeln!(md, "- Instances: seed {}; starts x ∈ [0.05, 0.30], targets x ∈ [0.50, 0.75], |y| ≤ 0.20 m, boxes 5 cm at least 1 cm apart; gripper, wall and workspace of the default scene; dt 0.5 s, speed bound (0.40, 0.20, 0.20) m/s, α = 1", settings.seed);
-    let _ = writeln!(md, "- Variants: `fixed` is this project's default model (pick/place gap closed, J_route scaled below J_time); `(paper)` is the model as printed. The Baseline is the same in both.");
+    let _ = writeln!(md, "- Variants: `fixed` is this project's default model (pick/place gap closed, J_route scaled below J_time); `(paper)` is the model as printed (the Baseline is the same in both); `(tight)` is `fixed` plus the bounds that distances and speed limits imply (exact: same optimum).");
     if settings.jobs > 1 {
         let _ = writeln!(md, "\n> **Warning:** {} solves ran at once on {} cores: the timings are contended and not comparable with one-at-a-time runs.", settings.jobs, std::thread::available_parallelism().map_or(0, |n| n.get()));
     }

@@ -26,6 +26,7 @@
 mod collision;
 mod dynamics;
 mod objective;
+mod start;
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -35,6 +36,7 @@ use crate::regions::PairRegions;
 use crate::scene::{Scene, SceneError, SceneErrorKind};
 
 pub use collision::{PairKind, PairVars};
+pub use start::assignment;
 
 /// The largest MILP we build, in columns. A scene that would exceed it is refused before
 /// anything is allocated; past this no backend here solves it in useful time.
@@ -79,6 +81,16 @@ pub struct ModelOptions {
     /// Build the equations exactly as printed (θ^cry in Eqs. 31–32, weight 1 on J_route)
     /// instead of our corrected default. For teaching and for reproducing the paper.
     pub paper_exact: bool,
+    /// Add what distances and speed limits imply (see [`crate::bounds`]): grasp and done
+    /// flags fixed to 0 before they can happen, gripper positions bounded by how far they
+    /// can have moved. Exact: no feasible plan is lost, the optimum is the same.
+    #[serde(default)]
+    pub tightened: bool,
+    /// Build only t = 0..=horizon (at most `planning.steps`), keeping the objective weights of
+    /// the full horizon. Exact when the optimal completion step is at most `horizon`: after
+    /// completion an optimal plan does not move, so the cut-off steps carry nothing.
+    #[serde(default)]
+    pub horizon: Option<usize>,
 }
 
 /// Column indices of one gripper or delivery position, per axis.
@@ -128,6 +140,8 @@ pub struct Formulation {
     pub ee_range: Vec<(DVec3, DVec3)>,
     /// Static bounds of each delivery's centre (min, max).
     pub dlv_range: Vec<(DVec3, DVec3)>,
+    /// The steps built: `planning.steps`, or the shorter `horizon`.
+    pub steps: usize,
 }
 
 /// An affine expression Σ a x + c over columns.
@@ -245,7 +259,9 @@ pub fn build(scene: &Scene, options: ModelOptions) -> Result<Formulation, SceneE
             ),
         });
     }
-    let steps = scene.steps();
+    let steps = options
+        .horizon
+        .map_or(scene.steps(), |h| h.clamp(1, scene.steps()));
     let mut b = Builder {
         scene,
         options,
@@ -264,6 +280,9 @@ pub fn build(scene: &Scene, options: ModelOptions) -> Result<Formulation, SceneE
             .collect(),
     };
     dynamics::add_columns(&mut b);
+    if options.tightened {
+        tighten(&mut b);
+    }
     dynamics::add_rows(&mut b);
     collision::add(&mut b);
     let route_weight = objective::add(&mut b);
@@ -274,7 +293,38 @@ pub fn build(scene: &Scene, options: ModelOptions) -> Result<Formulation, SceneE
         route_weight,
         ee_range: b.ee_range,
         dlv_range: b.dlv_range,
+        steps,
     })
+}
+
+/// Fixes what the step bounds rule out and bounds each gripper's position at step t by the
+/// box it can reach from its start in t steps.
+fn tighten(b: &mut Builder<'_>) {
+    let bounds = crate::bounds::step_bounds(b.scene);
+    let dt = b.scene.planning.dt;
+    for (i, ee) in b.scene.end_effectors.iter().enumerate() {
+        for t in 1..=b.steps {
+            let reach = ee.max_speed * dt * t as f64;
+            for a in 0..3 {
+                let col = &mut b.milp.columns[b.vars.p_ee[i][t][a]];
+                col.lower = col.lower.max(ee.start[a] - reach[a]);
+                col.upper = col.upper.min(ee.start[a] + reach[a]);
+            }
+        }
+        for j in 0..b.scene.deliveries.len() {
+            for t in 0..bounds.earliest_grasp[i][j].min(b.steps + 1) {
+                b.milp.columns[b.vars.grasp[i][j][t]].upper = 0.0;
+            }
+        }
+    }
+    for j in 0..b.scene.deliveries.len() {
+        for t in 0..bounds.earliest_done[j].min(b.steps) {
+            b.milp.columns[b.vars.at_target[j][t]].upper = 0.0;
+        }
+    }
+    for t in 0..bounds.completion.min(b.steps + 1) {
+        b.milp.columns[b.vars.complete[t]].upper = 0.0;
+    }
 }
 
 /// The regions a pair of the formulation uses, for drawing and for teaching.

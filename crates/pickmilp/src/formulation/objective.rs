@@ -4,11 +4,14 @@ use super::{Builder, Model};
 
 /// Adds the objective coefficients; returns the weight given to each J_route column.
 pub(super) fn add(b: &mut Builder<'_>) -> f64 {
-    let n = b.steps;
+    // The weights are those of the scene's horizon N even when fewer steps are built (a
+    // shorter `horizon`): steps past it are complete and still, and contribute nothing.
+    let n = b.scene.steps();
+    let built = b.steps;
     let steps_plus_one = (n + 1) as f64;
-    // (28) J_time = Σ_t ¬C_t / (N+1) = 1 − Σ_t C_t / (N+1).
-    b.milp.objective_constant += 1.0;
-    for t in 0..=n {
+    // (28) J_time = Σ_t ¬C_t / (N+1) = (built+1)/(N+1) − Σ_{t ≤ built} C_t / (N+1).
+    b.milp.objective_constant += (built + 1) as f64 / steps_plus_one;
+    for t in 0..=built {
         b.milp.objective[b.vars.complete[t]] -= 1.0 / steps_plus_one;
     }
     // (29) J_dist = Σ_t Σ_i w_t ‖u_{i,t}‖₁ with
@@ -20,7 +23,7 @@ pub(super) fn add(b: &mut Builder<'_>) -> f64 {
         .iter()
         .map(|e| e.max_speed.element_sum())
         .sum();
-    for t in 0..n {
+    for t in 0..built {
         let w = (1.0 + alpha).powf(t as f64 / n as f64 - 1.0)
             / (steps_plus_one * steps_plus_one * speed_sum);
         for i in 0..b.vars.speed_slack.len() {

@@ -230,8 +230,21 @@ impl MilpSolver for HighsSolver {
         if let Err(message) = highs.pass(milp) {
             return Ok(error_solution(stats, message));
         }
-        if options.report_presolved_size {
-            presolved_size(milp, &mut stats);
+        if let Some(start) = options
+            .mip_start
+            .as_ref()
+            .filter(|s| s.len() == milp.columns.len())
+        {
+            // SAFETY: one value per column; the row and dual arrays may be null.
+            unsafe {
+                ffi::Highs_setSolution(
+                    highs.0,
+                    start.as_ptr(),
+                    std::ptr::null(),
+                    std::ptr::null(),
+                    std::ptr::null(),
+                )
+            };
         }
         let mut state = CallbackState {
             started,
@@ -254,6 +267,10 @@ impl MilpSolver for HighsSolver {
         };
         stats.seconds = started.elapsed().as_secs_f64();
         stats.first_plan_seconds = state.first_plan_seconds;
+        if options.report_presolved_size {
+            // On a copy, after the timed solve, so that it costs the solve nothing.
+            presolved_size(milp, &mut stats);
+        }
         stats.nodes = highs
             .int64_info("mip_node_count")
             .and_then(|n| u64::try_from(n).ok());

@@ -96,6 +96,10 @@ impl MilpSolver for MicrolpSolver {
         let mut solve_options = microlp::SolveOptions::default();
         solve_options.time_limit = Some(slice(Instant::now()));
         solve_options.mip_gap = options.mip_rel_gap;
+        if let Some(start) = options.mip_start.as_ref().filter(|s| s.len() == vars.len()) {
+            solve_options.warm_start =
+                Some(vars.iter().copied().zip(start.iter().copied()).collect());
+        }
         let mut outcome: SolveOutcome = match problem.solve_with(solve_options) {
             Ok(o) => o,
             Err(e) => return Ok(finish_error(stats, started, e)),

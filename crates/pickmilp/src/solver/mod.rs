@@ -130,6 +130,8 @@ pub struct SolveOptions {
     pub report_presolved_size: bool,
     /// Set to true from any thread to stop the solve.
     pub cancel: Option<Arc<AtomicBool>>,
+    /// A feasible assignment of every column to start from (a MIP start).
+    pub mip_start: Option<Vec<f64>>,
 }
 
 impl Default for SolveOptions {
@@ -141,6 +143,7 @@ impl Default for SolveOptions {
             random_seed: 0,
             report_presolved_size: false,
             cancel: None,
+            mip_start: None,
         }
     }
 }

@@ -1,0 +1,190 @@
+//! Lower bounds on when things can happen, from distances and speed limits alone.
+//!
+//! A gripper moves at most `v̄ Δt` per step along each axis, so going from `a` to `b` takes at
+//! least `max_axis ceil(|b − a| / (v̄ Δt))` steps (a Chebyshev step count), whatever the
+//! obstacles. From that: the earliest step a gripper can pick a delivery, the earliest step a
+//! delivery can rest on its target, and (one gripper) the earliest completion over every
+//! order of the deliveries. The bounds ignore obstacles, so they never exclude a real plan:
+//! fixing the binaries they rule out keeps every feasible plan, and a bound above the horizon
+//! proves the scene infeasible and says by how much.
+
+use glam::DVec3;
+
+use crate::scene::{grasp_offset_off, Scene};
+
+/// Slack (in steps) below which a ratio counts as a whole number of steps, so that
+/// floating-point noise never raises a bound past a real plan.
+const STEP_EPSILON: f64 = 1e-9;
+
+/// Positions closer than this (m) count as equal (a delivery already on its target).
+const SAME_POSITION_M: f64 = 1e-9;
+
+/// The most deliveries whose orders are all enumerated for the completion bound (7! = 5040).
+const MAX_ENUMERATED_DELIVERIES: usize = 7;
+
+/// Fewest steps to move from `from` to `to` under the per-axis speed bound.
+pub fn chebyshev_steps(from: DVec3, to: DVec3, max_speed: DVec3, dt: f64) -> usize {
+    let per_axis = (to - from).abs() / (max_speed * dt);
+    (0..3)
+        .map(|a| (per_axis[a] - STEP_EPSILON).ceil().max(0.0) as usize)
+        .max()
+        .unwrap_or(0)
+}
+
+/// Step bounds of a scene.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct StepBounds {
+    /// `earliest_grasp[i][j]`: gripper i cannot grasp delivery j before this step.
+    pub earliest_grasp: Vec<Vec<usize>>,
+    /// `earliest_done[j]`: delivery j cannot rest on its target before this step.
+    pub earliest_done: Vec<usize>,
+    /// No plan completes before this step.
+    pub completion: usize,
+    /// With one gripper, an order of the deliveries that attains `completion` in the bound.
+    pub best_order: Option<Vec<usize>>,
+}
+
+/// Steps the delivery needs between its pick and its place step with gripper `i`: the gripper
+/// moves exactly as far as the delivery does, and a grasp lasts at least one step.
+fn carry_steps(scene: &Scene, i: usize, j: usize) -> usize {
+    let (ee, d) = (&scene.end_effectors[i], &scene.deliveries[j]);
+    chebyshev_steps(d.start, d.target, ee.max_speed, scene.planning.dt).max(1)
+}
+
+fn already_there(scene: &Scene, j: usize) -> bool {
+    let d = &scene.deliveries[j];
+    (d.target - d.start).abs().max_element() <= SAME_POSITION_M
+}
+
+/// The bounds of `scene` (valid scene).
+pub fn step_bounds(scene: &Scene) -> StepBounds {
+    let dt = scene.planning.dt;
+    let earliest_grasp: Vec<Vec<usize>> = scene
+        .end_effectors
+        .iter()
+        .map(|ee| {
+            scene
+                .deliveries
+                .iter()
+                .map(|d| {
+                    chebyshev_steps(
+                        ee.start,
+                        d.start + grasp_offset_off(ee, d),
+                        ee.max_speed,
+                        dt,
+                    )
+                })
+                .collect()
+        })
+        .collect();
+    let earliest_done: Vec<usize> = (0..scene.deliveries.len())
+        .map(|j| {
+            if already_there(scene, j) {
+                0
+            } else {
+                (0..scene.end_effectors.len())
+                    .map(|i| earliest_grasp[i][j] + carry_steps(scene, i, j))
+                    .min()
+                    .unwrap_or(0)
+            }
+        })
+        .collect();
+    let mut completion = earliest_done.iter().copied().max().unwrap_or(0);
+    let mut best_order = None;
+    let to_move: Vec<usize> = (0..scene.deliveries.len())
+        .filter(|&j| !already_there(scene, j))
+        .collect();
+    if scene.end_effectors.len() == 1
+        && !to_move.is_empty()
+        && to_move.len() <= MAX_ENUMERATED_DELIVERIES
+    {
+        let ee = &scene.end_effectors[0];
+        let pick =
+            |j: usize| scene.deliveries[j].start + grasp_offset_off(ee, &scene.deliveries[j]);
+        let place =
+            |j: usize| scene.deliveries[j].target + grasp_offset_off(ee, &scene.deliveries[j]);
+        let mut order = to_move.clone();
+        let mut best = usize::MAX;
+        permutations(&mut order, 0, &mut |o| {
+            // One gripper grasps one delivery at a time (Eq. 6): grasps follow each other.
+            let mut t = earliest_grasp[0][o[0]];
+            for (n, &j) in o.iter().enumerate() {
+                if n > 0 {
+                    t += chebyshev_steps(place(o[n - 1]), pick(j), ee.max_speed, dt);
+                }
+                t += carry_steps(scene, 0, j);
+            }
+            if t < best {
+                best = t;
+                best_order = Some(o.to_vec());
+            }
+        });
+        completion = completion.max(best);
+    }
+    StepBounds {
+        earliest_grasp,
+        earliest_done,
+        completion,
+        best_order,
+    }
+}
+
+/// Calls `visit` with every permutation of `items[k..]` (Heap's recursion on a prefix).
+fn permutations(items: &mut Vec<usize>, k: usize, visit: &mut dyn FnMut(&[usize])) {
+    if k == items.len() {
+        visit(items);
+        return;
+    }
+    for n in k..items.len() {
+        items.swap(k, n);
+        permutations(items, k + 1, visit);
+        items.swap(k, n);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::presets::preset;
+
+    #[test]
+    fn chebyshev_counts_whole_steps() {
+        let v = DVec3::new(0.4, 0.2, 0.2);
+        assert_eq!(
+            chebyshev_steps(DVec3::ZERO, DVec3::new(0.4, 0.0, 0.0), v, 0.5),
+            2
+        );
+        assert_eq!(
+            chebyshev_steps(DVec3::ZERO, DVec3::new(0.41, 0.0, 0.0), v, 0.5),
+            3
+        );
+        assert_eq!(
+            chebyshev_steps(DVec3::ZERO, DVec3::new(0.0, 0.0, 0.3), v, 0.5),
+            3
+        );
+        assert_eq!(chebyshev_steps(DVec3::ONE, DVec3::ONE, v, 0.5), 0);
+    }
+
+    #[test]
+    fn bounds_never_exceed_the_optimal_completion() {
+        // Optimal completion steps found by HiGHS (see the solve tests): the default scene
+        // completes at 16, one-delivery at 5, low-shelf at 4.
+        for (name, optimum) in [
+            ("two-deliveries-wall", 16),
+            ("one-delivery", 5),
+            ("low-shelf", 4),
+            ("tall-wall", 9),
+        ] {
+            let scene = preset(name)
+                .and_then(Result::ok)
+                .unwrap_or_else(|| panic!("{name}"));
+            let b = step_bounds(&scene);
+            assert!(
+                b.completion <= optimum,
+                "{name}: bound {} above the optimum {optimum}",
+                b.completion
+            );
+            assert!(b.completion >= 1, "{name}");
+        }
+    }
+}

@@ -1,0 +1,216 @@
+//! Why there is no plan: cheap checks, run before a solve, that prove a scene infeasible and
+//! say so in words a user can act on, naming the objects involved.
+//!
+//! Each check is a proof, not a guess: it fires only when no plan of the model can exist.
+//! - The horizon is shorter than the lower bound of [`crate::bounds`] (distance over speed).
+//! - With one gripper, a cycle of targets: A's target is occupied by B at the start, B's by
+//!   A (a swap), or longer chains. A delivery is carried once and put down only on its target
+//!   (Eqs. 15–17), and one gripper holds one delivery, so the first delivery of the cycle to be
+//!   placed finds its target still occupied.
+//! - A gripper cannot get into grasp position over a delivery, at its start or its target:
+//!   the position is above the workspace, or inside an obstacle.
+
+use serde::{Deserialize, Serialize};
+
+use crate::bounds::step_bounds;
+use crate::geometry::Aabb;
+use crate::scene::{grasp_offset_off, Scene, SCENE_TOLERANCE_M};
+
+/// An object of the scene a reason is about, for highlighting.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "kind", content = "index")]
+pub enum ObjectRef {
+    /// A gripper, by index.
+    EndEffector(usize),
+    /// A delivery, by index.
+    Delivery(usize),
+    /// An obstacle, by index.
+    Obstacle(usize),
+}
+
+/// Which check found the reason.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "kind")]
+pub enum ReasonKind {
+    /// `planning.steps` is below the number of steps the moves need.
+    HorizonTooShort {
+        /// Steps needed at least.
+        needed: usize,
+        /// Steps the scene has.
+        given: usize,
+    },
+    /// Deliveries whose targets are occupied by each other, in cycle order.
+    TargetCycle {
+        /// Delivery indices.
+        cycle: Vec<usize>,
+    },
+    /// A grasp position no gripper can take.
+    Unreachable,
+}
+
+/// One reason why a scene has no plan.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Reason {
+    /// The check.
+    #[serde(flatten)]
+    pub kind: ReasonKind,
+    /// In words.
+    pub message: String,
+    /// The objects involved.
+    pub objects: Vec<ObjectRef>,
+}
+
+/// Every reason the cheap checks find (empty: they found none, which proves nothing).
+pub fn explain(scene: &Scene) -> Vec<Reason> {
+    let mut reasons = Vec::new();
+    unreachable_grasps(scene, &mut reasons);
+    target_cycles(scene, &mut reasons);
+    let bounds = step_bounds(scene);
+    let given = scene.steps();
+    if bounds.completion > given {
+        let dt = scene.planning.dt;
+        let order = bounds
+            .best_order
+            .as_ref()
+            .map(|o| {
+                let names: Vec<&str> = o
+                    .iter()
+                    .map(|&j| scene.deliveries[j].name.as_str())
+                    .collect();
+                format!(", even in the best order ({})", names.join(", "))
+            })
+            .unwrap_or_default();
+        reasons.push(Reason {
+            kind: ReasonKind::HorizonTooShort { needed: bounds.completion, given },
+            message: format!(
+                "the horizon is too short: picking and placing every delivery at the grippers' top speeds takes at least {} steps ({:.1} s){order}, but planning.steps is {given} ({:.1} s)",
+                bounds.completion,
+                bounds.completion as f64 * dt,
+                given as f64 * dt
+            ),
+            objects: (0..scene.deliveries.len()).map(ObjectRef::Delivery).collect(),
+        });
+    }
+    reasons
+}
+
+fn unreachable_grasps(scene: &Scene, reasons: &mut Vec<Reason>) {
+    for (j, d) in scene.deliveries.iter().enumerate() {
+        for (place, centre) in [("start", d.start), ("target", d.target)] {
+            let mut why = Vec::new();
+            let reachable = scene.end_effectors.iter().any(|ee| {
+                let grip = Aabb::from_center_size(centre + grasp_offset_off(ee, d), ee.size);
+                let ws = &scene.workspace;
+                let inside = grip.is_inside(ws.min, ws.max, SCENE_TOLERANCE_M);
+                let blocked = scene
+                    .obstacles
+                    .iter()
+                    .position(|o| grip.penetration_depth(&o.aabb()) > SCENE_TOLERANCE_M);
+                if !inside {
+                    why.push(format!(
+                        "{} would stick out of the workspace above it",
+                        ee.name
+                    ));
+                }
+                if let Some(k) = blocked {
+                    why.push(format!(
+                        "{} would be inside \"{}\"",
+                        ee.name, scene.obstacles[k].name
+                    ));
+                }
+                inside && blocked.is_none()
+            });
+            if !reachable {
+                let mut objects = vec![ObjectRef::Delivery(j)];
+                objects.extend(scene.obstacles.iter().enumerate().filter_map(|(k, o)| {
+                    let near = scene.end_effectors.iter().any(|ee| {
+                        Aabb::from_center_size(centre + grasp_offset_off(ee, d), ee.size)
+                            .penetration_depth(&o.aabb())
+                            > SCENE_TOLERANCE_M
+                    });
+                    near.then_some(ObjectRef::Obstacle(k))
+                }));
+                reasons.push(Reason {
+                    kind: ReasonKind::Unreachable,
+                    message: format!(
+                        "no gripper can grasp \"{}\" at its {place}: {}",
+                        d.name,
+                        why.join("; ")
+                    ),
+                    objects,
+                });
+            }
+        }
+    }
+}
+
+fn target_cycles(scene: &Scene, reasons: &mut Vec<Reason>) {
+    if scene.end_effectors.len() != 1 {
+        // Two grippers can hold one delivery up while the other is placed: cycles are solvable.
+        return;
+    }
+    let n = scene.deliveries.len();
+    // blocks[j] = deliveries that stand on j's target at the start.
+    let blocks: Vec<Vec<usize>> = (0..n)
+        .map(|j| {
+            let target = scene.deliveries[j].target_box();
+            (0..n)
+                .filter(|&k| {
+                    k != j
+                        && target.penetration_depth(&scene.deliveries[k].start_box())
+                            > SCENE_TOLERANCE_M
+                })
+                .collect()
+        })
+        .collect();
+    // Depth-first search for cycles; report each once, starting from its smallest index.
+    let mut seen: Vec<Vec<usize>> = Vec::new();
+    for start in 0..n {
+        let mut stack = vec![(start, vec![start])];
+        while let Some((j, path)) = stack.pop() {
+            for &k in &blocks[j] {
+                if k == start {
+                    let mut cycle = path.clone();
+                    let min_pos = cycle
+                        .iter()
+                        .enumerate()
+                        .min_by_key(|(_, &v)| v)
+                        .map_or(0, |(p, _)| p);
+                    cycle.rotate_left(min_pos);
+                    if !seen.contains(&cycle) {
+                        seen.push(cycle);
+                    }
+                } else if k > start && !path.contains(&k) {
+                    let mut next = path.clone();
+                    next.push(k);
+                    stack.push((k, next));
+                }
+            }
+        }
+    }
+    for cycle in seen {
+        let names: Vec<&str> = cycle
+            .iter()
+            .map(|&j| scene.deliveries[j].name.as_str())
+            .collect();
+        let chain: Vec<String> = cycle
+            .iter()
+            .zip(cycle.iter().cycle().skip(1))
+            .map(|(&a, &b)| {
+                format!(
+                    "\"{}\"'s target is occupied by \"{}\"",
+                    scene.deliveries[a].name, scene.deliveries[b].name
+                )
+            })
+            .collect();
+        reasons.push(Reason {
+            kind: ReasonKind::TargetCycle { cycle: cycle.clone() },
+            message: format!(
+                "the targets form a cycle ({}): {}. A delivery is put down only on its target and one gripper holds one delivery, so the first of them to be placed finds its target occupied; move a target, or add a gripper",
+                names.join(" → "),
+                chain.join(", ")
+            ),
+            objects: cycle.iter().map(|&j| ObjectRef::Delivery(j)).collect(),
+        });
+    }
+}
