@@ -145,7 +145,15 @@ fn infeasible_exits_3_and_time_limit_exits_4() {
         "{}",
         stderr(&out)
     );
-    let out = pickmilp(&["solve", "--solver", "microlp", "--time-limit", "0.3"]);
+    // Without the constructive start, microlp finds no plan for two boxes over a wall in 0.3 s.
+    let out = pickmilp(&[
+        "solve",
+        "--plain",
+        "--solver",
+        "microlp",
+        "--time-limit",
+        "0.3",
+    ]);
     assert_eq!(code(&out), 4, "{}", stderr(&out));
 }
 

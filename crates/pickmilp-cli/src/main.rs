@@ -77,10 +77,15 @@ struct ModelArgs {
     /// Build the model exactly as printed in the paper (no pick/place fix, J_route weight 1).
     #[arg(long)]
     paper_exact: bool,
-    /// The fast exact mode: bounds from distances and speeds, a constructive plan as the MIP
-    /// start, and the horizon cut to its completion step (same optimum).
+    /// Solve the model as built, without the fast exact mode (bounds from distances and
+    /// speeds, a constructive plan as the MIP start, the horizon cut to its completion step).
+    /// Both give the same optimum; the fast mode is the default because it is faster.
     #[arg(long)]
-    fast: bool,
+    plain: bool,
+    /// Find the earliest completion step first (bisection on feasibility), then the shortest
+    /// motion at that step (exact).
+    #[arg(long, conflicts_with = "plain")]
+    lexicographic: bool,
 }
 
 #[derive(Subcommand)]
@@ -273,7 +278,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 model: ModelOptions {
                     model: model.model.into(),
                     paper_exact: model.paper_exact,
-                    tightened: model.fast,
+                    tightened: !model.plain,
                     horizon: None,
                 },
                 solver,
@@ -283,7 +288,8 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     mip_rel_gap: mip_gap,
                     ..SolveOptions::default()
                 },
-                constructive_start: model.fast,
+                constructive_start: !model.plain,
+                lexicographic: model.lexicographic,
             };
             let plan = pickmilp::solve(&scene, &request, &mut |_| {}).map_err(|e| match e {
                 pickmilp::PlanError::Scene(e) => Failure::invalid(e),
@@ -367,7 +373,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let options = ModelOptions {
                 model: model.model.into(),
                 paper_exact: model.paper_exact,
-                tightened: model.fast,
+                tightened: !model.plain,
                 horizon: None,
             };
             let f = formulation::build(&scene_value, options).map_err(Failure::invalid)?;

@@ -17,6 +17,7 @@ pub mod formulation;
 pub mod geometry;
 pub mod heuristic;
 pub mod instances;
+pub mod lexicographic;
 pub mod milp;
 pub mod plan;
 pub mod presets;
@@ -57,6 +58,9 @@ pub struct SolveRequest {
     /// completion step becomes the horizon and the plan the MIP start. Exact: the optimum is
     /// the one of the full horizon.
     pub constructive_start: bool,
+    /// Solve in two phases ([`lexicographic`]): the earliest completion step first, then the
+    /// distance with the horizon fixed there. Exact.
+    pub lexicographic: bool,
 }
 
 impl Default for SolveRequest {
@@ -66,6 +70,7 @@ impl Default for SolveRequest {
             solver: SolverKind::default_for_build(),
             options: SolveOptions::default(),
             constructive_start: false,
+            lexicographic: false,
         }
     }
 }
@@ -103,6 +108,7 @@ pub fn solve(
             return Ok(plan);
         }
     }
+    let mut known_feasible = None;
     if request.constructive_start {
         if let Some((steps, completion)) = heuristic::constructive_plan(scene, scene.steps()) {
             let short = ModelOptions {
@@ -112,11 +118,27 @@ pub fn solve(
             let candidate = formulation::build(scene, short)?;
             if let Some(start) = formulation::assignment(scene, &candidate, &steps[..=completion]) {
                 formulation = candidate;
-                options.mip_start = Some(start);
+                options.mip_start = Some(start.clone());
+                known_feasible = Some((completion, start));
             }
         }
     }
-    let solution = backend.solve(&formulation.milp, &options, progress)?;
+    let solution = if request.lexicographic {
+        let lower = bounds::step_bounds(scene).completion;
+        let (f, solution, _) = lexicographic::solve(
+            scene,
+            request.model,
+            backend.as_ref(),
+            &request.options,
+            lower,
+            known_feasible,
+            progress,
+        )?;
+        formulation = f;
+        solution
+    } else {
+        backend.solve(&formulation.milp, &options, progress)?
+    };
     let mut plan = plan::extract(scene, &formulation, &solution, request.solver);
     if let Some(values) = solution
         .values

@@ -34,6 +34,7 @@ fn run(scene: &Scene, model: Model, paper_exact: bool, solver: SolverKind, gap: 
             ..SolveOptions::default()
         },
         constructive_start: false,
+        lexicographic: false,
     };
     solve(scene, &request, &mut |_| {}).expect("solve runs")
 }
@@ -242,6 +243,7 @@ fn time_limit_without_a_plan_is_reported_as_such() {
             ..SolveOptions::default()
         },
         constructive_start: false,
+        lexicographic: false,
     };
     let plan = solve(&scene, &request, &mut |_| {}).expect("runs");
     assert_eq!(plan.status, SolveStatus::TimeLimit);
@@ -292,6 +294,7 @@ fn tightened_models_keep_the_optimum() {
                 ..SolveOptions::default()
             },
             constructive_start: true,
+            lexicographic: false,
         };
         let tight = solve(&scene, &request, &mut |_| {}).expect("solves");
         let (a, b) = (
@@ -305,4 +308,99 @@ fn tightened_models_keep_the_optimum() {
             "{name}: a shorter horizon has fewer binaries"
         );
     }
+}
+
+#[test]
+fn the_constructive_plan_is_verified_and_a_valid_mip_start() {
+    // Where nothing can be lifted over everything, the heuristic gives up, as documented.
+    for name in ["low-shelf", "tall-wall"] {
+        let scene = load(name);
+        assert!(
+            pickmilp::heuristic::constructive_plan(&scene, scene.steps()).is_none(),
+            "{name}"
+        );
+    }
+    for name in [
+        "two-deliveries-wall",
+        "three-deliveries",
+        "one-delivery",
+        "lift-through",
+    ] {
+        let scene = load(name);
+        let (steps, completion) = pickmilp::heuristic::constructive_plan(&scene, scene.steps())
+            .unwrap_or_else(|| panic!("{name}: no constructive plan"));
+        assert!(
+            completion >= pickmilp::bounds::step_bounds(&scene).completion,
+            "{name}"
+        );
+        // As a plan of the scene, it passes the verifier.
+        let plan = Plan {
+            format: pickmilp::plan::PLAN_FORMAT.into(),
+            status: SolveStatus::Feasible,
+            model: Model::Hard,
+            paper_exact: false,
+            solver: SolverKind::Highs,
+            dt: scene.planning.dt,
+            objective: None,
+            j_time: Some(completion as f64 / (scene.steps() + 1) as f64),
+            j_dist: None,
+            j_route: None,
+            completion_step: Some(completion),
+            stats: Default::default(),
+            verified: false,
+            violations: Vec::new(),
+            reasons: Vec::new(),
+            message: None,
+            steps: steps.clone(),
+        };
+        let verdict = pickmilp::verify(&scene, &plan);
+        assert!(verdict.is_valid(), "{name}: {:?}", verdict.violations);
+        // As a MIP start, it satisfies every row of every model with the horizon cut to it.
+        for model in [Model::Baseline, Model::Hard, Model::HardSoft] {
+            let f = formulation::build(
+                &scene,
+                ModelOptions {
+                    model,
+                    paper_exact: false,
+                    tightened: true,
+                    horizon: Some(completion),
+                },
+            )
+            .expect("builds");
+            let x = formulation::assignment(&scene, &f, &steps[..=completion]);
+            assert!(
+                x.is_some(),
+                "{name} {model:?}: the constructive plan is not a MIP start"
+            );
+        }
+    }
+}
+
+#[test]
+fn lexicographic_solving_finds_the_same_optimum() {
+    let scene = load("two-grippers");
+    let plain = run(&scene, Model::Hard, false, SolverKind::Highs, 1e-6);
+    let request = SolveRequest {
+        model: ModelOptions {
+            model: Model::Hard,
+            paper_exact: false,
+            tightened: true,
+            horizon: None,
+        },
+        solver: SolverKind::Highs,
+        options: SolveOptions {
+            mip_rel_gap: 1e-6,
+            ..SolveOptions::default()
+        },
+        constructive_start: true,
+        lexicographic: true,
+    };
+    let lex = solve(&scene, &request, &mut |_| {}).expect("solves");
+    verified(&lex);
+    assert_eq!(lex.completion_step, plain.completion_step);
+    let (a, b) = (
+        plain.objective.unwrap_or(f64::NAN),
+        lex.objective.unwrap_or(f64::NAN),
+    );
+    assert!((a - b).abs() <= 1e-5, "{a} vs {b}");
 }

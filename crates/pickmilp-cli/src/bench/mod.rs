@@ -42,7 +42,8 @@ pub struct BenchArgs {
     #[arg(long, conflicts_with = "variants")]
     paper_exact: bool,
     /// Variants, comma-separated: fixed (this project's default), paper (as printed), tight
-    /// (fixed plus the bounds distances and speeds imply).
+    /// (fixed plus bounds, constructive start and horizon cut: --fast), lex (tight, solved
+    /// lexicographically).
     #[arg(long, value_delimiter = ',')]
     variants: Option<Vec<String>>,
     /// Backend: highs or microlp.
@@ -81,8 +82,11 @@ enum Variant {
     Fixed,
     /// The equations as printed in the paper.
     Paper,
-    /// `Fixed` plus the bounds distances and speeds imply (`ModelOptions::tightened`).
+    /// `Fixed` plus the bounds distances and speeds imply, the constructive MIP start and the
+    /// horizon cut (`--fast`).
     Tight,
+    /// `Tight`, solved lexicographically (`--fast --lexicographic`).
+    Lex,
 }
 
 impl Variant {
@@ -91,6 +95,7 @@ impl Variant {
             Variant::Fixed => "fixed",
             Variant::Paper => "paper",
             Variant::Tight => "tight",
+            Variant::Lex => "lex",
         }
     }
 
@@ -109,6 +114,7 @@ struct Job {
     scene: pickmilp::Scene,
     model: ModelOptions,
     constructive_start: bool,
+    lexicographic: bool,
 }
 
 /// The settings of a run, as the summary reports them.
@@ -205,6 +211,7 @@ fn solve_job(
         solver,
         options: options.clone(),
         constructive_start: job.constructive_start,
+        lexicographic: job.lexicographic,
     };
     let mut progress = Vec::new();
     let plan = pickmilp::solve(&job.scene, &request, &mut |p| {
@@ -281,7 +288,7 @@ fn prepare(args: &BenchArgs) -> anyhow::Result<Prepared> {
             .iter()
             .map(|s| {
                 Variant::from_name(s).with_context(|| {
-                    format!("--variants: unknown variant {s:?} (fixed, paper, tight)")
+                    format!("--variants: unknown variant {s:?} (fixed, paper, tight, lex)")
                 })
             })
             .collect::<anyhow::Result<_>>()?,
@@ -393,10 +400,11 @@ fn execute(
                             model: ModelOptions {
                                 model,
                                 paper_exact: variant == Variant::Paper,
-                                tightened: variant == Variant::Tight,
+                                tightened: matches!(variant, Variant::Tight | Variant::Lex),
                                 horizon: None,
                             },
-                            constructive_start: variant == Variant::Tight,
+                            constructive_start: matches!(variant, Variant::Tight | Variant::Lex),
+                            lexicographic: variant == Variant::Lex,
                         });
                     }
                 }

@@ -66,7 +66,7 @@ fn deliveries_name(d: usize) -> String {
 }
 
 fn variant_rank(variant: &str) -> usize {
-    ["fixed", "tight", "paper"]
+    ["fixed", "tight", "lex", "paper"]
         .iter()
         .position(|v| *v == variant)
         .unwrap_or(9)
@@ -175,7 +175,7 @@ pub fn write_report(
         settings.solver, settings.threads, settings.time_limit, settings.mip_gap
     );
     let _ = writeln!(md, "- Instances: seed {}; starts x ∈ [0.05, 0.30], targets x ∈ [0.50, 0.75], |y| ≤ 0.20 m, boxes 5 cm at least 1 cm apart; gripper, wall and workspace of the default scene; dt 0.5 s, speed bound (0.40, 0.20, 0.20) m/s, α = 1", settings.seed);
-    let _ = writeln!(md, "- Variants: `fixed` is this project's default model (pick/place gap closed, J_route scaled below J_time); `(paper)` is the model as printed (the Baseline is the same in both); `(tight)` is `fixed` plus the bounds that distances and speed limits imply (exact: same optimum).");
+    let _ = writeln!(md, "- Variants: `fixed` is this project's default model (pick/place gap closed, J_route scaled below J_time); `(paper)` is the model as printed (the Baseline is the same in both); `(tight)` is `fixed` with the fast exact mode (bounds from distances and speeds, a constructive MIP start, the horizon cut to its completion); `(lex)` is `tight` solved lexicographically (earliest completion first). Both keep the optimum.");
     if settings.jobs > 1 {
         let _ = writeln!(md, "\n> **Warning:** {} solves ran at once on {} cores: the timings are contended and not comparable with one-at-a-time runs.", settings.jobs, std::thread::available_parallelism().map_or(0, |n| n.get()));
     }
@@ -258,8 +258,9 @@ pub fn write_report(
             per_label.insert(label(m, v), rs);
         }
         // Reductions against Baseline.
-        if let Some(base) = per_label.get("baseline") {
-            let base_secs: Vec<f64> = base.iter().map(|r| r.seconds).collect();
+        if let Some(fixed_base) = per_label.get("baseline") {
+            // Each variant is compared with the Baseline of the same variant where there is one.
+            let base_of = |v: &str| per_label.get(&label("baseline", v)).unwrap_or(fixed_base);
             let bin = |rs: &[&ResultRow]| {
                 mean(
                     &rs.iter()
@@ -274,11 +275,13 @@ pub fn write_report(
                         .collect::<Vec<_>>(),
                 )
             };
-            let _ = writeln!(md, "\nAgainst Baseline (ours vs the paper's Gurobi figures; \"yes\" = within {AGREEMENT_PP} percentage points):\n");
+            let _ = writeln!(md, "\nAgainst Baseline of the same variant (ours vs the paper's Gurobi figures; \"yes\" = within {AGREEMENT_PP} percentage points):\n");
             let _ = writeln!(md, "| model | binaries | paper | agree | time (median) | paper | agree | LP iterations (mean) | paper | agree |");
             let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|");
             for (m, v) in labs.iter().filter(|(m, _)| m != "baseline") {
                 let rs = &per_label[&label(m, v)];
+                let base = base_of(v);
+                let base_secs: Vec<f64> = base.iter().map(|r| r.seconds).collect();
                 let secs: Vec<f64> = rs.iter().map(|r| r.seconds).collect();
                 let ours = (
                     pct(bin(rs), bin(base)),
