@@ -74,7 +74,8 @@ struct ModelArgs {
     /// The model (default: hard, the paper's Hard model with the pick/place fix).
     #[arg(long, value_enum, default_value = "hard")]
     model: ModelArg,
-    /// Build the model exactly as printed in the paper (no pick/place fix, J_route weight 1).
+    /// Build the model exactly as printed in the paper (no pick/place fix, J_route weight 1),
+    /// and solve it as built (implies --plain).
     #[arg(long)]
     paper_exact: bool,
     /// Solve the model as built, without the fast exact mode (bounds from distances and
@@ -86,6 +87,13 @@ struct ModelArgs {
     /// motion at that step (exact).
     #[arg(long, conflicts_with = "plain")]
     lexicographic: bool,
+}
+
+impl ModelArgs {
+    /// Whether the fast exact mode applies: not asked away, and not the printed model.
+    fn is_fast(&self) -> bool {
+        !self.plain && !self.paper_exact
+    }
 }
 
 #[derive(Subcommand)]
@@ -278,7 +286,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 model: ModelOptions {
                     model: model.model.into(),
                     paper_exact: model.paper_exact,
-                    tightened: !model.plain,
+                    tightened: model.is_fast(),
                     horizon: None,
                 },
                 solver,
@@ -288,7 +296,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     mip_rel_gap: mip_gap,
                     ..SolveOptions::default()
                 },
-                constructive_start: !model.plain,
+                constructive_start: model.is_fast(),
                 lexicographic: model.lexicographic,
             };
             let plan = pickmilp::solve(&scene, &request, &mut |_| {}).map_err(|e| match e {
@@ -373,7 +381,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let options = ModelOptions {
                 model: model.model.into(),
                 paper_exact: model.paper_exact,
-                tightened: !model.plain,
+                tightened: model.is_fast(),
                 horizon: None,
             };
             let f = formulation::build(&scene_value, options).map_err(Failure::invalid)?;

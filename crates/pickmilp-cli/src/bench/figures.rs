@@ -5,7 +5,7 @@ use std::path::Path;
 use plotters::coord::ranged1d::SegmentValue;
 use plotters::prelude::*;
 
-use super::stats::{kde, mean_ci99, mean_gap_curve, GapTrace};
+use super::stats::{kde, mean_ci99, mean_gap_curve, quantile, GapTrace};
 
 /// Figure size in pixels.
 const SIZE: (u32, u32) = (800, 520);
@@ -14,14 +14,19 @@ const TITLE: (&str, u32) = ("sans-serif", 22);
 
 type DrawResult = Result<(), Box<dyn std::error::Error>>;
 
+/// Ten distinct colours (matplotlib's tab10): a run has up to nine model variants.
 fn colour(i: usize) -> RGBColor {
-    const COLOURS: [RGBColor; 6] = [
+    const COLOURS: [RGBColor; 10] = [
         RGBColor(31, 119, 180),
         RGBColor(255, 127, 14),
         RGBColor(44, 160, 44),
         RGBColor(214, 39, 40),
         RGBColor(148, 103, 189),
         RGBColor(140, 86, 75),
+        RGBColor(227, 119, 194),
+        RGBColor(127, 127, 127),
+        RGBColor(188, 189, 34),
+        RGBColor(23, 190, 207),
     ];
     COLOURS[i % COLOURS.len()]
 }
@@ -50,7 +55,9 @@ fn upper(max: f64) -> f64 {
     }
 }
 
-/// Boxplot of a value per series (Fig. 6/7, panel 1).
+/// Boxplot of a value per series (Fig. 6/7, panel 1): the box spans the quartiles, the line
+/// is the median, the whiskers reach the most extreme values within 1.5 IQR of the box, and
+/// the points beyond are drawn one by one.
 pub fn boxplot(path: &Path, title: &str, y_desc: &str, series: &[Series<'_>]) -> DrawResult {
     let root = SVGBackend::new(path, SIZE).into_drawing_area();
     root.fill(&WHITE)?;
@@ -64,7 +71,7 @@ pub fn boxplot(path: &Path, title: &str, y_desc: &str, series: &[Series<'_>]) ->
         .margin(15)
         .x_label_area_size(40)
         .y_label_area_size(70)
-        .build_cartesian_2d(category_range(n), 0.0f32..upper(max) as f32)?;
+        .build_cartesian_2d(category_range(n), 0.0..upper(max))?;
     chart
         .configure_mesh()
         .disable_x_mesh()
@@ -78,15 +85,78 @@ pub fn boxplot(path: &Path, title: &str, y_desc: &str, series: &[Series<'_>]) ->
         })
         .draw()?;
     for (i, s) in series.iter().enumerate() {
-        if s.values.is_empty() {
+        let (Some(q1), Some(med), Some(q3)) = (
+            quantile(&s.values, 0.25),
+            quantile(&s.values, 0.5),
+            quantile(&s.values, 0.75),
+        ) else {
             continue;
-        }
-        let q = Quartiles::new(&s.values);
-        chart.draw_series(std::iter::once(
-            Boxplot::new_vertical(SegmentValue::CenterOf(i), &q)
-                .width(40)
-                .style(colour(i)),
-        ))?;
+        };
+        let iqr = q3 - q1;
+        let inside = |v: &f64| *v >= q1 - 1.5 * iqr && *v <= q3 + 1.5 * iqr;
+        let lo = s
+            .values
+            .iter()
+            .copied()
+            .filter(inside)
+            .fold(f64::INFINITY, f64::min)
+            .min(q1);
+        let hi = s
+            .values
+            .iter()
+            .copied()
+            .filter(inside)
+            .fold(f64::NEG_INFINITY, f64::max)
+            .max(q3);
+        let c = colour(i);
+        let mut body = Rectangle::new(
+            [
+                (SegmentValue::Exact(i), q1),
+                (SegmentValue::Exact(i + 1), q3),
+            ],
+            c.mix(0.25).filled(),
+        );
+        body.set_margin(0, 0, 20, 20);
+        let mut outline = Rectangle::new(
+            [
+                (SegmentValue::Exact(i), q1),
+                (SegmentValue::Exact(i + 1), q3),
+            ],
+            c.stroke_width(2),
+        );
+        outline.set_margin(0, 0, 20, 20);
+        let half_line = 0.004 * upper(max);
+        let mut median = Rectangle::new(
+            [
+                (SegmentValue::Exact(i), med - half_line),
+                (SegmentValue::Exact(i + 1), med + half_line),
+            ],
+            c.filled(),
+        );
+        median.set_margin(0, 0, 20, 20);
+        chart.draw_series([body, outline, median])?;
+        chart.draw_series([
+            PathElement::new(
+                vec![
+                    (SegmentValue::CenterOf(i), q3),
+                    (SegmentValue::CenterOf(i), hi),
+                ],
+                c.stroke_width(2),
+            ),
+            PathElement::new(
+                vec![
+                    (SegmentValue::CenterOf(i), q1),
+                    (SegmentValue::CenterOf(i), lo),
+                ],
+                c.stroke_width(2),
+            ),
+        ])?;
+        chart.draw_series(
+            s.values
+                .iter()
+                .filter(|v| !inside(v))
+                .map(|&v| Circle::new((SegmentValue::CenterOf(i), v), 3, c.filled())),
+        )?;
     }
     root.present()?;
     Ok(())

@@ -179,7 +179,7 @@ pub fn write_report(
     if settings.jobs > 1 {
         let _ = writeln!(md, "\n> **Warning:** {} solves ran at once on {} cores: the timings are contended and not comparable with one-at-a-time runs.", settings.jobs, std::thread::available_parallelism().map_or(0, |n| n.get()));
     }
-    let _ = writeln!(md, "\nTime is the wall-clock time of the solve; a solve that hit the limit counts at its time. Binaries after presolve are HiGHS's count (– for other backends). Every plan was checked by the independent verifier.\n");
+    let _ = writeln!(md, "\nTime is the wall-clock time of the solve; a solve that hit the limit counts at its time, and a time reduction is left out (–) where fewer than half of the solves of either side were optimal. Binaries after presolve are HiGHS's count (– for other backends). Every plan was checked by the independent verifier.\n");
 
     let mut deliveries: Vec<usize> = rows.iter().map(|r| r.deliveries).collect();
     deliveries.sort_unstable();
@@ -202,7 +202,7 @@ pub fn write_report(
             .collect();
         let labs = labels(&main);
         let _ = writeln!(md, "## {}, N_stp = {main_steps}\n", deliveries_name(d));
-        let _ = writeln!(md, "| model | solves | optimal | feasible only | no plan | infeasible | failed verification | time median [q1, q3] (s) | first plan median (s) | binaries | binaries presolved | LP iterations median | nodes median | J_time mean |");
+        let _ = writeln!(md, "| model | solves | optimal | feasible only | no plan | infeasible | failed verification | time median [q1, q3] (s) | first plan median (s) | binaries | binaries presolved | LP iterations median | nodes median | J_time mean (verified plans) |");
         let _ = writeln!(
             md,
             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
@@ -231,7 +231,7 @@ pub fn write_report(
                 .collect();
             let jt: Vec<f64> = rs
                 .iter()
-                .filter(|r| r.is_optimal())
+                .filter(|r| r.verified)
                 .filter_map(|r| r.j_time)
                 .collect();
             let count = |f: &dyn Fn(&ResultRow) -> bool| rs.iter().filter(|r| f(r)).count();
@@ -283,9 +283,18 @@ pub fn write_report(
                 let base = base_of(v);
                 let base_secs: Vec<f64> = base.iter().map(|r| r.seconds).collect();
                 let secs: Vec<f64> = rs.iter().map(|r| r.seconds).collect();
+                // Times of solves stopped by the limit compare nothing: say so instead.
+                let mostly_optimal = |rows: &[&ResultRow]| {
+                    2 * rows.iter().filter(|r| r.is_optimal()).count() >= rows.len()
+                };
+                let time_change = if mostly_optimal(rs) && mostly_optimal(base) {
+                    pct(median(&secs), median(&base_secs))
+                } else {
+                    None
+                };
                 let ours = (
                     pct(bin(rs), bin(base)),
-                    pct(median(&secs), median(&base_secs)),
+                    time_change,
                     pct(iters(rs), iters(base)),
                 );
                 let paper = PAPER_REDUCTIONS
