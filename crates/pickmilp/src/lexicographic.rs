@@ -98,44 +98,22 @@ pub fn solve(
                     break;
                 }
             }
-            SolveStatus::Infeasible => {
-                if c >= hi {
-                    // Not even the longest horizon is feasible.
-                    let stats = SolveStats {
-                        seconds: started.elapsed().as_secs_f64(),
-                        ..totals.clone()
-                    };
-                    return Ok((
-                        probe,
-                        MilpSolution {
-                            status: SolveStatus::Infeasible,
-                            values: None,
-                            objective: None,
-                            stats,
-                            message: None,
-                        },
-                        phases,
-                    ));
-                }
-                lo = c + 1;
-            }
+            SolveStatus::Infeasible if c < hi => lo = c + 1,
+            // Not even the longest horizon is feasible, or out of time, or an error: that is
+            // the solve's outcome.
             other => {
-                // Out of time or an error: report it as the solve's outcome.
                 let stats = SolveStats {
                     seconds: started.elapsed().as_secs_f64(),
-                    ..totals.clone()
+                    ..totals
                 };
-                return Ok((
-                    probe,
-                    MilpSolution {
-                        status: other,
-                        values: None,
-                        objective: None,
-                        stats,
-                        message: result.message,
-                    },
-                    phases,
-                ));
+                let solution = MilpSolution {
+                    status: other,
+                    values: None,
+                    objective: None,
+                    stats,
+                    message: result.message,
+                };
+                return Ok((probe, solution, phases));
             }
         }
     }

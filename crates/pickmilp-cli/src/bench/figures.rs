@@ -55,6 +55,44 @@ fn upper(max: f64) -> f64 {
     }
 }
 
+/// The coordinates of a chart with one category per series along x and values along y.
+type CategoryCoords = Cartesian2d<
+    plotters::coord::ranged1d::SegmentedCoord<plotters::coord::types::RangedCoordusize>,
+    plotters::coord::types::RangedCoordf64,
+>;
+
+/// A chart over [`CategoryCoords`] drawn into an SVG.
+type CategoryChart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, CategoryCoords>;
+
+/// A chart with one category per series along x (labelled with the series' labels) and
+/// values from 0 to a little above `max` along y.
+fn category_chart<'a, 'b>(
+    root: &'a DrawingArea<SVGBackend<'b>, plotters::coord::Shift>,
+    title: &str,
+    y_desc: &str,
+    series: &[Series<'_>],
+    max: f64,
+) -> Result<CategoryChart<'a, 'b>, Box<dyn std::error::Error>> {
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, TITLE)
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(80)
+        .build_cartesian_2d(category_range(series.len()), 0.0..upper(max))?;
+    let labels: Vec<String> = series.iter().map(|s| s.label.to_string()).collect();
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_desc("model")
+        .y_desc(y_desc)
+        .x_label_formatter(&|v| match v {
+            SegmentValue::CenterOf(i) => labels.get(*i).cloned().unwrap_or_default(),
+            _ => String::new(),
+        })
+        .draw()?;
+    Ok(chart)
+}
+
 /// Boxplot of a value per series (Fig. 6/7, panel 1): the box spans the quartiles, the line
 /// is the median, the whiskers reach the most extreme values within 1.5 IQR of the box, and
 /// the points beyond are drawn one by one.
@@ -65,25 +103,7 @@ pub fn boxplot(path: &Path, title: &str, y_desc: &str, series: &[Series<'_>]) ->
         .iter()
         .flat_map(|s| s.values.iter().copied())
         .fold(0.0, f64::max);
-    let n = series.len();
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, TITLE)
-        .margin(15)
-        .x_label_area_size(40)
-        .y_label_area_size(70)
-        .build_cartesian_2d(category_range(n), 0.0..upper(max))?;
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .x_desc("model")
-        .y_desc(y_desc)
-        .x_label_formatter(&|v| match v {
-            SegmentValue::CenterOf(i) => series
-                .get(*i)
-                .map_or(String::new(), |s| s.label.to_string()),
-            _ => String::new(),
-        })
-        .draw()?;
+    let mut chart = category_chart(&root, title, y_desc, series, max)?;
     for (i, s) in series.iter().enumerate() {
         let (Some(q1), Some(med), Some(q3)) = (
             quantile(&s.values, 0.25),
@@ -290,25 +310,7 @@ pub fn bars_ci(path: &Path, title: &str, y_desc: &str, series: &[Series<'_>]) ->
         .map(|s| mean_ci99(&s.values).unwrap_or((0.0, 0.0)))
         .collect();
     let max = stats.iter().map(|(m, h)| m + h).fold(0.0, f64::max);
-    let n = series.len();
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, TITLE)
-        .margin(15)
-        .x_label_area_size(40)
-        .y_label_area_size(80)
-        .build_cartesian_2d(category_range(n), 0.0..upper(max))?;
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .x_desc("model")
-        .y_desc(y_desc)
-        .x_label_formatter(&|v| match v {
-            SegmentValue::CenterOf(i) => series
-                .get(*i)
-                .map_or(String::new(), |s| s.label.to_string()),
-            _ => String::new(),
-        })
-        .draw()?;
+    let mut chart = category_chart(&root, title, y_desc, series, max)?;
     for (i, &(m, hw)) in stats.iter().enumerate() {
         let c = colour(i);
         let mut bar = Rectangle::new(
