@@ -1,4 +1,4 @@
-//! `cargo xtask`: the developer and CI entry points.
+//! `cargo xtask`: the developer and CI entry points (`solve`, `test`, `setup`).
 //!
 //! `cargo xtask test` runs every check CI runs, in order, and stops at the first failure:
 //! it installs what a fresh machine lacks (the wasm32 target, rustfmt and clippy, and as
@@ -21,8 +21,9 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("test") => test(),
         Some("setup") => setup(),
+        Some("solve") => solve(&args[1..]),
         _ => {
-            eprintln!("usage: cargo xtask <test|setup>\n  test   every check CI runs (fmt, clippy, wasm32, layering, tests)\n  setup  install what a fresh machine lacks");
+            eprintln!("usage: cargo xtask <solve|test|setup>\n  solve [ARGS]  install what is missing, then `pickmilp solve ARGS` (release build)\n  test          every check CI runs (fmt, clippy, wasm32, layering, tests)\n  setup         install what a fresh machine lacks");
             Err("unknown command".into())
         }
     };
@@ -152,6 +153,34 @@ fn check_layering() -> Result {
         Err(format!(
             "layering: the core crate must not depend on {offending:?}"
         ))
+    }
+}
+
+/// Installs what is missing, then runs `pickmilp solve` with `args` (the README's first
+/// command: on the bundled default scene when no scene is given).
+fn solve(args: &[String]) -> Result {
+    setup()?;
+    let mut cmd = vec![
+        "run",
+        "--release",
+        "--quiet",
+        "-p",
+        "pickmilp-cli",
+        "--",
+        "solve",
+    ];
+    cmd.extend(args.iter().map(String::as_str));
+    eprintln!("+ cargo {}", cmd.join(" "));
+    let status = Command::new("cargo")
+        .args(&cmd)
+        .status()
+        .map_err(|e| format!("cannot run cargo: {e}"))?;
+    // Pass pickmilp's exit code through: it is part of its contract (2 invalid input, 3
+    // infeasible, 4 no plan in time, 5 failed verification).
+    match status.code() {
+        Some(0) => Ok(()),
+        Some(code) => std::process::exit(code),
+        None => Err(format!("pickmilp was stopped ({status})")),
     }
 }
 
