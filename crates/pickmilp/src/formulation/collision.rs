@@ -260,6 +260,25 @@ fn link(b: &mut Builder<'_>, group: Group, dlv_pair: usize, j: usize, ee_pairs: 
             let y = Affine::col(pair.z[r][t]);
             let face = region.face.ident();
             let mut ands = Vec::new();
+            if !b.options.paper_exact {
+                // Only the forcing half of Eq. (31)/(32) matters: y = 1 confines the delivery
+                // and costs nothing, so any solution with a larger y stays a solution, at the
+                // same cost, when y is lowered to what the grippers force. The printed
+                // equality's y ≤ z, y ≤ θ, y ≤ Σ w (and the auxiliaries w) therefore leave the
+                // optimum unchanged; we keep y ≥ z_i + θ_i − 1 for each gripper i.
+                for (i, &ee_pair) in ee_pairs.iter().enumerate() {
+                    let Some(gz) = face_col(b, ee_pair, region.face, t) else {
+                        continue;
+                    };
+                    let theta = held(b, i, j, t);
+                    let name = format!("{prefix}_{face}_i{i}_t{t}");
+                    let forced = Affine::col(gz)
+                        .plus(&theta, 1.0)
+                        .plus(&Affine::constant(-1.0), 1.0);
+                    b.row(group, name, y.clone(), Sense::Ge, forced);
+                }
+                continue;
+            }
             for (i, &ee_pair) in ee_pairs.iter().enumerate() {
                 let theta = held(b, i, j, t);
                 let Some(gz) = face_col(b, ee_pair, region.face, t) else {
