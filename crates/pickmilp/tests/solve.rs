@@ -39,6 +39,25 @@ fn run(scene: &Scene, model: Model, paper_exact: bool, solver: SolverKind, gap: 
     solve(scene, &request, &mut |_| {}).expect("solve runs")
 }
 
+/// The fast exact mode on the Hard model with HiGHS, optionally lexicographic.
+fn fast_request(gap: f64, lexicographic: bool) -> SolveRequest {
+    SolveRequest {
+        model: ModelOptions {
+            model: Model::Hard,
+            paper_exact: false,
+            tightened: true,
+            horizon: None,
+        },
+        solver: SolverKind::Highs,
+        options: SolveOptions {
+            mip_rel_gap: gap,
+            ..SolveOptions::default()
+        },
+        constructive_start: true,
+        lexicographic,
+    }
+}
+
 fn verified(plan: &Plan) -> &Plan {
     assert_eq!(plan.status, SolveStatus::Optimal, "{:?}", plan.message);
     assert!(
@@ -281,21 +300,7 @@ fn tightened_models_keep_the_optimum() {
     for name in ["one-delivery", "low-shelf", "two-grippers", "tall-wall"] {
         let scene = load(name);
         let plain = run(&scene, Model::Hard, false, SolverKind::Highs, 1e-7);
-        let request = SolveRequest {
-            model: ModelOptions {
-                model: Model::Hard,
-                paper_exact: false,
-                tightened: true,
-                horizon: None,
-            },
-            solver: SolverKind::Highs,
-            options: SolveOptions {
-                mip_rel_gap: 1e-7,
-                ..SolveOptions::default()
-            },
-            constructive_start: true,
-            lexicographic: false,
-        };
+        let request = fast_request(1e-7, false);
         let tight = solve(&scene, &request, &mut |_| {}).expect("solves");
         let (a, b) = (
             verified(&plain).objective.unwrap_or(f64::NAN),
@@ -380,21 +385,7 @@ fn the_constructive_plan_is_verified_and_a_valid_mip_start() {
 fn lexicographic_solving_finds_the_same_optimum() {
     let scene = load("two-grippers");
     let plain = run(&scene, Model::Hard, false, SolverKind::Highs, 1e-6);
-    let request = SolveRequest {
-        model: ModelOptions {
-            model: Model::Hard,
-            paper_exact: false,
-            tightened: true,
-            horizon: None,
-        },
-        solver: SolverKind::Highs,
-        options: SolveOptions {
-            mip_rel_gap: 1e-6,
-            ..SolveOptions::default()
-        },
-        constructive_start: true,
-        lexicographic: true,
-    };
+    let request = fast_request(1e-6, true);
     let lex = solve(&scene, &request, &mut |_| {}).expect("solves");
     verified(&lex);
     assert_eq!(lex.completion_step, plain.completion_step);

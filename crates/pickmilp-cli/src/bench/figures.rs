@@ -47,6 +47,28 @@ fn category_range(
     (0..n.max(2) - 1).into_segmented()
 }
 
+/// The legend sample of a series drawn as a line of colour `c`.
+fn legend_line(x: i32, y: i32, c: RGBColor) -> PathElement<(i32, i32)> {
+    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+}
+
+/// Draws the legend of a chart with labelled series, boxed in the top right.
+fn draw_legend<
+    'a,
+    'b: 'a,
+    X: plotters::coord::ranged1d::Ranged,
+    Y: plotters::coord::ranged1d::Ranged,
+>(
+    chart: &mut ChartContext<'a, SVGBackend<'b>, Cartesian2d<X, Y>>,
+) -> DrawResult {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
+}
+
 fn upper(max: f64) -> f64 {
     if max.is_finite() && max > 0.0 {
         max * 1.1
@@ -234,13 +256,9 @@ pub fn histogram_kde(path: &Path, title: &str, x_desc: &str, series: &[Series<'_
                 c.stroke_width(2),
             ))?
             .label(s.label)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+            .legend(move |(x, y)| legend_line(x, y, c));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK)
-        .draw()?;
+    draw_legend(&mut chart)?;
     root.present()?;
     Ok(())
 }
@@ -290,13 +308,9 @@ pub fn gap_over_time(
                 c.stroke_width(2),
             ))?
             .label(*label)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+            .legend(move |(x, y)| legend_line(x, y, c));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK)
-        .draw()?;
+    draw_legend(&mut chart)?;
     root.present()?;
     Ok(())
 }
@@ -388,18 +402,14 @@ pub fn sweep(path: &Path, title: &str, y_desc: &str, series: &[(&str, SweepPoint
                 c.stroke_width(2),
             ))?
             .label(*label)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+            .legend(move |(x, y)| legend_line(x, y, c));
         chart.draw_series(
             curve
                 .iter()
                 .map(|&(x, m, _)| Circle::new((x, m), 3, c.filled())),
         )?;
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK)
-        .draw()?;
+    draw_legend(&mut chart)?;
     root.present()?;
     Ok(())
 }
