@@ -200,6 +200,9 @@ impl HighsJs {
             "random_seed",
             &JsValue::from_f64(f64::from(options.random_seed)),
         )?;
+        let sub_mip = JsValue::from_bool(options.sub_mip_heuristics);
+        set(&settings, "mip_heuristic_run_rens", &sub_mip)?;
+        set(&settings, "mip_heuristic_run_rins", &sub_mip)?;
         if let Some(limit) = options.time_limit_secs {
             set(&settings, "time_limit", &JsValue::from_f64(limit))?;
         }

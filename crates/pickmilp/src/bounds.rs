@@ -1,12 +1,14 @@
-//! Lower bounds on when things can happen, from distances and speed limits alone.
+//! Lower bounds on when things can happen, from distances, speed limits and the obstacles.
 //!
 //! A gripper moves at most `v̄ Δt` per step along each axis, so going from `a` to `b` takes at
-//! least `max_axis ceil(|b − a| / (v̄ Δt))` steps (a Chebyshev step count), whatever the
-//! obstacles. From that: the earliest step a gripper can pick a delivery, the earliest step a
-//! delivery can rest on its target, and (one gripper) the earliest completion over every
-//! order of the deliveries. The bounds ignore obstacles, so they never exclude a real plan:
-//! fixing the binaries they rule out keeps every feasible plan, and a bound above the horizon
-//! proves the scene infeasible and says by how much.
+//! least `max_axis ceil(|b − a| / (v̄ Δt))` steps (a Chebyshev step count); going around the
+//! obstacles takes at least the steps of [`crate::reach`]'s chains through their regions (a
+//! wall to lift over adds the climb and the descent). From that: the earliest step a gripper
+//! can pick a delivery, the earliest step a delivery can rest on its target, and (one gripper)
+//! the earliest completion over every order of the deliveries. The bounds never exclude a
+//! plan of the model (each says why in its function): fixing the binaries they rule out keeps
+//! every feasible plan, and a bound above the horizon proves the scene infeasible and says by
+//! how much.
 
 use glam::DVec3;
 
@@ -45,10 +47,13 @@ pub struct StepBounds {
 }
 
 /// Steps the delivery needs between its pick and its place step with gripper `i`: the gripper
-/// moves exactly as far as the delivery does, and a grasp lasts at least one step.
-fn carry_steps(scene: &Scene, i: usize, j: usize) -> usize {
+/// moves exactly as far as the delivery does, a grasp lasts at least one step, and it goes
+/// around the obstacles (`held[j]`, [`crate::reach::held_steps_lower_bound`]).
+fn carry_steps(scene: &Scene, held: &[usize], i: usize, j: usize) -> usize {
     let (ee, d) = (&scene.end_effectors[i], &scene.deliveries[j]);
-    chebyshev_steps(d.start, d.target, ee.max_speed, scene.planning.dt).max(1)
+    chebyshev_steps(d.start, d.target, ee.max_speed, scene.planning.dt)
+        .max(1)
+        .max(held[j])
 }
 
 fn already_there(scene: &Scene, j: usize) -> bool {
@@ -59,19 +64,32 @@ fn already_there(scene: &Scene, j: usize) -> bool {
 /// The bounds of `scene` (valid scene).
 pub fn step_bounds(scene: &Scene) -> StepBounds {
     let dt = scene.planning.dt;
+    let held: Vec<usize> = (0..scene.deliveries.len())
+        .map(|j| {
+            if already_there(scene, j) {
+                0
+            } else {
+                crate::reach::held_steps_lower_bound(scene, j, scene.steps())
+            }
+        })
+        .collect();
     let earliest_grasp: Vec<Vec<usize>> = scene
         .end_effectors
         .iter()
-        .map(|ee| {
+        .enumerate()
+        .map(|(i, ee)| {
             scene
                 .deliveries
                 .iter()
                 .map(|d| {
-                    chebyshev_steps(
-                        ee.start,
-                        d.start + grasp_offset_off(ee, d),
-                        ee.max_speed,
-                        dt,
+                    let pick = d.start + grasp_offset_off(ee, d);
+                    chebyshev_steps(ee.start, pick, ee.max_speed, dt).max(
+                        crate::reach::gripper_steps_lower_bound(
+                            scene,
+                            i,
+                            (ee.start, pick),
+                            scene.steps(),
+                        ),
                     )
                 })
                 .collect()
@@ -83,7 +101,7 @@ pub fn step_bounds(scene: &Scene) -> StepBounds {
                 0
             } else {
                 (0..scene.end_effectors.len())
-                    .map(|i| earliest_grasp[i][j] + carry_steps(scene, i, j))
+                    .map(|i| earliest_grasp[i][j] + carry_steps(scene, &held, i, j))
                     .min()
                     .unwrap_or(0)
             }
@@ -103,6 +121,21 @@ pub fn step_bounds(scene: &Scene) -> StepBounds {
             |j: usize| scene.deliveries[j].start + grasp_offset_off(ee, &scene.deliveries[j]);
         let place =
             |j: usize| scene.deliveries[j].target + grasp_offset_off(ee, &scene.deliveries[j]);
+        // Empty moves from each place to each pick, around the obstacles.
+        let n_dlv = scene.deliveries.len();
+        let mut between = vec![vec![0; n_dlv]; n_dlv];
+        for &a in &to_move {
+            for &b in to_move.iter().filter(|&&b| b != a) {
+                between[a][b] = chebyshev_steps(place(a), pick(b), ee.max_speed, dt).max(
+                    crate::reach::gripper_steps_lower_bound(
+                        scene,
+                        0,
+                        (place(a), pick(b)),
+                        scene.steps(),
+                    ),
+                );
+            }
+        }
         let mut order = to_move.clone();
         let mut best = usize::MAX;
         permutations(&mut order, 0, &mut |o| {
@@ -110,9 +143,9 @@ pub fn step_bounds(scene: &Scene) -> StepBounds {
             let mut t = earliest_grasp[0][o[0]];
             for (n, &j) in o.iter().enumerate() {
                 if n > 0 {
-                    t += chebyshev_steps(place(o[n - 1]), pick(j), ee.max_speed, dt);
+                    t += between[o[n - 1]][j];
                 }
-                t += carry_steps(scene, 0, j);
+                t += carry_steps(scene, &held, 0, j);
             }
             if t < best {
                 best = t;
@@ -185,6 +218,18 @@ mod tests {
                 b.completion
             );
             assert!(b.completion >= 1, "{name}");
+        }
+    }
+
+    #[test]
+    fn the_obstacles_make_the_bound_tight_over_a_wall() {
+        // Distance over speed alone says 12 for the default scene; lifting each delivery over
+        // the wall and the gripper back over it makes it the optimum, 16 (24 for three).
+        for (name, optimum) in [("two-deliveries-wall", 16), ("three-deliveries", 24)] {
+            let scene = preset(name)
+                .and_then(Result::ok)
+                .unwrap_or_else(|| panic!("{name}"));
+            assert_eq!(step_bounds(&scene).completion, optimum, "{name}");
         }
     }
 }

@@ -23,6 +23,7 @@ pub mod milp;
 pub mod passage;
 pub mod plan;
 pub mod presets;
+pub mod reach;
 pub mod regions;
 pub mod scene;
 pub mod solver;
@@ -77,25 +78,34 @@ impl Default for SolveRequest {
     }
 }
 
-/// The constructive plan ([`heuristic`]) as a full assignment of the model cut to its
-/// completion step: that model, the step and the column values; `None` when there is no such
-/// plan or the model cannot represent it.
+/// The constructive plan as a full assignment of the model cut to its completion step: that
+/// model, the step and the column values; `None` when there is no such plan or the model
+/// cannot represent it. Two plans are tried, the earlier-completing first: the fastest legs in
+/// the model's own regions ([`reach`]) and the lift-travel-descend plan ([`heuristic`]), which
+/// also covers scenes the first cannot (gripper 0 blocked where another could go).
 fn constructive_start(
     scene: &Scene,
-    model: ModelOptions,
+    full: &formulation::Formulation,
 ) -> Result<Option<(formulation::Formulation, usize, Vec<f64>)>, SceneError> {
-    let Some((steps, completion)) = heuristic::constructive_plan(scene, scene.steps()) else {
-        return Ok(None);
-    };
-    let short = ModelOptions {
-        horizon: Some(completion),
-        ..model
-    };
-    let candidate = formulation::build(scene, short)?;
-    Ok(
-        formulation::assignment(scene, &candidate, &steps[..=completion])
-            .map(|start| (candidate, completion, start)),
-    )
+    let mut candidates: Vec<_> = [
+        reach::fastest_plan(scene, full),
+        heuristic::constructive_plan(scene, scene.steps()),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    candidates.sort_by_key(|(_, completion)| *completion);
+    for (steps, completion) in candidates {
+        let short = ModelOptions {
+            horizon: Some(completion),
+            ..full.options
+        };
+        let candidate = formulation::build(scene, short)?;
+        if let Some(start) = formulation::assignment(scene, &candidate, &steps[..=completion]) {
+            return Ok(Some((candidate, completion, start)));
+        }
+    }
+    Ok(None)
 }
 
 /// The plan of a MIP start, verified: status `feasible`; `None` when it fails the row check or
@@ -181,10 +191,13 @@ pub fn solve_observed(
     }
     let mut known_feasible = None;
     if request.constructive_start {
-        if let Some((candidate, completion, start)) = constructive_start(scene, request.model)? {
+        if let Some((candidate, completion, start)) = constructive_start(scene, &formulation)? {
             if let Some(plan) = start_plan(scene, &candidate, &start, request.solver) {
                 incumbent(plan);
             }
+            // At the proven earliest completion the start is at or near the optimum: the
+            // sub-MIP searches for better plans only cost time.
+            options.sub_mip_heuristics = completion > bounds::step_bounds(scene).completion;
             formulation = candidate;
             options.mip_start = Some(start.clone());
             known_feasible = Some((completion, start));

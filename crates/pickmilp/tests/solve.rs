@@ -398,9 +398,14 @@ fn lexicographic_solving_finds_the_same_optimum() {
 
 #[test]
 fn an_infeasibility_only_the_solver_sees_is_traced_to_the_obstacle_rows() {
-    // Around the tall wall the plan needs more steps than distance over speed says; one step
-    // short of the optimum, the cheap checks pass and the solver has to prove it.
+    // The tall wall, lowered under a low ceiling: a delivery alone fits over it, with the
+    // gripper on top it does not, so the plan goes around and needs more steps than the
+    // bounds (which follow the delivery alone over the top) say. One step short of the
+    // optimum, the cheap checks pass and the solver has to prove it.
     let mut scene = load("tall-wall");
+    scene.workspace.max.z = 0.28;
+    scene.obstacles[0].center.z = 0.1;
+    scene.obstacles[0].size.z = 0.2;
     let plan = run(&scene, Model::Hard, false, SolverKind::Highs, 1e-4);
     let optimum = verified(&plan).completion_step.expect("completes");
     let bound = pickmilp::bounds::step_bounds(&scene).completion;

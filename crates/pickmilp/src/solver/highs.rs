@@ -224,6 +224,8 @@ impl MilpSolver for HighsSolver {
             i32::try_from(options.random_seed).unwrap_or(0),
         );
         highs.set_double("mip_rel_gap", options.mip_rel_gap);
+        highs.set_bool("mip_heuristic_run_rens", options.sub_mip_heuristics);
+        highs.set_bool("mip_heuristic_run_rins", options.sub_mip_heuristics);
         if let Some(limit) = options.time_limit_secs {
             highs.set_double("time_limit", limit);
         }

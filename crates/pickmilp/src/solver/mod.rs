@@ -145,6 +145,11 @@ pub struct SolveOptions {
     pub cancel: Option<Arc<AtomicBool>>,
     /// A feasible assignment of every column to start from (a MIP start).
     pub mip_start: Option<Vec<f64>>,
+    /// Run the backend's sub-MIP heuristics that search near the LP solution and near the
+    /// incumbent for better plans (HiGHS's RENS and RINS). The fast mode turns them off when
+    /// its start completes at the proven earliest step: the start is then at or near the
+    /// optimum, and they only cost time (`docs/speed.md`).
+    pub sub_mip_heuristics: bool,
 }
 
 impl Default for SolveOptions {
@@ -157,6 +162,7 @@ impl Default for SolveOptions {
             report_presolved_size: false,
             cancel: None,
             mip_start: None,
+            sub_mip_heuristics: true,
         }
     }
 }
