@@ -91,6 +91,10 @@ try {
   // HiGHS in WebAssembly, the browser's default solver, on the default two-delivery scene.
   const wall = await readFile(join(root, 'assets/scenes/two-deliveries-wall.json'), 'utf8');
   await page.evaluate((json) => window.pickmilp.loadScene(json), wall);
+  // microlp cannot prove it optimal in a few seconds, but it must end with the fast mode's
+  // start, verified (it once dropped the start in WebAssembly when its first slice was short).
+  const pure = await page.evaluate(async () => JSON.parse(await window.pickmilp.solve({ solver: 'microlp', timeLimitSecs: 4 })));
+  check(pure.verified === true && (pure.status === 'feasible' || pure.status === 'optimal'), `microlp ends a short solve of the default scene with a verified plan (status ${pure.status}, verified ${pure.verified})`);
   const highs = await page.evaluate(async () => {
     const started = performance.now();
     const plan = JSON.parse(await window.pickmilp.solve({ solver: 'highs-wasm', timeLimitSecs: 120 }));

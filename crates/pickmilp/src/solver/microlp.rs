@@ -26,6 +26,12 @@ use crate::milp::{ColumnKind, Milp, Sense};
 /// Length of one uninterrupted slice of the search.
 const SLICE: Duration = Duration::from_millis(50);
 
+/// Length of the first slice when a MIP start is given. microlp tries the start once, right
+/// after the root LP, by completing it with one more LP; when that LP runs out of the slice it
+/// drops the start for good. 50 ms sufficed natively but not in WebAssembly, where the
+/// two-delivery scenes then ended without a plan.
+const START_SLICE: Duration = Duration::from_secs(2);
+
 /// The microlp backend.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct MicrolpSolver;
@@ -75,16 +81,26 @@ impl MilpSolver for MicrolpSolver {
         let deadline = options
             .time_limit_secs
             .map(|s| started + Duration::from_secs_f64(s));
-        let slice = |now: Instant| -> Duration {
+        let has_start = options
+            .mip_start
+            .as_ref()
+            .is_some_and(|s| s.len() == vars.len());
+        // Until the start has been tried (or any plan found), slices are long enough for it.
+        let slice = |now: Instant, has_plan: bool| -> Duration {
+            let length = if has_start && !has_plan {
+                START_SLICE
+            } else {
+                SLICE
+            };
             match deadline {
-                Some(d) => SLICE
+                Some(d) => length
                     .min(d.saturating_duration_since(now))
                     .max(Duration::from_millis(1)),
-                None => SLICE,
+                None => length,
             }
         };
         let mut solve_options = microlp::SolveOptions::default();
-        solve_options.time_limit = Some(slice(Instant::now()));
+        solve_options.time_limit = Some(slice(Instant::now(), false));
         solve_options.mip_gap = options.mip_rel_gap;
         if let Some(start) = options.mip_start.as_ref().filter(|s| s.len() == vars.len()) {
             solve_options.warm_start =
@@ -125,7 +141,7 @@ impl MilpSolver for MicrolpSolver {
                         };
                     }
                     let mut resume = ResumeOptions::default();
-                    resume.time_limit = Some(slice(now));
+                    resume.time_limit = Some(slice(now, outcome.solution().is_some()));
                     resume.mip_gap = Some(options.mip_rel_gap);
                     outcome = match outcome.resume_with(resume) {
                         Ok(o) => o,
