@@ -87,19 +87,7 @@ fn highest_top(scene: &Scene, deliveries: &[DVec3], skip: Option<usize>) -> f64 
 fn plan_in_order(scene: &Scene, order: &[usize]) -> Option<Vec<PlanStep>> {
     let ee = &scene.end_effectors[0];
     let ceiling = scene.workspace.max.z - ee.half_size().z;
-    let first = PlanStep {
-        t: 0,
-        end_effectors: scene
-            .end_effectors
-            .iter()
-            .map(|e| EndEffectorState {
-                position: e.start,
-                action: Action::Move,
-                delivery: None,
-            })
-            .collect(),
-        deliveries: scene.deliveries.iter().map(|d| d.start).collect(),
-    };
+    let first = PlanStep::start(scene);
     let mut tape = Tape {
         scene,
         steps: vec![first],
@@ -168,7 +156,7 @@ fn plan_in_order(scene: &Scene, order: &[usize]) -> Option<Vec<PlanStep>> {
 }
 
 /// Every order of `items` (all permutations), or just `items` past the enumeration cap.
-fn orders(items: &[usize]) -> Vec<Vec<usize>> {
+pub(crate) fn orders(items: &[usize]) -> Vec<Vec<usize>> {
     if items.len() > MAX_ORDERED_DELIVERIES {
         return vec![items.to_vec()];
     }

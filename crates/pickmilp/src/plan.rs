@@ -55,6 +55,25 @@ pub struct PlanStep {
     pub deliveries: Vec<DVec3>,
 }
 
+impl PlanStep {
+    /// Step 0 of every plan of `scene`: everything where it starts, the grippers moving.
+    pub fn start(scene: &Scene) -> PlanStep {
+        PlanStep {
+            t: 0,
+            end_effectors: scene
+                .end_effectors
+                .iter()
+                .map(|e| EndEffectorState {
+                    position: e.start,
+                    action: Action::Move,
+                    delivery: None,
+                })
+                .collect(),
+            deliveries: scene.deliveries.iter().map(|d| d.start).collect(),
+        }
+    }
+}
+
 /// A plan, as written by `pickmilp solve`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Plan {

@@ -45,9 +45,6 @@ const BOUND_WIDEN: f64 = 1e-7;
 /// A delivery this close to its target (m) is not moved.
 const ALREADY_THERE_M: f64 = 1e-9;
 
-/// The most deliveries whose orders are all tried (5! = 120).
-const MAX_ORDERED_DELIVERIES: usize = 5;
-
 /// An axis-aligned box of positions, possibly flat or a point.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Aabb {
@@ -494,19 +491,7 @@ fn plan_in_order(
 ) -> Option<Vec<PlanStep>> {
     let ee = &scene.end_effectors[0];
     let step = ee.max_speed * scene.planning.dt;
-    let mut plan = vec![PlanStep {
-        t: 0,
-        end_effectors: scene
-            .end_effectors
-            .iter()
-            .map(|e| EndEffectorState {
-                position: e.start,
-                action: Action::Move,
-                delivery: None,
-            })
-            .collect(),
-        deliveries: scene.deliveries.iter().map(|d| d.start).collect(),
-    }];
+    let mut plan = vec![PlanStep::start(scene)];
     let aabb = |(min, max): (DVec3, DVec3)| Aabb { min, max };
     let leg = |objects| Leg {
         objects,
@@ -576,27 +561,6 @@ fn plan_in_order(
     Some(plan)
 }
 
-/// Every order of `items`, or just `items` past [`MAX_ORDERED_DELIVERIES`].
-fn orders(items: &[usize]) -> Vec<Vec<usize>> {
-    fn rec(v: &mut Vec<usize>, k: usize, out: &mut Vec<Vec<usize>>) {
-        if k == v.len() {
-            out.push(v.clone());
-            return;
-        }
-        for n in k..v.len() {
-            v.swap(k, n);
-            rec(v, k + 1, out);
-            v.swap(k, n);
-        }
-    }
-    if items.len() > MAX_ORDERED_DELIVERIES {
-        return vec![items.to_vec()];
-    }
-    let mut out = Vec::new();
-    rec(&mut items.to_vec(), 0, &mut out);
-    out
-}
-
 fn path_length(plan: &[PlanStep]) -> f64 {
     plan.windows(2)
         .map(|w| {
@@ -619,7 +583,7 @@ pub fn fastest_plan(scene: &Scene, formulation: &Formulation) -> Option<(Vec<Pla
         })
         .collect();
     let mut best: Option<Vec<PlanStep>> = None;
-    for order in orders(&to_move) {
+    for order in crate::heuristic::orders(&to_move) {
         let limit = best.as_ref().map_or(steps, |b| b.len() - 1);
         if let Some(p) = plan_in_order(scene, formulation, &order, limit) {
             let better = best.as_ref().is_none_or(|b| {

@@ -178,7 +178,7 @@ fn both_backends_agree_on_the_optimum_of_one_delivery() {
 }
 
 #[test]
-fn hard_baseline_and_the_fast_mode_agree_on_the_completion_time() {
+fn the_fast_mode_keeps_the_hard_optimum_which_the_baseline_never_beats() {
     let optima = std::cell::Cell::new(0usize);
     runner()
         .run(&scene_strategy(2), |scene| {
@@ -190,7 +190,16 @@ fn hard_baseline_and_the_fast_mode_agree_on_the_completion_time() {
                 assert_sound(p);
             }
             if hard.status == SolveStatus::Optimal && baseline.status == SolveStatus::Optimal {
-                prop_assert_eq!(hard.completion_step, baseline.completion_step);
+                // The Hard model restricts the Baseline (a held delivery takes its gripper's
+                // regions), so it never completes earlier; it can complete later where the
+                // Baseline lets delivery and gripper pass a third box on different sides
+                // (found with 80 cases: 8 against 7 steps, two deliveries, no obstacle).
+                prop_assert!(
+                    hard.completion_step >= baseline.completion_step,
+                    "Hard {:?} before Baseline {:?}",
+                    hard.completion_step,
+                    baseline.completion_step
+                );
             }
             if hard.status == SolveStatus::Optimal && fast.status == SolveStatus::Optimal {
                 prop_assert_eq!(hard.completion_step, fast.completion_step);
@@ -205,6 +214,29 @@ fn hard_baseline_and_the_fast_mode_agree_on_the_completion_time() {
                 hard.status == SolveStatus::Infeasible,
                 baseline.status == SolveStatus::Infeasible
             );
+            // The fastest plan in the model's regions is a plan of the model: a valid MIP start,
+            // completing no earlier than the bound and the optimum.
+            let full = pickmilp::formulation::build(&scene, pickmilp::ModelOptions::default())
+                .expect("builds");
+            if let Some((steps, completion)) = pickmilp::reach::fastest_plan(&scene, &full) {
+                prop_assert!(completion >= pickmilp::bounds::step_bounds(&scene).completion);
+                if let (SolveStatus::Optimal, Some(best)) = (hard.status, hard.completion_step) {
+                    prop_assert!(completion >= best, "{completion} before the optimum {best}");
+                }
+                let short = pickmilp::formulation::build(
+                    &scene,
+                    pickmilp::ModelOptions {
+                        horizon: Some(completion),
+                        ..pickmilp::ModelOptions::default()
+                    },
+                )
+                .expect("builds");
+                prop_assert!(
+                    pickmilp::formulation::assignment(&scene, &short, &steps[..=completion])
+                        .is_some(),
+                    "the fastest plan is not a MIP start"
+                );
+            }
             let back = Plan::from_json(&hard.to_json()).expect("reads back");
             prop_assert_eq!(back, hard);
             Ok(())
