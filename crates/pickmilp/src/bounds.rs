@@ -44,6 +44,89 @@ pub struct StepBounds {
     pub completion: usize,
     /// With one gripper, an order of the deliveries that attains `completion` in the bound.
     pub best_order: Option<Vec<usize>>,
+    /// With one gripper (and few enough deliveries), the step bounds of each leg.
+    pub legs: Option<Legs>,
+}
+
+/// Lower bounds on the legs of a one-gripper plan (steps).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Legs {
+    /// The deliveries that must move.
+    pub to_move: Vec<usize>,
+    /// `carry[j]`: from the pick of delivery j to its place.
+    pub carry: Vec<usize>,
+    /// `between[a][b]`: from the place of a to the pick of b, empty.
+    pub between: Vec<Vec<usize>>,
+}
+
+/// When a delivery can be picked, held and placed (one flag per step) in a plan that completes
+/// by a given step.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct GraspWindow {
+    /// The steps it can be picked at.
+    pub pick: Vec<bool>,
+    /// The steps it can be held at (pick and carry steps).
+    pub hold: Vec<bool>,
+    /// The steps it can be placed at.
+    pub place: Vec<bool>,
+}
+
+impl StepBounds {
+    /// With one gripper, each delivery's grasp window in plans that complete by `horizon`:
+    /// over every order whose legs fit, the steps between the earliest schedule (each leg at
+    /// its bound, from the start) and the latest one (each leg at its bound, back from the
+    /// horizon). `None` with several grippers, or when no order fits.
+    ///
+    /// Why it keeps the optimum: one gripper holds one delivery at a time (Eq. 6) and a grasp
+    /// ends only on the target (Eq. 16), so the first grasps follow each other, each from a
+    /// delivery's start to its target, every leg at least its bound. A later grasp of a
+    /// delivery already on its target is never needed: the gripper can wait instead, above
+    /// it, with no more motion and no later completion. The windows bound those first grasps.
+    pub fn grasp_windows(&self, horizon: usize) -> Option<Vec<GraspWindow>> {
+        let legs = self.legs.as_ref()?;
+        let n_dlv = self.earliest_done.len();
+        let steps = horizon + 1;
+        let mut windows: Vec<GraspWindow> = (0..n_dlv)
+            .map(|j| {
+                let moves = legs.to_move.contains(&j);
+                GraspWindow {
+                    pick: vec![!moves; steps],
+                    hold: vec![!moves; steps],
+                    place: vec![!moves; steps],
+                }
+            })
+            .collect();
+        let mut any = false;
+        let mut order = legs.to_move.clone();
+        let n = order.len();
+        permutations(&mut order, 0, &mut |o| {
+            let (mut pick, mut place) = (vec![0; n], vec![0; n]);
+            for k in 0..n {
+                pick[k] = if k == 0 {
+                    self.earliest_grasp[0][o[0]]
+                } else {
+                    place[k - 1] + legs.between[o[k - 1]][o[k]]
+                };
+                place[k] = pick[k] + legs.carry[o[k]];
+            }
+            if place[n - 1] > horizon {
+                return;
+            }
+            any = true;
+            let mut latest_place = horizon;
+            for k in (0..n).rev() {
+                let latest_pick = latest_place - legs.carry[o[k]];
+                let w = &mut windows[o[k]];
+                w.pick[pick[k]..=latest_pick].fill(true);
+                w.hold[pick[k]..latest_place].fill(true);
+                w.place[place[k]..=latest_place].fill(true);
+                if k > 0 {
+                    latest_place = latest_pick - legs.between[o[k - 1]][o[k]];
+                }
+            }
+        });
+        any.then_some(windows)
+    }
 }
 
 /// Steps the delivery needs between its pick and its place step with gripper `i`: the gripper
@@ -109,6 +192,7 @@ pub fn step_bounds(scene: &Scene) -> StepBounds {
         .collect();
     let mut completion = earliest_done.iter().copied().max().unwrap_or(0);
     let mut best_order = None;
+    let mut legs = None;
     let to_move: Vec<usize> = (0..scene.deliveries.len())
         .filter(|&j| !already_there(scene, j))
         .collect();
@@ -153,12 +237,20 @@ pub fn step_bounds(scene: &Scene) -> StepBounds {
             }
         });
         completion = completion.max(best);
+        legs = Some(Legs {
+            carry: (0..n_dlv)
+                .map(|j| carry_steps(scene, &held, 0, j))
+                .collect(),
+            to_move,
+            between,
+        });
     }
     StepBounds {
         earliest_grasp,
         earliest_done,
         completion,
         best_order,
+        legs,
     }
 }
 

@@ -297,8 +297,9 @@ pub fn build(scene: &Scene, options: ModelOptions) -> Result<Formulation, SceneE
     })
 }
 
-/// Fixes what the step bounds rule out and bounds each gripper's position at step t by the
-/// box it can reach from its start in t steps.
+/// Fixes what the step bounds rule out (with one gripper, picks, grasps and places outside
+/// their windows, [`crate::bounds::StepBounds::grasp_windows`]) and bounds each gripper's
+/// position at step t by the box it can reach from its start in t steps.
 fn tighten(b: &mut Builder<'_>) {
     let bounds = crate::bounds::step_bounds(b.scene);
     let dt = b.scene.planning.dt;
@@ -324,6 +325,21 @@ fn tighten(b: &mut Builder<'_>) {
     }
     for t in 0..bounds.completion.min(b.steps + 1) {
         b.milp.columns[b.vars.complete[t]].upper = 0.0;
+    }
+    if let Some(windows) = bounds.grasp_windows(b.steps) {
+        for (j, w) in windows.iter().enumerate() {
+            for t in 0..=b.steps {
+                for (allowed, col) in [
+                    (w.pick[t], b.vars.pick[0][j][t]),
+                    (w.hold[t], b.vars.grasp[0][j][t]),
+                    (w.place[t], b.vars.place[0][j][t]),
+                ] {
+                    if !allowed {
+                        b.milp.columns[col].upper = 0.0;
+                    }
+                }
+            }
+        }
     }
 }
 
