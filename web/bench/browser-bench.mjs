@@ -4,7 +4,8 @@
 //
 // usage: node web/bench/browser-bench.mjs DIST OUT.csv SOLVERS TIME_LIMIT_SECS SCENE.json...
 //   SOLVERS: comma-separated, e.g. highs-wasm,microlp
-// Prints a summary (medians) and writes one CSV row per solve.
+// Each scene is solved, then edited (a delivery and an obstacle moved by a few cm) and solved
+// again. Prints a summary (medians) and writes one CSV row per solve.
 
 import { readFile, writeFile } from 'node:fs/promises';
 import { basename } from 'node:path';
@@ -28,10 +29,22 @@ const median = (xs) => {
 };
 const rows = ['instance,solver,status,verified,wall_seconds,solver_seconds,first_plan_seconds,nodes,lp_iterations,j_time,completion_step'];
 const results = {};
+// An edit as a user makes one: the first delivery dragged 3 cm along y, the first obstacle 2 cm
+// along x. The solve after it is reported as "SOLVER after an edit" (instance NAME+edit).
+const edited = (json) => {
+  const s = JSON.parse(json);
+  if (s.deliveries?.[0]) s.deliveries[0].start[1] += 0.03;
+  if (s.obstacles?.[0]) s.obstacles[0].center[0] += 0.02;
+  return JSON.stringify(s);
+};
 for (const file of scenes) {
-  const json = await readFile(file, 'utf8');
-  for (const solver of solvers) {
-    await page.evaluate((t) => window.pickmilp.loadScene(t), json);
+  const original = await readFile(file, 'utf8');
+  for (const [json, suffix] of [[original, ''], [edited(original), '+edit']])
+  for (const solverName of solvers) {
+    const solver = solverName;
+    const key = suffix ? `${solverName} after an edit` : solverName;
+    const loaded = await page.evaluate((t) => { try { window.pickmilp.loadScene(t); return true; } catch { return false; } }, json);
+    if (!loaded) { console.log(`${basename(file, '.json')}${suffix}: the edited scene is invalid, skipped`); continue; }
     const r = await page.evaluate(async ({ solver, timeLimitSecs }) => {
       const started = performance.now();
       try {
@@ -42,10 +55,10 @@ for (const file of scenes) {
       }
     }, { solver, timeLimitSecs });
     const p = r.plan;
-    const name = basename(file, '.json');
+    const name = basename(file, '.json') + suffix;
     rows.push([name, solver, p?.status ?? 'error', p?.verified ?? false, r.wall.toFixed(3), p?.stats.seconds?.toFixed(3) ?? '',
       p?.stats.first_plan_seconds?.toFixed(3) ?? '', p?.stats.nodes ?? '', p?.stats.lp_iterations ?? '', p?.j_time ?? '', p?.completion_step ?? ''].join(','));
-    (results[solver] ??= []).push(r);
+    (results[key] ??= []).push(r);
     console.log(`${name} ${solver}: ${p?.status ?? r.error} verified=${p?.verified} wall ${r.wall.toFixed(2)} s first plan ${p?.stats.first_plan_seconds?.toFixed(2)} s`);
   }
 }
@@ -54,7 +67,7 @@ const browser = context.browser()?.version() ?? 'chromium';
 console.log(`\nChromium ${browser}, ${cpus().length} logical cores (${cpus()[0]?.model}), time limit ${timeLimitSecs} s, ${scenes.length} scenes`);
 console.log('| solver | optimal | verified plans | wall median s | first plan median s |');
 console.log('|---|---|---|---|---|');
-for (const solver of solvers) {
+for (const solver of Object.keys(results)) {
   const rs = results[solver];
   const optimal = rs.filter((r) => r.plan?.status === 'optimal' && r.plan.verified);
   const verified = rs.filter((r) => r.plan?.verified);
