@@ -314,6 +314,26 @@ mod tests {
     }
 
     #[test]
+    fn at_the_bound_the_windows_pin_each_pick() {
+        // Two deliveries over the wall, horizon 16 = the bound: each delivery is picked either
+        // first or second, at one step per order.
+        let scene = preset("two-deliveries-wall")
+            .and_then(Result::ok)
+            .expect("preset");
+        let b = step_bounds(&scene);
+        let windows = b.grasp_windows(b.completion).expect("one gripper");
+        for w in &windows {
+            let picks = w.pick.iter().filter(|&&p| p).count();
+            assert!((1..=2).contains(&picks), "{picks} pick steps");
+            assert!(w.hold.iter().filter(|&&h| h).count() < b.completion);
+        }
+        // A longer horizon widens them; one shorter than the bound has none.
+        let wide = b.grasp_windows(b.completion + 4).expect("fits");
+        assert!(wide[0].pick.iter().filter(|&&p| p).count() > 2);
+        assert!(b.grasp_windows(b.completion - 1).is_none());
+    }
+
+    #[test]
     fn the_obstacles_make_the_bound_tight_over_a_wall() {
         // Distance over speed alone says 12 for the default scene; lifting each delivery over
         // the wall and the gripper back over it makes it the optimum, 16 (24 for three).

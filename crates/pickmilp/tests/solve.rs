@@ -450,3 +450,43 @@ fn the_constructive_plan_is_offered_verified_and_no_better_than_the_optimum() {
     assert!(verified(&best).objective <= first.objective);
     assert!(best.completion_step <= first.completion_step);
 }
+
+#[test]
+fn the_plain_optimum_picks_and_places_inside_the_grasp_windows() {
+    // The windows are fixed to 0 outside in the fast mode; the optimum of the model solved as
+    // built must never need a step outside them.
+    for name in ["one-delivery", "low-shelf", "tall-wall"] {
+        let scene = load(name);
+        let plan = run(&scene, Model::Hard, false, SolverKind::Highs, 1e-6);
+        let completion = verified(&plan).completion_step.expect("completes");
+        let windows = pickmilp::bounds::step_bounds(&scene)
+            .grasp_windows(completion)
+            .expect("one gripper");
+        let mut picked = vec![false; scene.deliveries.len()];
+        for (t, step) in plan.steps.iter().enumerate().take(completion + 1) {
+            let state = &step.end_effectors[0];
+            let Some(j) = state
+                .delivery
+                .as_ref()
+                .and_then(|n| scene.deliveries.iter().position(|d| &d.name == n))
+            else {
+                continue;
+            };
+            let w = &windows[j];
+            match state.action {
+                pickmilp::Action::Pick if !picked[j] => {
+                    picked[j] = true;
+                    assert!(
+                        w.pick[t],
+                        "{name}: {} picked at {t}",
+                        scene.deliveries[j].name
+                    );
+                }
+                pickmilp::Action::Carry => assert!(w.hold[t], "{name}: held at {t}"),
+                pickmilp::Action::Place => assert!(w.place[t], "{name}: placed at {t}"),
+                _ => {}
+            }
+        }
+        assert!(picked.iter().all(|&p| p), "{name}: every delivery picked");
+    }
+}
