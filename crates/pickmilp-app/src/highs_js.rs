@@ -12,7 +12,7 @@ use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 
 use js_sys::{Float64Array, Function, Int32Array, Object, Reflect};
-use pickmilp::milp::{ColumnKind, Milp, Sense};
+use pickmilp::milp::{ColumnKind, Milp};
 use pickmilp::solver::{
     validate_options, MilpSolution, MilpSolver, Progress, SolveOptions, SolveStats, SolveStatus,
     SolverError, SolverKind,
@@ -128,11 +128,7 @@ impl HighsJs {
                 values[fill[*c]] = *a;
                 fill[*c] += 1;
             }
-            let (lo, hi) = match row.sense {
-                Sense::Le => (-infinity, row.rhs),
-                Sense::Ge => (row.rhs, infinity),
-                Sense::Eq => (row.rhs, row.rhs),
-            };
+            let (lo, hi) = row.bounds(infinity);
             row_lower.push(lo);
             row_upper.push(hi);
         }

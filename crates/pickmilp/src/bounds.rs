@@ -18,9 +18,6 @@ use crate::scene::{grasp_offset_off, Scene};
 /// floating-point noise never raises a bound past a real plan.
 const STEP_EPSILON: f64 = 1e-9;
 
-/// Positions closer than this (m) count as equal (a delivery already on its target).
-const SAME_POSITION_M: f64 = 1e-9;
-
 /// The most deliveries whose orders are all enumerated for the completion bound (7! = 5040).
 const MAX_ENUMERATED_DELIVERIES: usize = 7;
 
@@ -139,17 +136,12 @@ fn carry_steps(scene: &Scene, held: &[usize], i: usize, j: usize) -> usize {
         .max(held[j])
 }
 
-fn already_there(scene: &Scene, j: usize) -> bool {
-    let d = &scene.deliveries[j];
-    (d.target - d.start).abs().max_element() <= SAME_POSITION_M
-}
-
 /// The bounds of `scene` (valid scene).
 pub fn step_bounds(scene: &Scene) -> StepBounds {
     let dt = scene.planning.dt;
     let held: Vec<usize> = (0..scene.deliveries.len())
         .map(|j| {
-            if already_there(scene, j) {
+            if scene.deliveries[j].is_on_target() {
                 0
             } else {
                 crate::reach::held_steps_lower_bound(scene, j, scene.steps())
@@ -180,7 +172,7 @@ pub fn step_bounds(scene: &Scene) -> StepBounds {
         .collect();
     let earliest_done: Vec<usize> = (0..scene.deliveries.len())
         .map(|j| {
-            if already_there(scene, j) {
+            if scene.deliveries[j].is_on_target() {
                 0
             } else {
                 (0..scene.end_effectors.len())
@@ -193,9 +185,7 @@ pub fn step_bounds(scene: &Scene) -> StepBounds {
     let mut completion = earliest_done.iter().copied().max().unwrap_or(0);
     let mut best_order = None;
     let mut legs = None;
-    let to_move: Vec<usize> = (0..scene.deliveries.len())
-        .filter(|&j| !already_there(scene, j))
-        .collect();
+    let to_move = scene.deliveries_to_move();
     if scene.end_effectors.len() == 1
         && !to_move.is_empty()
         && to_move.len() <= MAX_ENUMERATED_DELIVERIES
@@ -255,7 +245,7 @@ pub fn step_bounds(scene: &Scene) -> StepBounds {
 }
 
 /// Calls `visit` with every permutation of `items[k..]` (Heap's recursion on a prefix).
-fn permutations(items: &mut Vec<usize>, k: usize, visit: &mut dyn FnMut(&[usize])) {
+pub(crate) fn permutations(items: &mut Vec<usize>, k: usize, visit: &mut dyn FnMut(&[usize])) {
     if k == items.len() {
         visit(items);
         return;

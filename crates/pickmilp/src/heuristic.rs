@@ -161,33 +161,14 @@ pub(crate) fn orders(items: &[usize]) -> Vec<Vec<usize>> {
         return vec![items.to_vec()];
     }
     let mut out = Vec::new();
-    let mut v = items.to_vec();
-    fn rec(v: &mut Vec<usize>, k: usize, out: &mut Vec<Vec<usize>>) {
-        if k == v.len() {
-            out.push(v.clone());
-            return;
-        }
-        for n in k..v.len() {
-            v.swap(k, n);
-            rec(v, k + 1, out);
-            v.swap(k, n);
-        }
-    }
-    rec(&mut v, 0, &mut out);
+    crate::bounds::permutations(&mut items.to_vec(), 0, &mut |o| out.push(o.to_vec()));
     out
 }
 
 /// The shortest constructive plan over every order, with its completion step, padded (the
 /// gripper waits) to `steps + 1` states; `None` if none fits in `steps` or none exists.
 pub fn constructive_plan(scene: &Scene, steps: usize) -> Option<(Vec<PlanStep>, usize)> {
-    let to_move: Vec<usize> = (0..scene.deliveries.len())
-        .filter(|&j| {
-            (scene.deliveries[j].target - scene.deliveries[j].start)
-                .abs()
-                .max_element()
-                > 1e-9
-        })
-        .collect();
+    let to_move = scene.deliveries_to_move();
     let mut best: Option<Vec<PlanStep>> = None;
     for order in orders(&to_move) {
         if let Some(p) = plan_in_order(scene, &order) {

@@ -190,6 +190,7 @@ pub fn solve_observed(
         }
     }
     let mut known_feasible = None;
+    let earliest_completion = bounds::step_bounds(scene).completion;
     if request.constructive_start {
         if let Some((candidate, completion, start)) = constructive_start(scene, &formulation)? {
             if let Some(plan) = start_plan(scene, &candidate, &start, request.solver) {
@@ -197,14 +198,14 @@ pub fn solve_observed(
             }
             // At the proven earliest completion the start is at or near the optimum: the
             // sub-MIP searches for better plans only cost time.
-            options.sub_mip_heuristics = completion > bounds::step_bounds(scene).completion;
+            options.sub_mip_heuristics = completion > earliest_completion;
             formulation = candidate;
             options.mip_start = Some(start.clone());
             known_feasible = Some((completion, start));
         }
     }
     let solution = if request.lexicographic {
-        let lower = bounds::step_bounds(scene).completion;
+        let lower = earliest_completion;
         let (f, solution, _) = lexicographic::solve(
             scene,
             request.model,

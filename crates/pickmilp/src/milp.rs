@@ -274,6 +274,17 @@ pub struct Row {
     pub rhs: f64,
 }
 
+impl Row {
+    /// The row as `lower ≤ terms ≤ upper`, with `infinity` (the backend's own) for no limit.
+    pub fn bounds(&self, infinity: f64) -> (f64, f64) {
+        match self.sense {
+            Sense::Le => (-infinity, self.rhs),
+            Sense::Ge => (self.rhs, infinity),
+            Sense::Eq => (self.rhs, self.rhs),
+        }
+    }
+}
+
 /// A mixed-integer linear program: minimise `objective · x + objective_constant`.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Milp {

@@ -42,8 +42,8 @@ const INSIDE_TOLERANCE_M: f64 = 1e-10;
 /// it exceed a real plan.
 const BOUND_WIDEN: f64 = 1e-7;
 
-/// A delivery this close to its target (m) is not moved.
-const ALREADY_THERE_M: f64 = 1e-9;
+/// Points this close (m) count as one: a chain between them has no step.
+const SAME_POINT_M: f64 = 1e-9;
 
 /// An axis-aligned box of positions, possibly flat or a point.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -339,16 +339,15 @@ impl Leg {
         let mut layers = vec![vec![Aabb::point(start)]];
         let hold_at = |k: usize| if k == 0 { hold_start } else { hold_mid };
         for k in 0..max_steps {
-            if self
-                .predecessor(&layers[k], hold_at(k), goal, hold_goal)
-                .is_some()
-            {
+            if let Some(mut q) = self.predecessor(&layers[k], hold_at(k), goal, hold_goal) {
+                // q is the position at step k (the start itself when k = 0); read the rest
+                // backwards, each step to the nearest point of the set before it.
                 let mut path = vec![goal];
-                let (mut q, mut hold_q) = (goal, hold_goal);
                 for back in (1..=k).rev() {
-                    q = self.predecessor(&layers[back], hold_at(back), q, hold_q)?;
-                    hold_q = hold_at(back);
                     path.push(q);
+                    if back > 1 {
+                        q = self.predecessor(&layers[back - 1], hold_mid, q, hold_mid)?;
+                    }
                 }
                 path.reverse();
                 return Some(path);
@@ -576,12 +575,7 @@ fn path_length(plan: &[PlanStep]) -> f64 {
 /// when no order fits in the horizon. `formulation` gives the regions.
 pub fn fastest_plan(scene: &Scene, formulation: &Formulation) -> Option<(Vec<PlanStep>, usize)> {
     let steps = formulation.steps;
-    let to_move: Vec<usize> = (0..scene.deliveries.len())
-        .filter(|&j| {
-            let d = &scene.deliveries[j];
-            (d.target - d.start).abs().max_element() > ALREADY_THERE_M
-        })
-        .collect();
+    let to_move = scene.deliveries_to_move();
     let mut best: Option<Vec<PlanStep>> = None;
     for order in crate::heuristic::orders(&to_move) {
         let limit = best.as_ref().map_or(steps, |b| b.len() - 1);
@@ -658,7 +652,7 @@ fn chain_lower_bound(
     (from, to): (DVec3, DVec3),
     max_steps: usize,
 ) -> usize {
-    if (to - from).abs().max_element() <= ALREADY_THERE_M {
+    if (to - from).abs().max_element() <= SAME_POINT_M {
         return 0;
     }
     let (lo, hi) = (scene.workspace.min + half, scene.workspace.max - half);

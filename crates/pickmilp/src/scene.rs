@@ -152,6 +152,13 @@ impl Scene {
     pub fn steps(&self) -> usize {
         self.planning.steps as usize
     }
+
+    /// Indices of the deliveries not already on their targets: the ones a plan must move.
+    pub fn deliveries_to_move(&self) -> Vec<usize> {
+        (0..self.deliveries.len())
+            .filter(|&j| !self.deliveries[j].is_on_target())
+            .collect()
+    }
 }
 
 impl EndEffector {
@@ -175,6 +182,11 @@ impl Delivery {
     /// The delivery's box at its start.
     pub fn start_box(&self) -> Aabb {
         Aabb::from_center_size(self.start, self.size)
+    }
+
+    /// Whether it already rests on its target (within [`SCENE_TOLERANCE_M`]).
+    pub fn is_on_target(&self) -> bool {
+        (self.target - self.start).abs().max_element() <= SCENE_TOLERANCE_M
     }
 
     /// The delivery's box at its target.

@@ -15,7 +15,7 @@ use super::{
     validate_options, MilpSolution, MilpSolver, Progress, SolveOptions, SolveStats, SolveStatus,
     SolverError, SolverKind,
 };
-use crate::milp::{ColumnKind, Milp, Sense};
+use crate::milp::{ColumnKind, Milp};
 
 /// The HiGHS backend.
 #[derive(Clone, Copy, Debug, Default)]
@@ -97,11 +97,7 @@ impl Instance {
         let mut index: Vec<ffi::HighsInt> = Vec::new();
         let mut value: Vec<f64> = Vec::new();
         for row in &milp.rows {
-            let (lo, hi) = match row.sense {
-                Sense::Le => (-inf, row.rhs),
-                Sense::Ge => (row.rhs, inf),
-                Sense::Eq => (row.rhs, row.rhs),
-            };
+            let (lo, hi) = row.bounds(inf);
             row_lower.push(lo);
             row_upper.push(hi);
             start.push(index.len() as ffi::HighsInt);

@@ -23,14 +23,13 @@ use super::{
 };
 use crate::milp::{ColumnKind, Milp, Sense};
 
-/// Length of one uninterrupted slice of the search.
-const SLICE: Duration = Duration::from_millis(50);
-
-/// Length of the first slice when a MIP start is given. microlp tries the start once, right
-/// after the root LP, by completing it with one more LP; when that LP runs out of the slice it
-/// drops the start for good. 50 ms sufficed natively but not in WebAssembly, where the
-/// two-delivery scenes then ended without a plan.
-const START_SLICE: Duration = Duration::from_secs(2);
+/// Branch-and-bound nodes in one uninterrupted slice of the search; between slices progress is
+/// reported and Cancel is checked. A count, not a duration: slices cut by time end at nodes
+/// that depend on the machine's load, and a resumed search then took another path (two runs
+/// of one scene gave two plans). The time limit stops the search only at the deadline. It also
+/// lets microlp try the MIP start, which it does once right after the root LP and drops for
+/// good when a slice's time runs out during it (as 50 ms slices did in WebAssembly).
+const SLICE_NODES: u64 = 20;
 
 /// The microlp backend.
 #[derive(Clone, Copy, Debug, Default)]
@@ -81,26 +80,15 @@ impl MilpSolver for MicrolpSolver {
         let deadline = options
             .time_limit_secs
             .map(|s| started + Duration::from_secs_f64(s));
-        let has_start = options
-            .mip_start
-            .as_ref()
-            .is_some_and(|s| s.len() == vars.len());
-        // Until the start has been tried (or any plan found), slices are long enough for it.
-        let slice = |now: Instant, has_plan: bool| -> Duration {
-            let length = if has_start && !has_plan {
-                START_SLICE
-            } else {
-                SLICE
-            };
-            match deadline {
-                Some(d) => length
-                    .min(d.saturating_duration_since(now))
-                    .max(Duration::from_millis(1)),
-                None => length,
-            }
+        let remaining = |now: Instant| {
+            deadline.map(|d| {
+                d.saturating_duration_since(now)
+                    .max(Duration::from_millis(1))
+            })
         };
         let mut solve_options = microlp::SolveOptions::default();
-        solve_options.time_limit = Some(slice(Instant::now(), false));
+        solve_options.time_limit = remaining(Instant::now());
+        solve_options.node_limit = Some(SLICE_NODES);
         solve_options.mip_gap = options.mip_rel_gap;
         if let Some(start) = options.mip_start.as_ref().filter(|s| s.len() == vars.len()) {
             solve_options.warm_start =
@@ -141,7 +129,8 @@ impl MilpSolver for MicrolpSolver {
                         };
                     }
                     let mut resume = ResumeOptions::default();
-                    resume.time_limit = Some(slice(now, outcome.solution().is_some()));
+                    resume.time_limit = remaining(now);
+                    resume.node_limit = Some(SLICE_NODES);
                     resume.mip_gap = Some(options.mip_rel_gap);
                     outcome = match outcome.resume_with(resume) {
                         Ok(o) => o,
