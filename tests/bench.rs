@@ -76,7 +76,7 @@ fn tiny_run_writes_the_whole_report_and_resumes() {
     let out = out_dir("tiny");
     bench(
         &out,
-        &["--steps-per-delivery", "8", "--variants", "fixed,paper"],
+        &["--steps-per-delivery", "8", "--variants", "fixed,printed"],
     );
     let (header, rows) = csv(&out.join("results.csv"));
     for column in [
@@ -136,9 +136,9 @@ fn tiny_run_writes_the_whole_report_and_resumes() {
     for model in [
         "baseline",
         "hard",
-        "hard (paper)",
+        "hard (printed)",
         "hard-soft",
-        "hard-soft (paper)",
+        "hard-soft (printed)",
     ] {
         assert!(
             summary.contains(&format!("| {model} |")),
@@ -159,7 +159,7 @@ fn tiny_run_writes_the_whole_report_and_resumes() {
             "{figure} has no title: {texts:?}"
         );
         assert!(
-            texts.iter().any(|t| t == "hard-soft (paper)"),
+            texts.iter().any(|t| t == "hard-soft (printed)"),
             "{figure} lacks a series: {texts:?}"
         );
     }
@@ -167,7 +167,7 @@ fn tiny_run_writes_the_whole_report_and_resumes() {
     // Rerunning the same command solves nothing again.
     let again = bench(
         &out,
-        &["--steps-per-delivery", "8", "--variants", "fixed,paper"],
+        &["--steps-per-delivery", "8", "--variants", "fixed,printed"],
     );
     assert!(String::from_utf8_lossy(&again.stderr).contains("resuming: 10 solves"));
     assert_eq!(csv(&out.join("results.csv")).1.len(), 10);
@@ -181,7 +181,7 @@ fn tiny_run_writes_the_whole_report_and_resumes() {
     .expect("write");
     let again = bench(
         &out,
-        &["--steps-per-delivery", "8", "--variants", "fixed,paper"],
+        &["--steps-per-delivery", "8", "--variants", "fixed,printed"],
     );
     assert!(String::from_utf8_lossy(&again.stderr).contains("resuming: 9 solves"));
     let (_, rows_after) = csv(&out.join("results.csv"));

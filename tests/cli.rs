@@ -136,7 +136,7 @@ fn infeasible_exits_3_and_time_limit_exits_4() {
         stderr(&out)
     );
     // A horizon shorter than distance over speed allows: the bound is printed; with
-    // --paper-exact the checks are skipped and the solver itself proves it.
+    // --printed-hard the checks are skipped and the solver itself proves it.
     let text = std::fs::read_to_string(repo("assets/scenes/one-delivery.json")).expect("read");
     let short = temp("short.json");
     std::fs::write(&short, text.replace("\"steps\": 10", "\"steps\": 3")).expect("write");
@@ -147,23 +147,71 @@ fn infeasible_exits_3_and_time_limit_exits_4() {
         "{}",
         stderr(&out)
     );
-    let out = pickmilp(&["solve", short.to_str().unwrap_or_default(), "--paper-exact"]);
+    let out = pickmilp(&[
+        "solve",
+        short.to_str().unwrap_or_default(),
+        "--printed-hard",
+    ]);
     assert_eq!(code(&out), 3, "{}", stderr(&out));
     assert!(
         stderr(&out).contains("the solver proved"),
         "{}",
         stderr(&out)
     );
-    // Without the constructive start, microlp finds no plan for two boxes over a wall in 0.3 s.
+    // Without the constructive start, microlp has no plan for two boxes over a wall after one
+    // node (a count: the same on every machine).
     let out = pickmilp(&[
         "solve",
         "--plain",
         "--solver",
         "microlp",
-        "--time-limit",
-        "0.3",
+        "--node-limit",
+        "1",
     ]);
     assert_eq!(code(&out), 4, "{}", stderr(&out));
+    assert!(stderr(&out).contains("node limit of 1"), "{}", stderr(&out));
+    // In the fast mode the verified constructive plan is never thrown away: exit 0.
+    let plan = temp("start.json");
+    let out = pickmilp(&[
+        "solve",
+        "--solver",
+        "microlp",
+        "--node-limit",
+        "1",
+        "--out",
+        plan.to_str().unwrap_or_default(),
+    ]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let written = std::fs::read_to_string(&plan).expect("written");
+    assert!(written.contains("\"verified\": true"), "{written}");
+}
+
+#[test]
+fn bad_options_exit_2_naming_the_option() {
+    for (args, names) in [
+        (&["solve", "--time-limit", "-1"][..], "--time-limit"),
+        (&["solve", "--mip-gap", "2"][..], "--mip-gap"),
+        (
+            &["solve", "--printed-hard", "--model", "baseline"][..],
+            "--printed-hard",
+        ),
+        (
+            &["bench", "--mip-gap", "-1", "--out", "/nonexistent/x"][..],
+            "--mip-gap",
+        ),
+        (
+            &["bench", "--solver", "gurobi", "--out", "/nonexistent/x"][..],
+            "gurobi",
+        ),
+        (
+            &["bench", "--models", "fast", "--out", "/nonexistent/x"][..],
+            "fast",
+        ),
+    ] {
+        let out = pickmilp(args);
+        assert_eq!(code(&out), 2, "{args:?}: {}", stderr(&out));
+        assert!(stderr(&out).contains(names), "{args:?}: {}", stderr(&out));
+    }
 }
 
 #[test]
@@ -172,7 +220,7 @@ fn an_unverified_plan_exits_5_and_is_not_written() {
     let out = pickmilp(&[
         "solve",
         &repo("tests/scenes/lift-through.json"),
-        "--paper-exact",
+        "--printed-hard",
         "--out",
         plan.to_str().unwrap_or_default(),
     ]);

@@ -3,8 +3,9 @@
 // Serves DIST (the trunk build) on a free port, opens it in Debian's Chromium through
 // playwright-core (never a downloaded browser), and checks what a user and a course page rely
 // on: the page loads without console errors, the canvas is drawn, window.pickmilp loads a
-// scene and solves it to a verified plan while frames keep being painted (microlp, and HiGHS
-// in WebAssembly on the default scene), a malformed scene throws without killing the page,
+// scene and solves it to a verified plan (microlp, and HiGHS in WebAssembly on the default
+// scene), the page keeps animating while a long solve runs in the worker, a malformed scene
+// throws without killing the page,
 // a reload restores the work and share links open their scene. Screenshots go to OUT for a
 // human to look at.
 //
@@ -61,30 +62,45 @@ try {
   const loaded = analyse(first);
   check(loaded.colours > 40 && loaded.orange > 10, `the canvas is drawn (${loaded.colours} colours, ${loaded.orange} orange samples)`);
 
+  // scene() returns the app's scene, which takes a loaded one at its next frame: the scene
+  // changes only if the app really took it.
+  const sceneName = () => page.evaluate(() => JSON.parse(window.pickmilp.scene()).name);
+  const appTakes = async (name) => {
+    try {
+      await page.waitForFunction((n) => JSON.parse(window.pickmilp.scene()).name === n, name, { timeout: 10_000 });
+      return true;
+    } catch { return false; }
+  };
   const oneDelivery = await readFile(join(root, 'assets/scenes/one-delivery.json'), 'utf8');
+  const defaultName = await sceneName();
+  check(defaultName !== JSON.parse(oneDelivery).name, `the page starts with another scene (${defaultName})`);
   await page.evaluate((json) => window.pickmilp.loadScene(json), oneDelivery);
-  await page.waitForTimeout(300);
-  const scene = JSON.parse(await page.evaluate(() => window.pickmilp.scene()));
-  check(scene.name === JSON.parse(oneDelivery).name, 'loadScene replaces the scene and scene() returns it');
+  check(await appTakes(JSON.parse(oneDelivery).name), 'loadScene replaces the app\'s scene and scene() returns it');
 
-  const run = await page.evaluate(async () => {
-    const frames = [window.pickmilp.frameCount()];
-    const started = performance.now();
+  const run = await page.evaluate(async () => JSON.parse(await window.pickmilp.solve({ solver: 'microlp', timeLimitSecs: 60 })));
+  const current = await page.evaluate(() => window.pickmilp.plan());
+  check(run.verified === true && run.status === 'optimal', `solve() resolves with a verified optimal plan (status ${run.status}, verified ${run.verified})`);
+  check(run.steps.length > 0, 'the plan has its steps');
+  check(current !== null && JSON.parse(current).objective === run.objective, 'plan() returns the plan the app shows');
+
+  // The page stays live while a solve runs in the worker: three deliveries as built, which
+  // microlp cannot prove in 3 s, so the solve lasts until its limit whatever the machine; the
+  // page's animation frames and the app's frames must go on meanwhile.
+  const three = await readFile(join(root, 'assets/scenes/three-deliveries.json'), 'utf8');
+  await page.evaluate((json) => window.pickmilp.loadScene(json), three);
+  check(await appTakes(JSON.parse(three).name), 'the three-delivery scene is loaded');
+  const live = await page.evaluate(async () => {
+    let ticks = 0;
     let done = false;
-    const solve = window.pickmilp.solve({ solver: 'microlp', timeLimitSecs: 60 }).finally(() => { done = true; });
-    while (!done) {
-      await new Promise((r) => setTimeout(r, 100));
-      frames.push(window.pickmilp.frameCount());
-    }
-    const plan = JSON.parse(await solve);
-    return { plan, frames, seconds: (performance.now() - started) / 1000, current: window.pickmilp.plan() };
+    const tick = () => { ticks += 1; if (!done) requestAnimationFrame(tick); };
+    requestAnimationFrame(tick);
+    const framesBefore = window.pickmilp.frameCount();
+    const plan = JSON.parse(await window.pickmilp.solve({ solver: 'microlp', timeLimitSecs: 3, fast: false }));
+    done = true;
+    return { status: plan.status, ticks, frames: window.pickmilp.frameCount() - framesBefore };
   });
-  console.log(`     solve took ${run.seconds.toFixed(2)} s in the browser, ${run.frames.length} samples of the frame count`);
-  check(run.plan.verified === true && run.plan.status === 'optimal', `solve() resolves with a verified optimal plan (status ${run.plan.status}, verified ${run.plan.verified})`);
-  check(run.plan.steps.length > 0, 'the plan has its steps');
-  const advanced = run.frames.length < 3 || run.frames[run.frames.length - 2] > run.frames[0];
-  check(advanced, `frames are painted while the solve runs (${run.frames[0]} → ${run.frames[run.frames.length - 1]})`);
-  check(run.current !== null && JSON.parse(run.current).status === run.plan.status, 'plan() returns the plan the app shows');
+  check(live.status !== 'optimal', `the long solve ran to its limit (status ${live.status})`);
+  check(live.ticks >= 5 && live.frames >= 3, `the page animates while the solve runs (${live.ticks} animation frames, ${live.frames} app frames)`);
   await page.waitForTimeout(1200);
   await page.screenshot({ path: join(out, 'solved.png') });
 
@@ -115,20 +131,30 @@ try {
   }, oneDelivery);
   check(negative !== null && negative.includes('deliveries[0].size'), `an invalid scene throws naming the field (${negative})`);
 
+  // Each corpus file is either taken or refused with an error; after each, the API still
+  // answers (a wasm panic would leave every later call throwing), and the app's scene is the
+  // last one taken.
   let survived = 0;
+  let lastTaken = JSON.parse(wall).name;
   for (const file of corpus) {
     const text = await readFile(file, 'utf8').catch(() => '');
-    await page.evaluate((t) => { try { window.pickmilp.loadScene(t); } catch { /* rejected is fine */ } }, text);
+    const taken = await page.evaluate((t) => { try { window.pickmilp.loadScene(t); return true; } catch { return false; } }, text);
+    if (taken) {
+      lastTaken = JSON.parse(text).name;
+      if (!(await appTakes(lastTaken))) break;
+    }
+    const alive = await page.evaluate(() => { try { JSON.parse(window.pickmilp.scene()); return true; } catch { return false; } });
+    if (!alive) break;
     survived += 1;
   }
-  if (corpus.length > 0) check(survived === corpus.length, `the page took ${corpus.length} corpus files through loadScene`);
+  check(survived === corpus.length, `the page took ${corpus.length} corpus files through loadScene and still answers`);
 
   const before = await page.evaluate(() => window.pickmilp.frameCount());
   await page.waitForTimeout(500);
   const after = await page.evaluate(() => window.pickmilp.frameCount());
   check(after > before, `the page is alive afterwards (frames ${before} → ${after})`);
   const kept = JSON.parse(await page.evaluate(() => window.pickmilp.scene()));
-  check(corpus.length > 0 || kept.name === JSON.parse(wall).name, 'the scene survived the malformed loads');
+  check(kept.name === lastTaken, `the malformed loads kept the last scene taken (${kept.name})`);
   const errorShown = await page.evaluate(() => getComputedStyle(document.getElementById('pickmilp_error')).display !== 'none');
   check(!errorShown, 'no crash message on the page');
   await page.screenshot({ path: join(out, 'final.png') });
@@ -138,6 +164,7 @@ try {
   edited.name = 'edited before a reload';
   edited.deliveries[0].start[1] = 0.05;
   await page.evaluate((json) => window.pickmilp.loadScene(json), JSON.stringify(edited));
+  check(await appTakes(edited.name), 'the edited scene is the app\'s');
   await page.waitForTimeout(2500);
   await page.reload();
   await page.waitForFunction(() => window.pickmilp !== undefined, null, { timeout: 180_000 });

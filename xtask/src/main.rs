@@ -1,5 +1,5 @@
 //! `cargo xtask`: the developer and CI entry points (`serve`, `dist`, `solve`, `test`, `e2e`,
-//! `setup`).
+//! `differential`, `fuzz`, `setup`).
 //!
 //! `cargo xtask test` runs every check CI runs, in order, and stops at the first failure:
 //! it installs what a fresh machine lacks (the wasm32 target, rustfmt and clippy, and as
@@ -41,12 +41,13 @@ fn main() -> ExitCode {
             .and_then(|()| web::setup())
             .and_then(|()| web::build(true, "dist")),
         Some("fuzz") => fuzz(&args[1..]),
+        Some("differential") => differential(&args[1..]),
         Some("e2e") => setup()
             .and_then(|()| web::setup())
             .and_then(|()| web::build(false, web::E2E_DIST))
             .and_then(|()| web::e2e(web::E2E_DIST, &args[1..])),
         _ => {
-            eprintln!("usage: cargo xtask <serve|dist|solve|test|e2e|setup>\n  serve         build the web app and serve it on http://127.0.0.1:8080\n  dist          write the release web build to dist/\n  solve [ARGS]  install what is missing, then `pickmilp solve ARGS` (release build)\n  test          every check CI runs (fmt, clippy native and wasm32, layering, tests, browser test)\n  fuzz [SECS]   run each fuzz target for SECS seconds (default 60; nightly + cargo-fuzz)\n  e2e [FILES]   the browser test alone (FILES: extra scenes to load through the JS API)\n  setup         install what a fresh machine lacks");
+            eprintln!("usage: cargo xtask <serve|dist|solve|test|e2e|differential|fuzz|setup>\n  serve         build the web app and serve it on http://127.0.0.1:8080\n  dist          write the release web build to dist/\n  solve [ARGS]  install what is missing, then `pickmilp solve ARGS` (release build)\n  test          every check CI runs (fmt, clippy native and wasm32, layering, tests, browser test)\n  e2e [FILES]   the browser test alone (FILES: extra scenes to load through the JS API)\n  differential [CASES [SEED]]\n                the default mode against the model as built on CASES generated scenes\n                (default 1000, seed 1; release build); results and disagreements in\n                target/differential/\n  fuzz [SECS]   run each fuzz target for SECS seconds (default 60; nightly + cargo-fuzz)\n  setup         install what a fresh machine lacks");
             Err("unknown command".into())
         }
     };
@@ -179,8 +180,8 @@ fn check_layering() -> Result {
     }
 }
 
-/// Installs what is missing, then runs `pickmilp solve` with `args` (the README's first
-/// command: on the bundled default scene when no scene is given).
+/// Installs what is missing, then runs `pickmilp solve` with `args` in release (on the bundled
+/// default scene when no scene is given).
 fn solve(args: &[String]) -> Result {
     setup()?;
     let mut cmd = vec![
@@ -205,6 +206,41 @@ fn solve(args: &[String]) -> Result {
         Some(code) => std::process::exit(code),
         None => Err(format!("pickmilp was stopped ({status})")),
     }
+}
+
+/// Runs `pickmilp differential` in release: CASES generated adversarial scenes (default
+/// 1000) from SEED (default 1), each solved in the default mode and as built; resumable, with
+/// its results and the shrunk disagreements in `target/differential/seed-SEED/`.
+fn differential(args: &[String]) -> Result {
+    let cases = args.first().map_or("1000", String::as_str);
+    let seed = args.get(1).map_or("1", String::as_str);
+    for (name, value) in [("CASES", cases), ("SEED", seed)] {
+        if value.parse::<u64>().is_err() {
+            return Err(format!(
+                "differential: {name} must be a whole number, got {value}"
+            ));
+        }
+    }
+    setup()?;
+    let out = format!("target/differential/seed-{seed}");
+    run(
+        "cargo",
+        &[
+            "run",
+            "--release",
+            "--quiet",
+            "-p",
+            "pickmilp-cli",
+            "--",
+            "differential",
+            "--cases",
+            cases,
+            "--seed",
+            seed,
+            "--out",
+            &out,
+        ],
+    )
 }
 
 /// cargo-fuzz's version, installed with `cargo install` when missing.

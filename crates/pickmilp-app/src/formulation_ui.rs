@@ -113,8 +113,8 @@ pub fn formulation_ui(
     ui.label(format!(
         "Model {}{}{} over {} steps: {} rows, {} binaries, {} continuous.",
         options.model.name(),
-        if options.paper_exact {
-            " (as printed)"
+        if options.is_printed_hard() {
+            " (Eqs. 31–33 as printed)"
         } else {
             ""
         },
@@ -184,8 +184,8 @@ pub fn formulation_ui(
     });
     ui.separator();
     ui.strong("Where this project reads the paper differently");
-    for note in DEPARTURES {
-        ui.label(format!("• {note}"));
+    for (note, switch) in DEPARTURES {
+        ui.label(format!("• {note} ({switch})"));
     }
     if let Some((plan, step)) = plan_step {
         ui.separator();
@@ -195,12 +195,13 @@ pub fn formulation_ui(
     out
 }
 
-/// This project's readings of the paper, each switchable off with "as printed".
-pub const DEPARTURES: [&str; 4] = [
-    "Eq. (7) as printed makes (9) negative whenever a pick happens: we read the pick state as the first step of a grasp.",
-    "The printed Hard model links a delivery's regions to its gripper's only while carried; on the pick and place steps the delivery is then unconstrained and can pass through another box (tests/scenes/lift-through.json). We link pick, carry and place steps.",
-    "J_route is scaled below one step of J_time, so that it cannot trade a later completion for a shorter route.",
-    "Two grippers get their own collision pairs (the paper has one).",
+/// This project's readings of the paper, and whether a printed model switches each off.
+pub const DEPARTURES: [(&str, &str); 5] = [
+    ("Eq. (7) as printed makes (9) equal −1 at the step before every grasp, so no grasp could start: we read the pick state as the first step of a grasp.", "in every model, not switchable"),
+    ("The printed Hard model links a delivery's regions to its gripper's only while carried; on the pick and place steps the delivery is then unconstrained and can pass through another box (tests/scenes/lift-through.json). We link pick, carry and place steps.", "switched off by \"Eqs. (31)–(32) as printed\""),
+    ("Eqs. (31)–(32) as one-sided rows (y ≥ z + θ − 1): the same optimum with a third of the rows.", "switched off by \"Eqs. (31)–(32) as printed\""),
+    ("J_route is scaled below one step of J_time, so that it cannot trade a later completion for a shorter route.", "switched off by \"Eqs. (31)–(33) as printed\""),
+    ("Several grippers get collision pairs among themselves (the paper has one).", "in every model, not switchable"),
 ];
 
 fn pair_name(scene: &Scene, kind: PairKind, a: usize, b: usize) -> String {

@@ -14,21 +14,11 @@ use std::rc::Rc;
 use js_sys::{Float64Array, Function, Int32Array, Object, Reflect};
 use pickmilp::milp::{ColumnKind, Milp};
 use pickmilp::solver::{
-    validate_options, MilpSolution, MilpSolver, Progress, SolveOptions, SolveStats, SolveStatus,
-    SolverError, SolverKind,
+    from_highs_status, validate_options, MilpSolution, MilpSolver, Progress, SolveOptions,
+    SolveStats, SolveStatus, SolverError, SolverKind,
 };
 use wasm_bindgen::prelude::*;
 use web_time::Instant;
-
-/// highs-js's model status codes (`highs.constants.modelStatus`).
-mod status {
-    pub const OPTIMAL: i32 = 7;
-    pub const INFEASIBLE: i32 = 8;
-    pub const TIME_LIMIT: i32 = 13;
-    pub const ITERATION_LIMIT: i32 = 14;
-    pub const SOLUTION_LIMIT: i32 = 16;
-    pub const INTERRUPTED: i32 = 17;
-}
 
 /// highs-js's callback channels (`highs.constants.callbackType`).
 const CALLBACK_MIP_IMPROVING_SOLUTION: f64 = 4.0;
@@ -202,6 +192,9 @@ impl HighsJs {
         if let Some(limit) = options.time_limit_secs {
             set(&settings, "time_limit", &JsValue::from_f64(limit))?;
         }
+        if let Some(nodes) = options.node_limit {
+            set(&settings, "mip_max_nodes", &JsValue::from_f64(nodes as f64))?;
+        }
         call(&get(model, "options")?, "set", &[settings.into()])?;
         if let Some(start) = options
             .mip_start
@@ -290,21 +283,8 @@ impl HighsJs {
         // highs-js reports "primal_solution_status" 2 for a feasible solution.
         let has_solution =
             info_value("primal_solution_status").and_then(|v| v.as_f64()) == Some(2.0);
-        let status = match model_status {
-            status::OPTIMAL => SolveStatus::Optimal,
-            status::INFEASIBLE => SolveStatus::Infeasible,
-            status::TIME_LIMIT
-            | status::ITERATION_LIMIT
-            | status::SOLUTION_LIMIT
-            | status::INTERRUPTED => {
-                if has_solution {
-                    SolveStatus::Feasible
-                } else {
-                    SolveStatus::TimeLimit
-                }
-            }
-            _ => SolveStatus::Error,
-        };
+        let status = from_highs_status(model_status, has_solution, options.is_cancelled())
+            .unwrap_or(SolveStatus::Error);
         let values = if status.has_solution() {
             let solution = call(model, "getSolution", &[])?;
             let col_value: Float64Array = get(&solution, "colValue")?
@@ -314,7 +294,13 @@ impl HighsJs {
         } else {
             None
         };
-        let objective = values.as_ref().map(|v| milp.objective_value(v));
+        // HiGHS's own objective, not ours of its values: the core compares the two
+        // (`solver::solve_checked`), which is how a misvalued MIP start shows.
+        let objective = values.as_ref().map(|v| {
+            info_value("objective_function_value")
+                .and_then(|o| o.as_f64())
+                .unwrap_or_else(|| milp.objective_value(v))
+        });
         Ok(MilpSolution {
             status,
             values,

@@ -16,8 +16,10 @@ use serde::{Deserialize, Serialize};
 pub struct SolveSettings {
     /// The paper's model.
     pub model: Model,
-    /// Build the model exactly as printed (flaws included) instead of this project's reading.
-    pub paper_exact: bool,
+    /// Build the Hard models' own equations (31)–(33) as printed, flaws included, instead of
+    /// this project's readings ([`ModelOptions::printed_hard`]; no effect on the Baseline).
+    #[serde(alias = "paper_exact")]
+    pub printed_hard: bool,
     /// The backend.
     pub solver: SolverKind,
     /// Fast exact mode: tightened bounds, a constructive MIP start and the horizon cut to its
@@ -31,7 +33,7 @@ impl Default for SolveSettings {
     fn default() -> Self {
         Self {
             model: Model::default(),
-            paper_exact: false,
+            printed_hard: false,
             solver: default_solver(),
             fast: true,
             time_limit_secs: DEFAULT_TIME_LIMIT_SECS,
@@ -65,13 +67,14 @@ pub const DEFAULT_TIME_LIMIT_SECS: f64 = 30.0;
 pub const MAX_TIME_LIMIT_SECS: f64 = 3600.0;
 
 impl SolveSettings {
-    /// The core's request for these settings. The paper-exact model is always solved plain.
+    /// The core's request for these settings. A printed Hard model is always solved plain.
     pub fn request(&self) -> SolveRequest {
-        let fast = self.fast && !self.paper_exact;
+        let printed = self.printed_hard && self.model != Model::Baseline;
+        let fast = self.fast && !printed;
         SolveRequest {
             model: ModelOptions {
                 model: self.model,
-                paper_exact: self.paper_exact,
+                printed_hard: printed,
                 tightened: fast,
                 horizon: None,
             },
@@ -83,6 +86,7 @@ impl SolveSettings {
             },
             constructive_start: fast,
             lexicographic: false,
+            explain: true,
         }
     }
 
@@ -185,15 +189,65 @@ mod tests {
     use super::*;
 
     #[test]
-    fn paper_exact_is_always_plain() {
+    fn printed_hard_is_always_plain() {
         let settings = SolveSettings {
-            paper_exact: true,
+            printed_hard: true,
             fast: true,
             ..SolveSettings::default()
         };
         let request = settings.request();
         assert!(!request.model.tightened);
         assert!(!request.constructive_start);
+    }
+
+    #[test]
+    fn printed_hard_on_the_baseline_is_the_baseline() {
+        let settings = SolveSettings {
+            model: Model::Baseline,
+            printed_hard: true,
+            ..SolveSettings::default()
+        };
+        let request = settings.request();
+        assert!(!request.model.printed_hard && request.model.tightened);
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    #[test]
+    fn the_fast_mode_offers_a_verified_plan_before_the_solve_ends() {
+        let request = JobRequest {
+            scene_json: pickmilp::presets::PRESETS[0].1.to_owned(),
+            settings: SolveSettings {
+                solver: SolverKind::default_for_build(),
+                ..SolveSettings::default()
+            },
+        };
+        let mut offered: Vec<Plan> = Vec::new();
+        let mut done_after = None;
+        let end = run(&request, None, None, &mut |_| {}, &mut |p| {
+            offered.push(p);
+        });
+        if let JobEvent::Done { plan } = &end {
+            done_after = Some(offered.len());
+            assert!(plan.verified && plan.status == pickmilp::SolveStatus::Optimal);
+        }
+        assert_eq!(
+            done_after,
+            Some(1),
+            "one plan offered before the end: {end:?}"
+        );
+        assert!(offered[0].verified);
+        assert_eq!(offered[0].status, pickmilp::SolveStatus::Feasible);
+        // Without the fast mode nothing is offered early.
+        let plain = JobRequest {
+            settings: SolveSettings {
+                fast: false,
+                ..request.settings.clone()
+            },
+            ..request
+        };
+        let mut early = 0;
+        let _ = run(&plain, None, None, &mut |_| {}, &mut |_| early += 1);
+        assert_eq!(early, 0);
     }
 
     #[test]

@@ -1,5 +1,6 @@
 //! PickMILP's app: lay out a pick-and-place scene, see the collision-free regions, solve and
-//! watch the plan — natively (HiGHS and microlp) and in the browser (microlp in a Web Worker).
+//! watch the plan — natively (HiGHS and microlp) and in the browser (HiGHS compiled to
+//! WebAssembly, the default, or microlp, in a Web Worker).
 //!
 //! A library with thin mains (`main.rs` for the app, `bin/worker.rs` for the browser's solve
 //! worker), so that tests drive the very same app through egui_kittest. The core crate

@@ -28,20 +28,24 @@ pub fn available_solvers() -> Vec<SolverKind> {
     .collect()
 }
 
-/// The model choices: the paper's three, in this project's reading and as printed.
-const MODELS: [(Model, bool, &str); 6] = [
+/// The model choices: the paper's three in this project's reading, and the Hard models with
+/// their own equations as printed (the Baseline has none of its own that we read differently).
+const MODELS: [(Model, bool, &str); 5] = [
     (Model::Baseline, false, "Baseline"),
     (Model::Hard, false, "Hard"),
     (Model::HardSoft, false, "Hard+Soft"),
-    (Model::Baseline, true, "Baseline (as printed)"),
-    (Model::Hard, true, "Hard (as printed)"),
-    (Model::HardSoft, true, "Hard+Soft (as printed)"),
+    (Model::Hard, true, "Hard, Eqs. (31)–(32) as printed"),
+    (
+        Model::HardSoft,
+        true,
+        "Hard+Soft, Eqs. (31)–(33) as printed",
+    ),
 ];
 
 fn model_label(settings: &SolveSettings) -> &'static str {
     MODELS
         .iter()
-        .find(|(m, p, _)| *m == settings.model && *p == settings.paper_exact)
+        .find(|(m, p, _)| *m == settings.model && *p == settings.printed_hard)
         .map_or("?", |(_, _, l)| l)
 }
 
@@ -56,11 +60,11 @@ pub fn solve_settings_ui(
     egui::ComboBox::from_label("Model")
         .selected_text(model_label(settings))
         .show_ui(ui, |ui| {
-            for (model, paper_exact, label) in MODELS {
-                let selected = settings.model == model && settings.paper_exact == paper_exact;
+            for (model, printed_hard, label) in MODELS {
+                let selected = settings.model == model && settings.printed_hard == printed_hard;
                 if ui.selectable_label(selected, label).clicked() {
                     settings.model = model;
-                    settings.paper_exact = paper_exact;
+                    settings.printed_hard = printed_hard;
                 }
             }
         });
@@ -81,11 +85,11 @@ pub fn solve_settings_ui(
         )
         .labelled_by(l.id);
     });
-    ui.add_enabled_ui(!settings.paper_exact, |ui| {
+    ui.add_enabled_ui(!settings.printed_hard, |ui| {
         ui.checkbox(&mut settings.fast, "Fast exact mode")
             .on_hover_text(
                 "Tightened bounds, a constructive plan as MIP start and the horizon cut to its \
-                 completion; the optimum is the same as without. The printed models always solve plain.",
+                 completion; the optimum is the same as without. The printed Hard models always solve plain.",
             );
     });
     ui.horizontal(|ui| {
@@ -163,7 +167,7 @@ pub fn plan_summary_ui(ui: &mut egui::Ui, plan: &Plan, stale: bool) {
         plan.status.name(),
         plan.solver.name(),
         plan.model.name(),
-        if plan.paper_exact {
+        if plan.printed_hard {
             " (as printed)"
         } else {
             ""

@@ -281,7 +281,7 @@ mod wasm {
             settings.time_limit_secs = secs;
         }
         for (key, field) in [
-            ("paperExact", &mut settings.paper_exact),
+            ("printedHard", &mut settings.printed_hard),
             ("fast", &mut settings.fast),
         ] {
             let v = get(key);
@@ -314,11 +314,11 @@ mod wasm {
                     text.len()
                 )));
             }
-            let scene =
-                Scene::from_json(&text).map_err(|e| js_error(&format!("loadScene: {e}")))?;
+            // Validated here, so that a bad scene throws at the call; the app takes it at its
+            // next frame, and only then does scene() return it (it returns the app's scene).
+            Scene::from_json(&text).map_err(|e| js_error(&format!("loadScene: {e}")))?;
             SHARED.with(|s| {
                 let mut s = s.borrow_mut();
-                s.scene_json = scene.to_json();
                 // Only the last scene loaded before the next frame counts: a loop of calls
                 // cannot queue without bound.
                 s.commands.retain(|c| !matches!(c, Command::Load(_)));

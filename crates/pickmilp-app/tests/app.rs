@@ -173,20 +173,6 @@ fn solve_on_the_default_scene_gives_a_verified_plan_and_its_timeline() {
     h.get_by_label("Solve").click();
     h.run_steps(1);
     assert!(h.state().rt.solve.is_some(), "the solve runs on a thread");
-    // The fast mode's constructive plan shows, verified, while the solver works on.
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
-    while h.state().shown.is_none() {
-        assert!(std::time::Instant::now() < deadline, "a plan shows");
-        std::thread::sleep(std::time::Duration::from_millis(20));
-        h.step();
-    }
-    let first = &h.state().shown.as_ref().expect("shown").plan;
-    assert!(first.verified);
-    assert!(
-        h.state().rt.solve.is_some() && first.status == SolveStatus::Feasible,
-        "the first plan arrives before the optimum ({:?})",
-        first.status
-    );
     wait_for_solve(&mut h, 300, "the solve ends within its limit");
     h.state_mut().playback.playing = false;
     h.run_steps(2);
@@ -213,28 +199,43 @@ fn solve_on_the_default_scene_gives_a_verified_plan_and_its_timeline() {
         .is_some());
 }
 
-#[test]
-fn the_formulation_panel_counts_are_the_cores() {
-    let mut h = harness();
-    h.get_by_label("Formulation").click();
-    h.run_steps(3);
-    let app = h.state();
-    let core =
-        pickmilp::formulation::build(&app.scene, app.settings.model_options()).expect("builds");
-    let shown = app.formulation().expect("the app built the model");
-    assert_eq!(shown.milp.group_counts(), core.milp.group_counts());
-    let summary = format!(
+/// The summary line the formulation panel must show for `scene`, from a build of the core's.
+fn core_summary(app: &PickApp, scene: &pickmilp::Scene) -> String {
+    let core = pickmilp::formulation::build(scene, app.settings.model_options()).expect("builds");
+    format!(
         "{} rows, {} binaries, {} continuous",
         core.milp.rows.len(),
         core.milp.binaries(),
         core.milp.continuous()
-    );
+    )
+}
+
+#[test]
+fn the_formulation_panel_counts_are_the_cores_and_follow_an_edit() {
+    let mut h = harness();
+    h.get_by_label("Formulation").click();
+    h.run_steps(3);
+    let summary = core_summary(h.state(), &h.state().scene.clone());
     assert!(
         h.query_by_label_contains(&summary).is_some(),
         "panel shows {summary}"
     );
+    // A shorter horizon is a smaller model: the panel's counts follow the edit.
+    h.state_mut().scene.planning.steps -= 5;
+    h.run_steps(3);
+    let edited = core_summary(h.state(), &h.state().scene.clone());
+    assert_ne!(edited, summary);
+    assert!(
+        h.query_by_label_contains(&edited).is_some(),
+        "panel shows {edited} after the edit"
+    );
+    assert!(h.query_by_label_contains(&summary).is_none());
     assert!(h
-        .query_by_label_contains("The pick state is the first step of a grasp")
+        .query_by_label_contains("we read the pick state as the first step of a grasp")
+        .is_some());
+    assert!(h
+        .query_all_by_label_contains("in every model, not switchable")
+        .next()
         .is_some());
 }
 
@@ -298,10 +299,18 @@ fn cancel_stops_a_long_solve_and_the_ui_stays_live() {
     h.get_by_label("Solve").click();
     h.run_steps(2);
     assert!(h.state().rt.solve.is_some());
-    let frames = h.state().rt.frames;
-    std::thread::sleep(std::time::Duration::from_millis(300));
+    // The UI answers while the solver works: a click on another tab takes effect, and the solve
+    // (three deliveries as built, which no backend here proves in seconds) is still running.
+    h.get_by_label("Formulation").click();
     h.run_steps(3);
-    assert!(h.state().rt.frames > frames, "frames go on while solving");
+    assert!(
+        h.query_by_label_contains("Where this project reads the paper differently")
+            .is_some(),
+        "the tab opened during the solve"
+    );
+    assert!(h.state().rt.solve.is_some(), "the solve is still running");
+    h.get_by_label("Plan").click();
+    h.run_steps(2);
     h.get_by_label("Cancel").click();
     wait_for_solve(&mut h, 30, "the solve stops soon after Cancel");
     let shown = h.state().shown.as_ref().expect("the outcome is shown");

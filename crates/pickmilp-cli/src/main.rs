@@ -11,6 +11,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 
 mod bench;
+mod differential;
 use clap::{Parser, Subcommand, ValueEnum};
 use pickmilp::formulation::{self, ModelOptions};
 use pickmilp::plan::Plan;
@@ -40,8 +41,8 @@ struct Cli {
     command: Command,
 }
 
-#[derive(Clone, Copy, ValueEnum)]
-enum ModelArg {
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub(crate) enum ModelArg {
     Baseline,
     Hard,
     HardSoft,
@@ -57,10 +58,19 @@ impl From<ModelArg> for Model {
     }
 }
 
-#[derive(Clone, Copy, ValueEnum)]
-enum SolverArg {
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub(crate) enum SolverArg {
     Highs,
     Microlp,
+}
+
+impl From<SolverArg> for SolverKind {
+    fn from(s: SolverArg) -> SolverKind {
+        match s {
+            SolverArg::Highs => SolverKind::Highs,
+            SolverArg::Microlp => SolverKind::Microlp,
+        }
+    }
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -74,10 +84,13 @@ struct ModelArgs {
     /// The model (default: hard, the paper's Hard model with the pick/place fix).
     #[arg(long, value_enum, default_value = "hard")]
     model: ModelArg,
-    /// Build the model exactly as printed in the paper (no pick/place fix, J_route weight 1),
-    /// and solve it as built (implies --plain).
+    /// Build the Hard models' own equations (31)–(33) exactly as printed (links at carry steps
+    /// only, which leaves the pick/place gap open; J_route weight 1) and solve the model as
+    /// built, without the checks before the solve (implies --plain). Not for the Baseline,
+    /// which has none of its own; Eq. (7) keeps this project's reading in every model, since
+    /// as printed it admits no grasp.
     #[arg(long)]
-    paper_exact: bool,
+    printed_hard: bool,
     /// Solve the model as built, without the fast exact mode (bounds from distances and
     /// speeds, a constructive plan as the MIP start, the horizon cut to its completion step).
     /// Both give the same optimum; the fast mode is the default because it is faster.
@@ -85,14 +98,40 @@ struct ModelArgs {
     plain: bool,
     /// Find the earliest completion step first (bisection on feasibility), then the shortest
     /// motion at that step (exact).
-    #[arg(long, conflicts_with = "plain")]
+    #[arg(long, conflicts_with_all = ["plain", "printed_hard"])]
     lexicographic: bool,
+}
+
+/// The model `export` writes.
+#[derive(clap::Args)]
+struct ExportModelArgs {
+    /// The model.
+    #[arg(long, value_enum, default_value = "hard")]
+    model: ModelArg,
+    /// The Hard models' own equations (31)–(33) as printed (see `solve --printed-hard`).
+    #[arg(long)]
+    printed_hard: bool,
+    /// Write the model with the fast mode's bounds applied (columns fixed or bounded by the
+    /// step bounds, over the whole horizon). Without it, the model as built: the one `counts`
+    /// reports.
+    #[arg(long)]
+    tightened: bool,
+}
+
+/// Refuses `--printed-hard` with the Baseline, which has no printed variant of its own.
+fn check_printed(model: ModelArg, printed_hard: bool) -> Result<(), Failure> {
+    if printed_hard && matches!(model, ModelArg::Baseline) {
+        return Err(Failure::invalid(
+            "--printed-hard: the Baseline has no equation of its own that this project reads differently (Eq. 7 is read the same way in every model); use it with --model hard or hard-soft",
+        ));
+    }
+    Ok(())
 }
 
 impl ModelArgs {
     /// Whether the fast exact mode applies: not asked away, and not the printed model.
     fn is_fast(&self) -> bool {
-        !self.plain && !self.paper_exact
+        !self.plain && !self.printed_hard
     }
 }
 
@@ -111,13 +150,16 @@ enum Command {
         #[arg(long, value_enum)]
         solver: Option<SolverArg>,
         /// Wall-clock limit in seconds.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         time_limit: Option<f64>,
+        /// Stop after this many branch-and-bound nodes (the same point on every machine).
+        #[arg(long)]
+        node_limit: Option<u64>,
         /// Threads for HiGHS.
         #[arg(long, default_value_t = 1)]
         threads: usize,
         /// Relative MIP gap at which a solve counts as optimal.
-        #[arg(long, default_value_t = DEFAULT_MIP_REL_GAP)]
+        #[arg(long, default_value_t = DEFAULT_MIP_REL_GAP, allow_negative_numbers = true)]
         mip_gap: f64,
         /// Write the plan here instead of standard output.
         #[arg(long)]
@@ -135,7 +177,7 @@ enum Command {
         /// Scene file.
         scene: PathBuf,
         #[command(flatten)]
-        model: ModelArgs,
+        model: ExportModelArgs,
         /// File format.
         #[arg(long, value_enum, default_value = "lp")]
         format: FormatArg,
@@ -152,6 +194,9 @@ enum Command {
     Presets,
     /// Reproduce the paper's evaluation: random instances, every model, figures and a summary.
     Bench(bench::BenchArgs),
+    /// Compare the default mode with the model as built on generated adversarial scenes; exit 1
+    /// when any case disagrees (the shrunk scenes are written to OUT/disagreements/).
+    Differential(differential::DifferentialArgs),
 }
 
 /// An error with the exit code it maps to.
@@ -224,8 +269,8 @@ fn summary(scene: &Scene, plan: &Plan) {
         "{}: model {}{}, solver {}, status {}",
         scene.name,
         plan.model.name(),
-        if plan.paper_exact {
-            " (paper-exact)"
+        if plan.printed_hard {
+            " (Eqs. 31–33 as printed)"
         } else {
             ""
         },
@@ -272,11 +317,23 @@ fn run(cli: Cli) -> Result<(), Failure> {
             model,
             solver,
             time_limit,
+            node_limit,
             threads,
             mip_gap,
             out,
         } => {
             let scene = scene_or_default(scene.as_deref(), preset.as_deref())?;
+            check_printed(model.model, model.printed_hard)?;
+            if let Some(limit) = time_limit.filter(|l| !(l.is_finite() && *l > 0.0)) {
+                return Err(Failure::invalid(format!(
+                    "--time-limit must be a positive number of seconds, got {limit}"
+                )));
+            }
+            if !(mip_gap.is_finite() && (0.0..1.0).contains(&mip_gap)) {
+                return Err(Failure::invalid(format!(
+                    "--mip-gap must be a relative gap in [0, 1), got {mip_gap}"
+                )));
+            }
             let solver = match solver {
                 Some(SolverArg::Highs) => SolverKind::Highs,
                 Some(SolverArg::Microlp) => SolverKind::Microlp,
@@ -285,19 +342,21 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let request = SolveRequest {
                 model: ModelOptions {
                     model: model.model.into(),
-                    paper_exact: model.paper_exact,
+                    printed_hard: model.printed_hard,
                     tightened: model.is_fast(),
                     horizon: None,
                 },
                 solver,
                 options: SolveOptions {
                     time_limit_secs: time_limit,
+                    node_limit,
                     threads,
                     mip_rel_gap: mip_gap,
                     ..SolveOptions::default()
                 },
                 constructive_start: model.is_fast(),
                 lexicographic: model.lexicographic,
+                explain: true,
             };
             let plan = pickmilp::solve(&scene, &request, &mut |_| {}).map_err(|e| match e {
                 pickmilp::PlanError::Scene(e) => Failure::invalid(e),
@@ -338,12 +397,20 @@ fn run(cli: Cli) -> Result<(), Failure> {
                         scene.steps()
                     ),
                 }),
-                SolveStatus::TimeLimit | SolveStatus::Cancelled => Err(Failure {
+                SolveStatus::TimeLimit | SolveStatus::NodeLimit | SolveStatus::Cancelled => Err(Failure {
                     code: EXIT_NO_PLAN,
-                    message: format!(
-                        "no plan found within the time limit of {} s",
-                        fmt_opt(time_limit)
-                    ),
+                    message: match (plan.status, time_limit, node_limit) {
+                        (SolveStatus::NodeLimit, _, Some(nodes)) => {
+                            format!("no plan found within the node limit of {nodes}")
+                        }
+                        (SolveStatus::TimeLimit, Some(limit), _) => {
+                            format!("no plan found within the time limit of {limit} s")
+                        }
+                        (status, _, _) => format!(
+                            "the solver stopped ({}) before it found a plan",
+                            status.name()
+                        ),
+                    },
                 }),
                 SolveStatus::Error => Err(Failure {
                     code: EXIT_FAILURE,
@@ -378,10 +445,11 @@ fn run(cli: Cli) -> Result<(), Failure> {
             out,
         } => {
             let scene_value = load_scene(&scene)?;
+            check_printed(model.model, model.printed_hard)?;
             let options = ModelOptions {
                 model: model.model.into(),
-                paper_exact: model.paper_exact,
-                tightened: model.is_fast(),
+                printed_hard: model.printed_hard,
+                tightened: model.tightened,
                 horizon: None,
             };
             let f = formulation::build(&scene_value, options).map_err(Failure::invalid)?;
@@ -415,6 +483,17 @@ fn run(cli: Cli) -> Result<(), Failure> {
             eprintln!("report written: {}", summary.display());
             Ok(())
         }
+        Command::Differential(args) => {
+            let counts = differential::run(args).map_err(|e| match e {
+                differential::DifferentialError::Invalid(e) => Failure::invalid(format!("{e:#}")),
+                differential::DifferentialError::Failed(e) => Failure {
+                    code: EXIT_FAILURE,
+                    message: format!("{e:#}"),
+                },
+            })?;
+            eprintln!("differential: {counts}");
+            Ok(())
+        }
         Command::Presets => {
             for (name, json) in PRESETS {
                 let description = Scene::from_json(json)
@@ -436,7 +515,7 @@ fn print_counts(scene: &Scene) -> Result<(), pickmilp::SceneError> {
                 scene,
                 ModelOptions {
                     model: m,
-                    paper_exact: false,
+                    printed_hard: false,
                     tightened: false,
                     horizon: None,
                 },

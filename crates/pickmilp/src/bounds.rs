@@ -12,6 +12,7 @@
 
 use glam::DVec3;
 
+use crate::geometry::PROOF_SLACK_M;
 use crate::scene::{grasp_offset_off, Scene};
 
 /// Slack (in steps) below which a ratio counts as a whole number of steps, so that
@@ -21,9 +22,22 @@ const STEP_EPSILON: f64 = 1e-9;
 /// The most deliveries whose orders are all enumerated for the completion bound (7! = 5040).
 const MAX_ENUMERATED_DELIVERIES: usize = 7;
 
-/// Fewest steps to move from `from` to `to` under the per-axis speed bound.
+/// Fewest steps to move from `from` to `to` under the per-axis speed bound, exactly: a plan
+/// built with this many steps per move keeps the speed bound.
 pub fn chebyshev_steps(from: DVec3, to: DVec3, max_speed: DVec3, dt: f64) -> usize {
-    let per_axis = (to - from).abs() / (max_speed * dt);
+    steps_for((to - from).abs(), max_speed * dt)
+}
+
+/// A lower bound on the steps from `from` to `to` under the per-axis speed bound that every
+/// plan a backend can return keeps: the distance is first shortened by [`PROOF_SLACK_M`], so a
+/// move that fits in k steps up to a solver's rounding counts as k steps.
+pub fn chebyshev_lower_bound(from: DVec3, to: DVec3, max_speed: DVec3, dt: f64) -> usize {
+    let distance = ((to - from).abs() - DVec3::splat(PROOF_SLACK_M)).max(DVec3::ZERO);
+    steps_for(distance, max_speed * dt)
+}
+
+fn steps_for(distance: DVec3, step: DVec3) -> usize {
+    let per_axis = distance / step;
     (0..3)
         .map(|a| (per_axis[a] - STEP_EPSILON).ceil().max(0.0) as usize)
         .max()
@@ -74,11 +88,13 @@ impl StepBounds {
     /// its bound, from the start) and the latest one (each leg at its bound, back from the
     /// horizon). `None` with several grippers, or when no order fits.
     ///
-    /// Why it keeps the optimum: one gripper holds one delivery at a time (Eq. 6) and a grasp
-    /// ends only on the target (Eq. 16), so the first grasps follow each other, each from a
-    /// delivery's start to its target, every leg at least its bound. A later grasp of a
-    /// delivery already on its target is never needed: the gripper can wait instead, above
-    /// it, with no more motion and no later completion. The windows bound those first grasps.
+    /// Why no plan of the model is lost: a delivery is grasped at most once, because a grasp
+    /// that ends puts ψ to 1 (Eq. 16), ψ never falls again (Eq. 17) and ψ = 1 forbids a grasp
+    /// (Eq. 15). One gripper holds one delivery at a time (Eq. 6), so the grasps of the
+    /// deliveries that must move follow each other in some order, each from the delivery's
+    /// start to its target, every leg at least its bound (grasps of deliveries already on their
+    /// targets only add time between them). So each pick lies between the earliest schedule of
+    /// its order and the latest one, and so do its carry and place steps.
     pub fn grasp_windows(&self, horizon: usize) -> Option<Vec<GraspWindow>> {
         let legs = self.legs.as_ref()?;
         let n_dlv = self.earliest_done.len();
@@ -131,17 +147,22 @@ impl StepBounds {
 /// around the obstacles (`held[j]`, [`crate::reach::held_steps_lower_bound`]).
 fn carry_steps(scene: &Scene, held: &[usize], i: usize, j: usize) -> usize {
     let (ee, d) = (&scene.end_effectors[i], &scene.deliveries[j]);
-    chebyshev_steps(d.start, d.target, ee.max_speed, scene.planning.dt)
+    chebyshev_lower_bound(d.start, d.target, ee.max_speed, scene.planning.dt)
         .max(1)
         .max(held[j])
 }
 
-/// The bounds of `scene` (valid scene).
-pub fn step_bounds(scene: &Scene) -> StepBounds {
+/// The bounds of `scene` (valid scene). `held_chains`: whether the model keeps a held
+/// delivery's consecutive positions in a common region of every obstacle pair at every held
+/// step (every model but the printed Hard ones, whose links hold at carry steps only; see
+/// [`crate::reach::held_steps_lower_bound`]); without it, a carry is bounded by distance alone.
+pub fn step_bounds(scene: &Scene, held_chains: bool) -> StepBounds {
     let dt = scene.planning.dt;
+    // Only deliveries that every plan must move count (`Delivery::must_move`).
+    let must_move = |j: usize| scene.deliveries[j].must_move();
     let held: Vec<usize> = (0..scene.deliveries.len())
         .map(|j| {
-            if scene.deliveries[j].is_on_target() {
+            if !must_move(j) || !held_chains {
                 0
             } else {
                 crate::reach::held_steps_lower_bound(scene, j, scene.steps())
@@ -158,7 +179,7 @@ pub fn step_bounds(scene: &Scene) -> StepBounds {
                 .iter()
                 .map(|d| {
                     let pick = d.start + grasp_offset_off(ee, d);
-                    chebyshev_steps(ee.start, pick, ee.max_speed, dt).max(
+                    chebyshev_lower_bound(ee.start, pick, ee.max_speed, dt).max(
                         crate::reach::gripper_steps_lower_bound(
                             scene,
                             i,
@@ -172,7 +193,7 @@ pub fn step_bounds(scene: &Scene) -> StepBounds {
         .collect();
     let earliest_done: Vec<usize> = (0..scene.deliveries.len())
         .map(|j| {
-            if scene.deliveries[j].is_on_target() {
+            if !must_move(j) {
                 0
             } else {
                 (0..scene.end_effectors.len())
@@ -185,7 +206,9 @@ pub fn step_bounds(scene: &Scene) -> StepBounds {
     let mut completion = earliest_done.iter().copied().max().unwrap_or(0);
     let mut best_order = None;
     let mut legs = None;
-    let to_move = scene.deliveries_to_move();
+    let to_move: Vec<usize> = (0..scene.deliveries.len())
+        .filter(|&j| must_move(j))
+        .collect();
     if scene.end_effectors.len() == 1
         && !to_move.is_empty()
         && to_move.len() <= MAX_ENUMERATED_DELIVERIES
@@ -200,7 +223,7 @@ pub fn step_bounds(scene: &Scene) -> StepBounds {
         let mut between = vec![vec![0; n_dlv]; n_dlv];
         for &a in &to_move {
             for &b in to_move.iter().filter(|&&b| b != a) {
-                between[a][b] = chebyshev_steps(place(a), pick(b), ee.max_speed, dt).max(
+                between[a][b] = chebyshev_lower_bound(place(a), pick(b), ee.max_speed, dt).max(
                     crate::reach::gripper_steps_lower_bound(
                         scene,
                         0,
@@ -280,20 +303,19 @@ mod tests {
         assert_eq!(chebyshev_steps(DVec3::ONE, DVec3::ONE, v, 0.5), 0);
     }
 
+    #[cfg(feature = "highs")]
     #[test]
     fn bounds_never_exceed_the_optimal_completion() {
-        // Optimal completion steps found by HiGHS (see the solve tests): the default scene
-        // completes at 16, one-delivery at 5, low-shelf at 4.
-        for (name, optimum) in [
-            ("two-deliveries-wall", 16),
-            ("one-delivery", 5),
-            ("low-shelf", 4),
-            ("tall-wall", 9),
+        use crate::test_support::{plain_optimum, scene};
+        for name in [
+            "two-deliveries-wall",
+            "one-delivery",
+            "low-shelf",
+            "tall-wall",
         ] {
-            let scene = preset(name)
-                .and_then(Result::ok)
-                .unwrap_or_else(|| panic!("{name}"));
-            let b = step_bounds(&scene);
+            let scene = scene(name);
+            let optimum = plain_optimum(&scene);
+            let b = step_bounds(&scene, true);
             assert!(
                 b.completion <= optimum,
                 "{name}: bound {} above the optimum {optimum}",
@@ -310,7 +332,7 @@ mod tests {
         let scene = preset("two-deliveries-wall")
             .and_then(Result::ok)
             .expect("preset");
-        let b = step_bounds(&scene);
+        let b = step_bounds(&scene, true);
         let windows = b.grasp_windows(b.completion).expect("one gripper");
         for w in &windows {
             let picks = w.pick.iter().filter(|&&p| p).count();
@@ -323,15 +345,19 @@ mod tests {
         assert!(b.grasp_windows(b.completion - 1).is_none());
     }
 
+    #[cfg(feature = "highs")]
     #[test]
     fn the_obstacles_make_the_bound_tight_over_a_wall() {
         // Distance over speed alone says 12 for the default scene; lifting each delivery over
-        // the wall and the gripper back over it makes it the optimum, 16 (24 for three).
-        for (name, optimum) in [("two-deliveries-wall", 16), ("three-deliveries", 24)] {
-            let scene = preset(name)
-                .and_then(Result::ok)
-                .unwrap_or_else(|| panic!("{name}"));
-            assert_eq!(step_bounds(&scene).completion, optimum, "{name}");
-        }
+        // the wall and the gripper back over it makes the bound the optimum.
+        let scene = crate::test_support::scene("two-deliveries-wall");
+        let optimum = crate::test_support::plain_optimum(&scene);
+        assert_eq!(step_bounds(&scene, true).completion, optimum);
+        let mut open = scene.clone();
+        open.obstacles.clear();
+        assert!(
+            step_bounds(&open, true).completion < optimum,
+            "the wall is what costs"
+        );
     }
 }

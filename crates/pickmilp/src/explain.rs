@@ -15,8 +15,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::bounds::step_bounds;
 use crate::geometry::Aabb;
+use crate::geometry::PROOF_SLACK_M;
 use crate::passage::{passage, Part};
-use crate::scene::{grasp_offset_off, grasp_offset_on, Scene, SCENE_TOLERANCE_M};
+use crate::scene::{grasp_offset_off, grasp_offset_on, Scene};
 
 /// An object of the scene a reason is about, for highlighting.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -83,7 +84,7 @@ pub fn explain(scene: &Scene) -> Vec<Reason> {
         no_passage(scene, &mut reasons);
     }
     target_cycles(scene, &mut reasons);
-    let bounds = step_bounds(scene);
+    let bounds = step_bounds(scene, true);
     let given = scene.steps();
     if bounds.completion > given {
         let dt = scene.planning.dt;
@@ -130,7 +131,12 @@ fn obstacle_names(scene: &Scene, obstacles: &[usize]) -> String {
 /// Deliveries no gripper can carry from start to target, and deliveries no gripper can get
 /// to, through any gap at all ([`crate::passage`]).
 fn no_passage(scene: &Scene, reasons: &mut Vec<Reason>) {
-    for (j, d) in scene.deliveries.iter().enumerate() {
+    for (j, d) in scene
+        .deliveries
+        .iter()
+        .enumerate()
+        .filter(|(_, d)| d.must_move())
+    {
         let mut blocked_by = Vec::new();
         let mut carried_size = DVec3::ZERO;
         let carriable = scene.end_effectors.iter().any(|ee| {
@@ -195,17 +201,22 @@ fn no_passage(scene: &Scene, reasons: &mut Vec<Reason>) {
 }
 
 fn unreachable_grasps(scene: &Scene, reasons: &mut Vec<Reason>) {
-    for (j, d) in scene.deliveries.iter().enumerate() {
+    for (j, d) in scene
+        .deliveries
+        .iter()
+        .enumerate()
+        .filter(|(_, d)| d.must_move())
+    {
         for (place, centre) in [("start", d.start), ("target", d.target)] {
             let mut why = Vec::new();
             let reachable = scene.end_effectors.iter().any(|ee| {
                 let grip = Aabb::from_center_size(centre + grasp_offset_off(ee, d), ee.size);
                 let ws = &scene.workspace;
-                let inside = grip.is_inside(ws.min, ws.max, SCENE_TOLERANCE_M);
+                let inside = grip.is_inside(ws.min, ws.max, PROOF_SLACK_M);
                 let blocked = scene
                     .obstacles
                     .iter()
-                    .position(|o| grip.penetration_depth(&o.aabb()) > SCENE_TOLERANCE_M);
+                    .position(|o| grip.penetration_depth(&o.aabb()) > PROOF_SLACK_M);
                 if !inside {
                     why.push(format!(
                         "{} would stick out of the workspace above it",
@@ -226,7 +237,7 @@ fn unreachable_grasps(scene: &Scene, reasons: &mut Vec<Reason>) {
                     let near = scene.end_effectors.iter().any(|ee| {
                         Aabb::from_center_size(centre + grasp_offset_off(ee, d), ee.size)
                             .penetration_depth(&o.aabb())
-                            > SCENE_TOLERANCE_M
+                            > PROOF_SLACK_M
                     });
                     near.then_some(ObjectRef::Obstacle(k))
                 }));
@@ -258,7 +269,7 @@ fn target_cycles(scene: &Scene, reasons: &mut Vec<Reason>) {
                 .filter(|&k| {
                     k != j
                         && target.penetration_depth(&scene.deliveries[k].start_box())
-                            > SCENE_TOLERANCE_M
+                            > PROOF_SLACK_M
                 })
                 .collect()
         })
@@ -312,5 +323,56 @@ fn target_cycles(scene: &Scene, reasons: &mut Vec<Reason>) {
             ),
             objects: cycle.iter().map(|&j| ObjectRef::Delivery(j)).collect(),
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[cfg(feature = "highs")]
+    #[test]
+    fn a_delivery_touching_a_block_within_the_validators_tolerance_is_not_boxed_in() {
+        // A block against the box's side, overlapping it by 0.5 nm (the validator allows 1 nm;
+        // a solver's rounding far more). The bounds used to find the box in no region of that
+        // pair, hence no chain, and declared the horizon too short.
+        let mut scene = crate::test_support::scene("one-delivery");
+        let d = &scene.deliveries[0];
+        let face = d.start.x - 0.5 * d.size.x;
+        scene.obstacles.push(crate::scene::Obstacle {
+            name: "block".into(),
+            center: DVec3::new(face - 0.01 + 5e-10, d.start.y, 0.025),
+            size: DVec3::new(0.02, 0.05, 0.05),
+        });
+        scene
+            .validate()
+            .expect("valid: the overlap is within tolerance");
+        assert!(explain(&scene).is_empty(), "{:?}", explain(&scene));
+        let optimum = crate::test_support::plain_optimum(&scene);
+        assert!(step_bounds(&scene, true).completion <= optimum);
+    }
+
+    #[test]
+    fn a_delivery_already_on_its_target_needs_no_grasp() {
+        // A box on its target under a ceiling so low that no gripper fits above it: nothing to
+        // grasp, so nothing is impossible.
+        let mut scene = crate::test_support::scene("one-delivery");
+        let mut parked = scene.deliveries[0].clone();
+        parked.name = "parked".into();
+        parked.start = DVec3::new(0.6, 0.25, 0.025);
+        parked.target = parked.start;
+        scene.deliveries.push(parked);
+        scene.obstacles.push(crate::scene::Obstacle {
+            name: "ceiling".into(),
+            center: DVec3::new(0.6, 0.25, 0.07),
+            size: DVec3::new(0.1, 0.1, 0.04),
+        });
+        scene.validate().expect("valid");
+        assert!(explain(&scene).is_empty(), "{:?}", explain(&scene));
+        // The same box away from its target cannot be picked: that is a reason.
+        scene.deliveries[1].target = DVec3::new(0.6, -0.25, 0.025);
+        assert!(explain(&scene)
+            .iter()
+            .any(|r| r.kind == ReasonKind::Unreachable));
     }
 }

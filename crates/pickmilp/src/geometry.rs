@@ -8,6 +8,14 @@
 
 use glam::DVec3;
 
+/// How far (m) every proof of impossibility errs towards "possible": a lower bound that fixes a
+/// column, or a check that declares a scene infeasible, treats positions this close to a region,
+/// the workspace or a step's reach as inside it. It is the verifier's tolerance
+/// ([`crate::verify::COLLISION_TOLERANCE_M`]), above what a solver's rounding produces (about
+/// 1e-6 m on rows whose big-M is under a metre) and the validator's 1e-9 m: so no plan that a
+/// backend can return and the verifier accepts is ever ruled out.
+pub const PROOF_SLACK_M: f64 = 1e-5;
+
 /// An axis-aligned box given by its centre and its half size (metres).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Aabb {

@@ -11,6 +11,7 @@
 use web_time::Instant;
 
 use crate::formulation::{self, Formulation, ModelOptions};
+use crate::plan::PlanStep;
 use crate::scene::{Scene, SceneError};
 use crate::solver::{MilpSolution, MilpSolver, Progress, SolveOptions, SolveStats, SolveStatus};
 
@@ -21,23 +22,32 @@ pub struct Phases {
     pub probes: Vec<(usize, SolveStatus, f64)>,
 }
 
-fn add_stats(total: &mut SolveStats, part: &SolveStats, offset_secs: f64) {
-    total.nodes = Some(total.nodes.unwrap_or(0) + part.nodes.unwrap_or(0));
-    total.lp_iterations = Some(total.lp_iterations.unwrap_or(0) + part.lp_iterations.unwrap_or(0));
+/// Adds a phase's counts to the totals. A count a backend does not report stays `None`: a
+/// total is only as known as its parts.
+fn add_stats(total: &mut SolveStats, part: &SolveStats, offset_secs: f64, first: bool) {
+    let sum = |a: Option<u64>, b: Option<u64>| {
+        if first {
+            b
+        } else {
+            a.zip(b).map(|(x, y)| x + y)
+        }
+    };
+    total.nodes = sum(total.nodes, part.nodes);
+    total.lp_iterations = sum(total.lp_iterations, part.lp_iterations);
     if total.first_plan_seconds.is_none() {
         total.first_plan_seconds = part.first_plan_seconds.map(|s| s + offset_secs);
     }
 }
 
-/// Runs both phases. `known_feasible` is a horizon (≤ N) with a known feasible plan and that
-/// plan's column values for it, if any; `lower` the lower bound on c*.
+/// Runs both phases. `known_feasible` is a plan known to be feasible (its states padded to
+/// the scene's N + 1) and its completion step, if any; `lower` the lower bound on c*.
 pub fn solve(
     scene: &Scene,
     model: ModelOptions,
     backend: &dyn MilpSolver,
     options: &SolveOptions,
     lower: usize,
-    known_feasible: Option<(usize, Vec<f64>)>,
+    known_feasible: Option<(usize, Vec<PlanStep>)>,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<(Formulation, MilpSolution, Phases), crate::PlanError> {
     let started = Instant::now();
@@ -58,10 +68,10 @@ pub fn solve(
             },
         )
     };
-    // Phase 1: bisection on the horizon. `hi` is feasible (with `best` its values), or
-    // `hi = N` with feasibility unknown.
+    // Phase 1: bisection on the horizon. `hi` is feasible (with `best` a plan completing by
+    // it), or `hi = N` with feasibility unknown.
     let (mut hi, mut best) = match known_feasible {
-        Some((h, x)) => (h.min(n), Some(x)),
+        Some((h, steps)) => (h.min(n), Some(steps)),
         None => (n, None),
     };
     let mut lo = lower.min(hi);
@@ -88,15 +98,16 @@ pub fn solve(
                 nodes: p.nodes,
             })
         })?;
-        add_stats(&mut totals, &result.stats, offset);
+        add_stats(&mut totals, &result.stats, offset, phases.probes.is_empty());
         phases.probes.push((c, result.status, result.stats.seconds));
         match result.status {
             SolveStatus::Optimal | SolveStatus::Feasible => {
                 hi = c;
-                best = result.values;
-                if best.is_none() {
+                let plan = crate::plan::extract(scene, &probe, &result, backend.kind());
+                if plan.steps.is_empty() {
                     break;
                 }
+                best = Some(plan.steps);
             }
             SolveStatus::Infeasible if c < hi => lo = c + 1,
             // Not even the longest horizon is feasible, or out of time, or an error: that is
@@ -117,21 +128,45 @@ pub fn solve(
             }
         }
     }
-    // Phase 2: J_dist at the earliest completion step, from the probe's plan.
-    let formulation = build(hi)?;
+    // Phase 2: J_dist (and J_route) of the plans that complete at the earliest step, from the
+    // probe's plan. Where cutting the horizon keeps the objective, the model is built up to
+    // that step; otherwise over the whole horizon with completion by that step required
+    // (C_{c*} = 1, Eq. 26).
+    let formulation = if model.horizon_cut_is_exact() {
+        build(hi)?
+    } else {
+        let mut full = formulation::build(
+            scene,
+            ModelOptions {
+                horizon: None,
+                ..model
+            },
+        )?;
+        full.milp.columns[full.vars.complete[hi]].lower = 1.0;
+        full
+    };
+    let mip_start = best.as_ref().and_then(|steps| {
+        formulation::assignment(scene, &formulation, &steps[..=formulation.steps])
+    });
     let final_options = SolveOptions {
         time_limit_secs: remaining(options),
-        mip_start: best,
+        mip_start,
         ..options.clone()
     };
     let offset = started.elapsed().as_secs_f64();
-    let mut solution = backend.solve(&formulation.milp, &final_options, &mut |p| {
-        progress(&Progress {
-            seconds: p.seconds + offset,
-            ..*p
-        })
-    })?;
-    add_stats(&mut totals, &solution.stats, offset);
+    let mut solution =
+        crate::solver::solve_checked(backend, &formulation.milp, &final_options, &mut |p| {
+            progress(&Progress {
+                seconds: p.seconds + offset,
+                ..*p
+            })
+        })?;
+    add_stats(
+        &mut totals,
+        &solution.stats,
+        offset,
+        phases.probes.is_empty(),
+    );
     let built = SolveStats::for_model(&formulation.milp);
     solution.stats = SolveStats {
         seconds: started.elapsed().as_secs_f64(),
@@ -144,4 +179,29 @@ pub fn solve(
         ..totals
     };
     Ok((formulation, solution, phases))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unreported_counts_stay_unreported_in_the_totals() {
+        let reported = SolveStats {
+            nodes: Some(3),
+            lp_iterations: Some(40),
+            ..SolveStats::default()
+        };
+        let silent = SolveStats::default();
+        let mut total = SolveStats::default();
+        add_stats(&mut total, &reported, 0.0, true);
+        add_stats(&mut total, &reported, 1.0, false);
+        assert_eq!((total.nodes, total.lp_iterations), (Some(6), Some(80)));
+        // A phase that does not report makes the total unknown, not a smaller number.
+        add_stats(&mut total, &silent, 2.0, false);
+        assert_eq!((total.nodes, total.lp_iterations), (None, None));
+        let mut first_silent = SolveStats::default();
+        add_stats(&mut first_silent, &silent, 0.0, true);
+        assert_eq!(first_silent.nodes, None);
+    }
 }

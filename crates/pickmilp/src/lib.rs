@@ -12,6 +12,7 @@
 
 pub mod bounds;
 pub mod diagnose;
+pub mod differential;
 pub mod explain;
 pub mod export;
 pub mod formulation;
@@ -28,6 +29,9 @@ pub mod regions;
 pub mod scene;
 pub mod solver;
 pub mod verify;
+
+#[cfg(all(test, feature = "highs"))]
+mod test_support;
 
 pub use formulation::{Model, ModelOptions};
 pub use milp::Milp;
@@ -64,6 +68,38 @@ pub struct SolveRequest {
     /// Solve in two phases ([`lexicographic`]): the earliest completion step first, then the
     /// distance with the horizon fixed there. Exact.
     pub lexicographic: bool,
+    /// Say why there is no plan: the cheap checks of [`explain`] before the solve (when one
+    /// proves the scene infeasible, no solver runs) and [`diagnose`] after a solver's proof of
+    /// infeasibility. Off for the differential harness's reference side; the checks never run
+    /// for the printed Hard models (they are proofs about the corrected ones).
+    pub explain: bool,
+}
+
+impl SolveRequest {
+    /// The default of `pickmilp solve` and the app: the fast exact mode (bounds, constructive
+    /// start, horizon cut) on `model`, with the checks before the solve.
+    pub fn fast(model: Model) -> Self {
+        Self {
+            model: ModelOptions {
+                model,
+                tightened: true,
+                ..ModelOptions::default()
+            },
+            constructive_start: true,
+            ..Self::default()
+        }
+    }
+
+    /// `model` solved as built over the scene's whole horizon (`--plain`).
+    pub fn plain(model: Model) -> Self {
+        Self {
+            model: ModelOptions {
+                model,
+                ..ModelOptions::default()
+            },
+            ..Self::default()
+        }
+    }
 }
 
 impl Default for SolveRequest {
@@ -74,19 +110,29 @@ impl Default for SolveRequest {
             options: SolveOptions::default(),
             constructive_start: false,
             lexicographic: false,
+            explain: true,
         }
     }
 }
 
-/// The constructive plan as a full assignment of the model cut to its completion step: that
-/// model, the step and the column values; `None` when there is no such plan or the model
-/// cannot represent it. Two plans are tried, the earlier-completing first: the fastest legs in
-/// the model's own regions ([`reach`]) and the lift-travel-descend plan ([`heuristic`]), which
-/// also covers scenes the first cannot (gripper 0 blocked where another could go).
+/// A constructive plan as a MIP start: the model it starts (cut at the plan's completion
+/// step where that is exact, [`ModelOptions::horizon_cut_is_exact`]), the completion step, the
+/// column values, and the plan's states padded to the scene's N + 1.
+struct Start {
+    formulation: formulation::Formulation,
+    completion: usize,
+    values: Vec<f64>,
+    steps: Vec<plan::PlanStep>,
+}
+
+/// The constructive start, or `None` when there is no such plan or the model cannot represent
+/// it. Two plans are tried, the earlier-completing first: the fastest legs in the model's own
+/// regions ([`reach`]) and the lift-travel-descend plan ([`heuristic`]), which also covers
+/// scenes the first cannot (gripper 0 blocked where another could go).
 fn constructive_start(
     scene: &Scene,
     full: &formulation::Formulation,
-) -> Result<Option<(formulation::Formulation, usize, Vec<f64>)>, SceneError> {
+) -> Result<Option<Start>, SceneError> {
     let mut candidates: Vec<_> = [
         reach::fastest_plan(scene, full),
         heuristic::constructive_plan(scene, scene.steps()),
@@ -96,13 +142,25 @@ fn constructive_start(
     .collect();
     candidates.sort_by_key(|(_, completion)| *completion);
     for (steps, completion) in candidates {
-        let short = ModelOptions {
-            horizon: Some(completion),
-            ..full.options
+        let candidate = if full.options.horizon_cut_is_exact() {
+            formulation::build(
+                scene,
+                ModelOptions {
+                    horizon: Some(completion),
+                    ..full.options
+                },
+            )?
+        } else {
+            full.clone()
         };
-        let candidate = formulation::build(scene, short)?;
-        if let Some(start) = formulation::assignment(scene, &candidate, &steps[..=completion]) {
-            return Ok(Some((candidate, completion, start)));
+        let states = &steps[..=candidate.steps];
+        if let Some(values) = formulation::assignment(scene, &candidate, states) {
+            return Ok(Some(Start {
+                formulation: candidate,
+                completion,
+                values,
+                steps,
+            }));
         }
     }
     Ok(None)
@@ -135,11 +193,14 @@ fn start_plan(
 /// Tolerance of the row-by-row check of a solver's answer against our own MILP.
 pub const MILP_CHECK_TOLERANCE: f64 = 1e-5;
 
+/// Relative tolerance of the check that a solver's objective is that of its values.
+pub const OBJECTIVE_CHECK_TOLERANCE: f64 = 1e-6;
+
 /// Builds the model, solves it and verifies the plan. The returned plan's `verified` says
 /// whether [`verify()`] accepted it; when it did not, `violations` says why, and such a plan
 /// must not be shown or written as valid.
 ///
-/// Unless the model is built `paper_exact` (which reproduces the paper, flaws included), the
+/// Unless the model is a printed Hard one (which reproduces the paper, flaws included), the
 /// cheap checks of [`explain`] run first: when one proves the scene infeasible, the plan comes
 /// back `infeasible` with its reasons and no solver runs.
 pub fn solve(
@@ -174,7 +235,7 @@ pub fn solve_observed(
 ) -> Result<Plan, PlanError> {
     let mut formulation = formulation::build(scene, request.model)?;
     let mut options = request.options.clone();
-    if !request.model.paper_exact {
+    if request.explain && !request.model.is_printed_hard() {
         let reasons = explain::explain(scene);
         if !reasons.is_empty() {
             let solution = solver::MilpSolution {
@@ -190,36 +251,51 @@ pub fn solve_observed(
         }
     }
     let mut known_feasible = None;
-    let earliest_completion = bounds::step_bounds(scene).completion;
+    let mut verified_start = None;
+    let earliest_completion =
+        bounds::step_bounds(scene, request.model.ties_held_deliveries()).completion;
     if request.constructive_start {
-        if let Some((candidate, completion, start)) = constructive_start(scene, &formulation)? {
-            if let Some(plan) = start_plan(scene, &candidate, &start, request.solver) {
-                incumbent(plan);
+        if let Some(start) = constructive_start(scene, &formulation)? {
+            if let Some(plan) = start_plan(scene, &start.formulation, &start.values, request.solver)
+            {
+                incumbent(plan.clone());
+                verified_start = Some(plan);
             }
             // At the proven earliest completion the start is at or near the optimum: the
             // sub-MIP searches for better plans only cost time.
-            options.sub_mip_heuristics = completion > earliest_completion;
-            formulation = candidate;
-            options.mip_start = Some(start.clone());
-            known_feasible = Some((completion, start));
+            options.sub_mip_heuristics = start.completion > earliest_completion;
+            formulation = start.formulation;
+            options.mip_start = Some(start.values);
+            known_feasible = Some((start.completion, start.steps));
         }
     }
     let solution = if request.lexicographic {
-        let lower = earliest_completion;
         let (f, solution, _) = lexicographic::solve(
             scene,
             request.model,
             backend,
             &request.options,
-            lower,
+            earliest_completion,
             known_feasible,
             progress,
         )?;
         formulation = f;
         solution
     } else {
-        backend.solve(&formulation.milp, &options, progress)?
+        solver::solve_checked(backend, &formulation.milp, &options, progress)?
     };
+    if !solution.status.has_solution() && solution.status != SolveStatus::Infeasible {
+        // A verified plan is never thrown away: the solver stopped (time limit, cancel, a
+        // failure) before it had a plan of its own, but the start is a plan of the model.
+        if let Some(mut plan) = verified_start {
+            plan.stats = solution.stats.clone();
+            plan.message = Some(format!(
+                "the solver stopped ({}) before a plan of its own; this is the verified constructive plan, not proven optimal",
+                solution.status.name()
+            ));
+            return Ok(plan);
+        }
+    }
     let mut plan = plan::extract(scene, &formulation, &solution, request.solver);
     if let Some(values) = solution
         .values
@@ -235,14 +311,24 @@ pub fn solve_observed(
                 .take(10)
                 .map(|v| format!("solver answer breaks {} by {:.2e}", v.name, v.amount)),
         );
+        // Nor its objective: it must be that of the values it returned.
+        if let Some(reported) = solution.objective {
+            let actual = formulation.milp.objective_value(values);
+            if (reported - actual).abs() > OBJECTIVE_CHECK_TOLERANCE * (1.0 + actual.abs()) {
+                plan.violations.push(format!(
+                    "the solver reports objective {reported:.9} for values whose objective is {actual:.9}"
+                ));
+            }
+        }
         let verdict = verify(scene, &plan);
         plan.violations
             .extend(verdict.violations.iter().map(ToString::to_string));
         plan.verified = plan.violations.is_empty();
     }
     if solution.status == SolveStatus::Infeasible
+        && request.explain
         && plan.reasons.is_empty()
-        && !request.model.paper_exact
+        && !request.model.is_printed_hard()
     {
         plan.reasons.push(diagnose::diagnose(
             scene,

@@ -22,8 +22,9 @@ use crate::scene::Scene;
 const CELL_M: f64 = 0.01;
 /// Most cells one check builds; a larger range gets coarser cells (still sound).
 const MAX_CELLS: usize = 1_000_000;
-/// A cell counts as inside an obstacle only when it is this far inside (m).
-const INSIDE_MARGIN_M: f64 = 1e-6;
+/// A cell counts as inside an obstacle only when it is this far inside (m): the proof slack,
+/// so that a position a solver's rounding or the verifier's tolerance accepts stays free.
+const INSIDE_MARGIN_M: f64 = crate::geometry::PROOF_SLACK_M;
 
 /// One box of a moving body: its centre's offset from the body's reference point and its
 /// half size (m).
@@ -51,6 +52,11 @@ pub fn passage(scene: &Scene, parts: &[Part], from: DVec3, to: DVec3) -> Result<
         lo = lo.max(scene.workspace.min + p.half - p.offset);
         hi = hi.min(scene.workspace.max - p.half - p.offset);
     }
+    // Widened by the slack: a body that fits up to a solver's rounding fits.
+    let (lo, hi) = (
+        lo - DVec3::splat(INSIDE_MARGIN_M),
+        hi + DVec3::splat(INSIDE_MARGIN_M),
+    );
     if lo.cmpgt(hi).any() {
         return Err(Blocked { obstacles: vec![] });
     }

@@ -83,9 +83,11 @@ pub struct Plan {
     pub status: SolveStatus,
     /// The model solved.
     pub model: Model,
-    /// Whether the model was built exactly as printed in the paper.
-    #[serde(default)]
-    pub paper_exact: bool,
+    /// Whether the Hard model's own equations (31)–(33) were built as printed
+    /// ([`crate::ModelOptions::printed_hard`]); plans written before the rename say
+    /// `paper_exact`.
+    #[serde(default, alias = "paper_exact")]
+    pub printed_hard: bool,
     /// The backend.
     pub solver: SolverKind,
     /// Time step (s).
@@ -193,7 +195,7 @@ pub fn extract(
         format: PLAN_FORMAT.to_string(),
         status: solution.status,
         model: formulation.options.model,
-        paper_exact: formulation.options.paper_exact,
+        printed_hard: formulation.options.is_printed_hard(),
         solver,
         dt: scene.planning.dt,
         objective: solution.objective,
@@ -293,7 +295,7 @@ pub fn pad_to(steps: &mut Vec<PlanStep>, last: usize) {
 const AT_TARGET_TOLERANCE_M: f64 = 1e-5;
 
 /// First step from which every delivery rests on its target, not held, to the end.
-fn completion_step(scene: &Scene, steps: &[PlanStep]) -> Option<usize> {
+pub(crate) fn completion_step(scene: &Scene, steps: &[PlanStep]) -> Option<usize> {
     let done = |s: &PlanStep| {
         scene.deliveries.iter().enumerate().all(|(j, d)| {
             let held = s

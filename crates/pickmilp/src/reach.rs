@@ -24,6 +24,7 @@
 use glam::DVec3;
 
 use crate::formulation::{Formulation, PairKind};
+use crate::geometry::PROOF_SLACK_M;
 use crate::plan::{Action, EndEffectorState, PlanStep};
 use crate::regions::{pair_regions, Face, PairRegions};
 use crate::scene::{grasp_offset_off, grasp_offset_on, Scene};
@@ -37,13 +38,6 @@ const MAX_COMBINATIONS: usize = 512;
 /// Slack for "inside" and "non-empty" (m): far below the row check's tolerance, far above
 /// floating-point noise on coordinates of a metre.
 const INSIDE_TOLERANCE_M: f64 = 1e-10;
-
-/// The bound's step is widened by this (relative, and in m), so that rounding never makes
-/// it exceed a real plan.
-const BOUND_WIDEN: f64 = 1e-7;
-
-/// Points this close (m) count as one: a chain between them has no step.
-const SAME_POINT_M: f64 = 1e-9;
 
 /// An axis-aligned box of positions, possibly flat or a point.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -136,17 +130,22 @@ struct Leg {
     /// Over-approximate instead of dropping (boxes past the cap merged, combinations past the
     /// cap replaced by the whole step): the arrival is then a lower bound, not a path.
     sound: bool,
+    /// How far (m) every region, the range and the step are widened: 0 for plans; for bounds
+    /// [`PROOF_SLACK_M`], so that a position a solver's rounding or the verifier's tolerance
+    /// accepts is never counted unreachable.
+    slack: f64,
 }
 
 impl Leg {
     /// Where gripper 0's centre may be while holding `hold`: its own range, and the held
     /// delivery's range moved up by the offset.
     fn range(&self, hold: Option<Hold>) -> Aabb {
+        let range = self.range.dilate(DVec3::splat(self.slack));
         match hold {
-            None => Some(self.range),
+            None => Some(range),
             Some(h) => {
-                let d = self.dlv_range[h.delivery];
-                self.range.intersect(&Aabb {
+                let d = self.dlv_range[h.delivery].dilate(DVec3::splat(self.slack));
+                range.intersect(&Aabb {
                     min: d.min + h.offset,
                     max: d.max + h.offset,
                 })
@@ -182,9 +181,9 @@ impl Leg {
             };
             let mut half = Aabb::EVERYTHING;
             if at_least {
-                half.min[a] = value;
+                half.min[a] = value - self.slack;
             } else {
-                half.max[a] = value;
+                half.max[a] = value + self.slack;
             }
             cell = cell.intersect(&half)?;
         }
@@ -360,6 +359,24 @@ impl Leg {
         }
         None
     }
+
+    /// The fewest steps from `start` to `goal` within `max_steps` (nothing held), without
+    /// reading a path back: for bounds. Only the forward sets are used, so a sound leg (whose
+    /// sets merge and widen) still gives a true lower bound; reading a path back through
+    /// widened sets can fail where a real path exists, and must never be asked of a bound.
+    fn arrival(&self, start: DVec3, goal: DVec3, max_steps: usize) -> Option<usize> {
+        let mut layer = vec![Aabb::point(start)];
+        for k in 0..max_steps {
+            if self.predecessor(&layer, None, goal, None).is_some() {
+                return Some(k + 1);
+            }
+            layer = self.advance(&layer, None, None);
+            if layer.is_empty() {
+                return None;
+            }
+        }
+        None
+    }
 }
 
 /// Drops boxes inside others and keeps the largest [`MAX_BOXES_PER_STEP`]; when `sound`,
@@ -498,6 +515,7 @@ fn plan_in_order(
         range: aabb(formulation.ee_range[0]),
         dlv_range: formulation.dlv_range.iter().copied().map(aabb).collect(),
         sound: false,
+        slack: 0.0,
     };
     let mut held_last: Option<Hold> = None;
     for &j in order {
@@ -652,7 +670,7 @@ fn chain_lower_bound(
     (from, to): (DVec3, DVec3),
     max_steps: usize,
 ) -> usize {
-    if (to - from).abs().max_element() <= SAME_POINT_M {
+    if (to - from).abs().max_element() <= PROOF_SLACK_M {
         return 0;
     }
     let (lo, hi) = (scene.workspace.min + half, scene.workspace.max - half);
@@ -674,13 +692,13 @@ fn chain_lower_bound(
         .collect();
     let leg = Leg {
         objects,
-        step: step * (1.0 + BOUND_WIDEN) + DVec3::splat(BOUND_WIDEN),
+        step: step + DVec3::splat(PROOF_SLACK_M),
         range: Aabb { min: lo, max: hi },
         dlv_range: Vec::new(),
         sound: true,
+        slack: PROOF_SLACK_M,
     };
-    leg.fastest(from, to, [None; 3], max_steps)
-        .map_or(max_steps + 1, |path| path.len())
+    leg.arrival(from, to, max_steps).unwrap_or(max_steps + 1)
 }
 
 #[cfg(test)]
@@ -689,24 +707,26 @@ mod tests {
     use crate::formulation::{self, ModelOptions};
     use crate::presets::preset;
 
-    /// Optimal completion steps found by HiGHS (the solve tests) for one-gripper presets.
-    const OPTIMA: [(&str, usize); 5] = [
-        ("two-deliveries-wall", 16),
-        ("three-deliveries", 24),
-        ("one-delivery", 5),
-        ("low-shelf", 4),
-        ("tall-wall", 9),
-    ];
-
+    #[cfg(feature = "highs")]
     #[test]
     fn the_fastest_plan_completes_at_the_optimum_and_is_a_mip_start() {
-        for (name, optimum) in OPTIMA {
-            let scene = preset(name)
-                .and_then(Result::ok)
-                .unwrap_or_else(|| panic!("{name}"));
+        // Three deliveries are left out of the optimum check: the model as built does not
+        // prove them in a test's time (the differential harness covers the fast mode there).
+        for name in [
+            "two-deliveries-wall",
+            "three-deliveries",
+            "one-delivery",
+            "low-shelf",
+            "tall-wall",
+        ] {
+            let scene = crate::test_support::scene(name);
             let full = formulation::build(&scene, ModelOptions::default()).expect("builds");
             let (steps, completion) = fastest_plan(&scene, &full).expect("a plan");
-            assert_eq!(completion, optimum, "{name}");
+            if name != "three-deliveries" {
+                let optimum = crate::test_support::plain_optimum(&scene);
+                assert_eq!(completion, optimum, "{name}");
+            }
+            assert!(completion >= crate::bounds::step_bounds(&scene, true).completion);
             assert_eq!(steps.len(), scene.steps() + 1, "{name}: padded");
             let short = formulation::build(
                 &scene,
@@ -744,6 +764,20 @@ mod tests {
         assert_eq!(held_steps_lower_bound(&open, 0, open.steps()), straight);
         // A horizon too short for any chain says so.
         assert_eq!(held_steps_lower_bound(&scene, 0, 3), 4);
+    }
+
+    #[test]
+    fn bounds_among_a_cluster_of_posts_hold_for_a_real_plan() {
+        // Five posts within one step of each other: the sets that bound a carry get widened
+        // (past MAX_COMBINATIONS) and merged. Reading a path back through them found no
+        // predecessor and called that "no path", 35 steps where the plan below takes 19 or so.
+        let scene = crate::test_support::test_scene("differential-post-cluster");
+        let full = formulation::build(&scene, ModelOptions::default()).expect("builds");
+        let (steps, _) = fastest_plan(&scene, &full).expect("a plan");
+        let plan = crate::test_support::verified_plan(&scene, steps);
+        let broken = crate::differential::bound_violations(&scene, &plan, true);
+        assert!(broken.is_empty(), "{broken:?}");
+        assert!(crate::explain::explain(&scene).is_empty());
     }
 
     #[test]

@@ -189,6 +189,13 @@ impl Delivery {
         (self.target - self.start).abs().max_element() <= SCENE_TOLERANCE_M
     }
 
+    /// Whether every plan of every model must move it, as a proof may assume: farther from its
+    /// target than [`crate::geometry::PROOF_SLACK_M`]. Closer, a solver's rounding can count it
+    /// as resting on its target from the start, with no grasp at all.
+    pub fn must_move(&self) -> bool {
+        (self.target - self.start).abs().max_element() > crate::geometry::PROOF_SLACK_M
+    }
+
     /// The delivery's box at its target.
     pub fn target_box(&self) -> Aabb {
         Aabb::from_center_size(self.target, self.size)

@@ -6,8 +6,7 @@
 use glam::DVec3;
 use pickmilp::scene::{Delivery, EndEffector, Obstacle, Planning, Workspace, SCENE_FORMAT};
 use pickmilp::{
-    Model, ModelOptions, Plan, Scene, SceneErrorKind, SolveOptions, SolveRequest, SolveStatus,
-    SolverKind,
+    Model, Plan, Scene, SceneErrorKind, SolveOptions, SolveRequest, SolveStatus, SolverKind,
 };
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
@@ -91,21 +90,18 @@ fn scene_strategy(max_deliveries: usize) -> impl Strategy<Value = Scene> {
 }
 
 fn request(model: Model, solver: SolverKind, fast: bool) -> SolveRequest {
-    SolveRequest {
-        model: ModelOptions {
-            model,
-            tightened: fast,
-            ..ModelOptions::default()
-        },
-        solver,
-        options: SolveOptions {
-            time_limit_secs: Some(60.0),
-            threads: 1,
-            ..SolveOptions::default()
-        },
-        constructive_start: fast,
-        lexicographic: false,
-    }
+    let mut request = if fast {
+        SolveRequest::fast(model)
+    } else {
+        SolveRequest::plain(model)
+    };
+    request.solver = solver;
+    request.options = SolveOptions {
+        time_limit_secs: Some(60.0),
+        threads: 1,
+        ..SolveOptions::default()
+    };
+    request
 }
 
 fn solve(scene: &Scene, model: Model, solver: SolverKind, fast: bool) -> Plan {
@@ -210,16 +206,21 @@ fn the_fast_mode_keeps_the_hard_optimum_which_the_baseline_never_beats() {
                     fast.objective
                 );
             }
-            prop_assert_eq!(
-                hard.status == SolveStatus::Infeasible,
-                baseline.status == SolveStatus::Infeasible
-            );
+            // Every plan of Hard is a plan of the Baseline: a Baseline proven infeasible leaves
+            // Hard none, and a Hard plan means the Baseline has one. (Not the converse: Hard
+            // can need a step more, and then be infeasible where the Baseline is not.)
+            if baseline.status == SolveStatus::Infeasible {
+                prop_assert_eq!(hard.status, SolveStatus::Infeasible);
+            }
+            if hard.status.has_solution() {
+                prop_assert!(baseline.status != SolveStatus::Infeasible);
+            }
             // The fastest plan in the model's regions is a plan of the model: a valid MIP start,
             // completing no earlier than the bound and the optimum.
             let full = pickmilp::formulation::build(&scene, pickmilp::ModelOptions::default())
                 .expect("builds");
             if let Some((steps, completion)) = pickmilp::reach::fastest_plan(&scene, &full) {
-                prop_assert!(completion >= pickmilp::bounds::step_bounds(&scene).completion);
+                prop_assert!(completion >= pickmilp::bounds::step_bounds(&scene, true).completion);
                 if let (SolveStatus::Optimal, Some(best)) = (hard.status, hard.completion_step) {
                     prop_assert!(completion >= best, "{completion} before the optimum {best}");
                 }

@@ -1,5 +1,5 @@
 //! End-to-end solves: both backends agree, every plan is verified, the models agree on
-//! J_time, the paper-exact Hard model's gaps are caught by the verifier, infeasibility is
+//! J_time, the printed-hard Hard model's gaps are caught by the verifier, infeasibility is
 //! proven, exported files mean what our model means, and solves are deterministic.
 
 use pickmilp::formulation::{self, Model, ModelOptions};
@@ -19,43 +19,25 @@ fn load(name: &str) -> Scene {
         .expect("valid test scene")
 }
 
-fn run(scene: &Scene, model: Model, paper_exact: bool, solver: SolverKind, gap: f64) -> Plan {
-    let request = SolveRequest {
-        model: ModelOptions {
-            model,
-            paper_exact,
-            tightened: false,
-            horizon: None,
-        },
-        solver,
-        options: SolveOptions {
-            mip_rel_gap: gap,
-            time_limit_secs: Some(120.0),
-            ..SolveOptions::default()
-        },
-        constructive_start: false,
-        lexicographic: false,
+fn run(scene: &Scene, model: Model, printed_hard: bool, solver: SolverKind, gap: f64) -> Plan {
+    let mut request = SolveRequest::plain(model);
+    request.model.printed_hard = printed_hard;
+    request.solver = solver;
+    request.options = SolveOptions {
+        mip_rel_gap: gap,
+        time_limit_secs: Some(120.0),
+        ..SolveOptions::default()
     };
     solve(scene, &request, &mut |_| {}).expect("solve runs")
 }
 
 /// The fast exact mode on the Hard model with HiGHS, optionally lexicographic.
 fn fast_request(gap: f64, lexicographic: bool) -> SolveRequest {
-    SolveRequest {
-        model: ModelOptions {
-            model: Model::Hard,
-            paper_exact: false,
-            tightened: true,
-            horizon: None,
-        },
-        solver: SolverKind::Highs,
-        options: SolveOptions {
-            mip_rel_gap: gap,
-            ..SolveOptions::default()
-        },
-        constructive_start: true,
-        lexicographic,
-    }
+    let mut request = SolveRequest::fast(Model::Hard);
+    request.solver = SolverKind::Highs;
+    request.lexicographic = lexicographic;
+    request.options.mip_rel_gap = gap;
+    request
 }
 
 fn verified(plan: &Plan) -> &Plan {
@@ -119,7 +101,7 @@ fn default_scene_models_agree_on_completion_and_hard_halves_the_binaries() {
         &scene,
         ModelOptions {
             model: Model::Hard,
-            paper_exact: true,
+            printed_hard: true,
             tightened: false,
             horizon: None,
         },
@@ -144,7 +126,7 @@ fn presets_solve_to_verified_plans() {
 }
 
 #[test]
-fn paper_exact_hard_lifts_through_a_neighbour_and_the_verifier_catches_it() {
+fn printed_hard_hard_lifts_through_a_neighbour_and_the_verifier_catches_it() {
     let scene = load("lift-through");
     for model in [Model::Hard, Model::HardSoft] {
         let exact = run(&scene, model, true, SolverKind::Highs, 1e-4);
@@ -191,7 +173,7 @@ fn exported_lp_and_mps_have_our_optimum() {
     for model in [Model::Baseline, Model::HardSoft] {
         let options = ModelOptions {
             model,
-            paper_exact: false,
+            printed_hard: false,
             tightened: false,
             horizon: None,
         };
@@ -251,23 +233,61 @@ fn a_plan_round_trips_through_json() {
 }
 
 #[test]
-fn time_limit_without_a_plan_is_reported_as_such() {
-    // microlp finds no plan for two deliveries over a wall in a fraction of a second.
+fn a_limit_without_a_plan_is_reported_as_such_and_a_verified_start_is_kept() {
+    // Two deliveries over the wall, stopped after one node: microlp has no plan by then (a
+    // count, not a time, so this ends the same way on every machine).
     let scene = load("two-deliveries-wall");
-    let request = SolveRequest {
-        model: ModelOptions::default(),
-        solver: SolverKind::Microlp,
-        options: SolveOptions {
-            time_limit_secs: Some(0.3),
-            ..SolveOptions::default()
-        },
-        constructive_start: false,
-        lexicographic: false,
-    };
+    let mut request = SolveRequest::plain(Model::Hard);
+    request.solver = SolverKind::Microlp;
+    request.options.node_limit = Some(1);
     let plan = solve(&scene, &request, &mut |_| {}).expect("runs");
-    assert_eq!(plan.status, SolveStatus::TimeLimit);
-    assert!(plan.stats.seconds < 5.0);
+    assert_eq!(plan.status, SolveStatus::NodeLimit);
     assert!(plan.steps.is_empty() && !plan.verified);
+    for solver in [SolverKind::Highs, SolverKind::Microlp] {
+        // In the fast mode the constructive start is a verified plan: it is the answer, not
+        // "no plan" (status feasible, exit 0 in the CLI).
+        let mut request = SolveRequest::fast(Model::Hard);
+        request.solver = solver;
+        request.options.node_limit = Some(1);
+        let backend = solver.backend().expect("backend");
+        let mut offered = Vec::new();
+        let plan = pickmilp::solve_observed(
+            &scene,
+            &request,
+            &NoPlanBackend(backend.as_ref()),
+            &mut |_| {},
+            &mut |p| offered.push(p),
+        )
+        .expect("runs");
+        assert_eq!(plan.status, SolveStatus::Feasible, "{solver:?}");
+        assert!(plan.verified && !plan.steps.is_empty(), "{solver:?}");
+        assert_eq!(Some(&plan.steps), offered.first().map(|p| &p.steps));
+    }
+}
+
+/// A backend that runs the real one but throws its plan away, as a solver stopped before its
+/// first incumbent does.
+struct NoPlanBackend<'a>(&'a dyn pickmilp::solver::MilpSolver);
+
+impl pickmilp::solver::MilpSolver for NoPlanBackend<'_> {
+    fn kind(&self) -> SolverKind {
+        self.0.kind()
+    }
+    fn version(&self) -> String {
+        self.0.version()
+    }
+    fn solve(
+        &self,
+        milp: &pickmilp::Milp,
+        options: &SolveOptions,
+        progress: &mut dyn FnMut(&pickmilp::solver::Progress),
+    ) -> Result<pickmilp::solver::MilpSolution, pickmilp::solver::SolverError> {
+        let mut solution = self.0.solve(milp, options, progress)?;
+        solution.status = SolveStatus::NodeLimit;
+        solution.values = None;
+        solution.objective = None;
+        Ok(solution)
+    }
 }
 
 #[test]
@@ -335,7 +355,7 @@ fn the_constructive_plan_is_verified_and_a_valid_mip_start() {
         let (steps, completion) = pickmilp::heuristic::constructive_plan(&scene, scene.steps())
             .unwrap_or_else(|| panic!("{name}: no constructive plan"));
         assert!(
-            completion >= pickmilp::bounds::step_bounds(&scene).completion,
+            completion >= pickmilp::bounds::step_bounds(&scene, true).completion,
             "{name}"
         );
         // As a plan of the scene, it passes the verifier.
@@ -343,7 +363,7 @@ fn the_constructive_plan_is_verified_and_a_valid_mip_start() {
             format: pickmilp::plan::PLAN_FORMAT.into(),
             status: SolveStatus::Feasible,
             model: Model::Hard,
-            paper_exact: false,
+            printed_hard: false,
             solver: SolverKind::Highs,
             dt: scene.planning.dt,
             objective: None,
@@ -366,7 +386,7 @@ fn the_constructive_plan_is_verified_and_a_valid_mip_start() {
                 &scene,
                 ModelOptions {
                     model,
-                    paper_exact: false,
+                    printed_hard: false,
                     tightened: true,
                     horizon: Some(completion),
                 },
@@ -379,6 +399,24 @@ fn the_constructive_plan_is_verified_and_a_valid_mip_start() {
             );
         }
     }
+}
+
+#[test]
+fn lexicographic_hard_soft_keeps_the_full_horizons_objective() {
+    // Phase 2 used to cut the horizon at the earliest completion, which drops J_route's cost
+    // after it: another objective than the model's.
+    let scene = load("differential-route-weight");
+    let plain = run(&scene, Model::HardSoft, false, SolverKind::Highs, 1e-7);
+    let mut request = fast_request(1e-7, true);
+    request.model.model = Model::HardSoft;
+    let lex = solve(&scene, &request, &mut |_| {}).expect("solves");
+    verified(&lex);
+    assert_eq!(lex.completion_step, plain.completion_step);
+    let (a, b) = (
+        verified(&plain).objective.unwrap_or(f64::NAN),
+        lex.objective.unwrap_or(f64::NAN),
+    );
+    assert!((a - b).abs() <= 1e-6 * a.abs(), "{a} vs {b}");
 }
 
 #[test]
@@ -408,7 +446,7 @@ fn an_infeasibility_only_the_solver_sees_is_traced_to_the_obstacle_rows() {
     scene.obstacles[0].size.z = 0.2;
     let plan = run(&scene, Model::Hard, false, SolverKind::Highs, 1e-4);
     let optimum = verified(&plan).completion_step.expect("completes");
-    let bound = pickmilp::bounds::step_bounds(&scene).completion;
+    let bound = pickmilp::bounds::step_bounds(&scene, true).completion;
     assert!(
         optimum > bound,
         "the detour costs steps: optimum {optimum}, bound {bound}"
@@ -459,7 +497,7 @@ fn the_plain_optimum_picks_and_places_inside_the_grasp_windows() {
         let scene = load(name);
         let plan = run(&scene, Model::Hard, false, SolverKind::Highs, 1e-6);
         let completion = verified(&plan).completion_step.expect("completes");
-        let windows = pickmilp::bounds::step_bounds(&scene)
+        let windows = pickmilp::bounds::step_bounds(&scene, true)
             .grasp_windows(completion)
             .expect("one gripper");
         let mut picked = vec![false; scene.deliveries.len()];

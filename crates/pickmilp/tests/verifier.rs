@@ -64,7 +64,7 @@ fn plan_from(scene: &Scene, waypoints: &[([f64; 3], Action, Option<usize>)]) -> 
         format: PLAN_FORMAT.into(),
         status: SolveStatus::Optimal,
         model: Model::Hard,
-        paper_exact: false,
+        printed_hard: false,
         solver: SolverKind::Microlp,
         dt: scene.planning.dt,
         objective: None,

@@ -35,28 +35,35 @@ pub struct BenchArgs {
     /// Instances per number of deliveries.
     #[arg(long, default_value_t = 200)]
     instances: usize,
-    /// Models, comma-separated: baseline, hard, hard-soft.
-    #[arg(long, value_delimiter = ',', default_value = "baseline,hard,hard-soft")]
-    models: Vec<String>,
-    /// Solve the models exactly as printed in the paper instead of this project's defaults.
+    /// Models, comma-separated.
+    #[arg(
+        long,
+        value_enum,
+        value_delimiter = ',',
+        default_value = "baseline,hard,hard-soft"
+    )]
+    models: Vec<crate::ModelArg>,
+    /// Solve the Hard models with their own equations (31)–(33) as printed instead of this
+    /// project's readings (the variant `printed`; the Baseline runs as `fixed`).
     #[arg(long, conflicts_with = "variants")]
-    paper_exact: bool,
-    /// Variants, comma-separated: fixed (this project's default), paper (as printed), tight
-    /// (fixed plus bounds, constructive start and horizon cut: --fast), lex (tight, solved
+    printed_hard: bool,
+    /// Variants, comma-separated: fixed (this project's default model, solved as built),
+    /// printed (the Hard models' Eqs. 31–33 as printed; the Baseline runs as fixed), tight
+    /// (the fast exact mode: bounds, constructive start, horizon cut), lex (tight, solved
     /// lexicographically).
-    #[arg(long, value_delimiter = ',')]
-    variants: Option<Vec<String>>,
-    /// Backend: highs or microlp.
-    #[arg(long, default_value = "highs")]
-    solver: String,
+    #[arg(long, value_enum, value_delimiter = ',')]
+    variants: Option<Vec<Variant>>,
+    /// Backend.
+    #[arg(long, value_enum, default_value = "highs")]
+    solver: crate::SolverArg,
     /// Threads per solve.
     #[arg(long, default_value_t = 1)]
     threads: usize,
     /// Time limit per solve (s); the paper used 300.
-    #[arg(long, default_value_t = 300.0)]
+    #[arg(long, default_value_t = 300.0, allow_negative_numbers = true)]
     time_limit: f64,
     /// Relative MIP gap at which a solve counts as optimal.
-    #[arg(long, default_value_t = DEFAULT_MIP_REL_GAP)]
+    #[arg(long, default_value_t = DEFAULT_MIP_REL_GAP, allow_negative_numbers = true)]
     mip_gap: f64,
     /// N_stp per delivery (the paper: 15).
     #[arg(long, default_value_t = STEPS_PER_DELIVERY, conflicts_with = "sweep_steps")]
@@ -76,16 +83,16 @@ pub struct BenchArgs {
 }
 
 /// How a model is built: this project's default, as printed, or with the implied bounds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 enum Variant {
     /// The project's default model (pick/place gap closed, J_route scaled).
     Fixed,
-    /// The equations as printed in the paper.
-    Paper,
+    /// The Hard models' own equations (31)–(33) as printed (`ModelOptions::printed_hard`).
+    Printed,
     /// `Fixed` plus the bounds distances and speeds imply, the constructive MIP start and the
-    /// horizon cut (`--fast`).
+    /// horizon cut: the fast exact mode, the default of `pickmilp solve`.
     Tight,
-    /// `Tight`, solved lexicographically (`--fast --lexicographic`).
+    /// `Tight`, solved lexicographically (`solve --lexicographic`).
     Lex,
 }
 
@@ -93,16 +100,10 @@ impl Variant {
     fn name(self) -> &'static str {
         match self {
             Variant::Fixed => "fixed",
-            Variant::Paper => "paper",
+            Variant::Printed => "printed",
             Variant::Tight => "tight",
             Variant::Lex => "lex",
         }
-    }
-
-    fn from_name(name: &str) -> Option<Variant> {
-        [Variant::Fixed, Variant::Paper, Variant::Tight]
-            .into_iter()
-            .find(|v| v.name() == name)
     }
 }
 
@@ -212,6 +213,7 @@ fn solve_job(
         options: options.clone(),
         constructive_start: job.constructive_start,
         lexicographic: job.lexicographic,
+        explain: true,
     };
     let mut progress = Vec::new();
     let plan = pickmilp::solve(&job.scene, &request, &mut |p| {
@@ -265,36 +267,22 @@ struct Prepared {
 }
 
 fn prepare(args: &BenchArgs) -> anyhow::Result<Prepared> {
-    let solver = SolverKind::from_name(&args.solver).with_context(|| {
-        format!(
-            "--solver: unknown backend {:?} (highs, microlp)",
-            args.solver
-        )
-    })?;
+    let solver = SolverKind::from(args.solver);
     if !solver.is_available() {
         bail!("--solver: {} is not part of this build", solver.name());
     }
-    let models: Vec<Model> = args
-        .models
-        .iter()
-        .map(|m| {
-            Model::from_name(m).with_context(|| {
-                format!("--models: unknown model {m:?} (baseline, hard, hard-soft)")
-            })
-        })
-        .collect::<anyhow::Result<_>>()?;
-    let variants: Vec<Variant> = match (&args.variants, args.paper_exact) {
-        (Some(v), _) => v
-            .iter()
-            .map(|s| {
-                Variant::from_name(s).with_context(|| {
-                    format!("--variants: unknown variant {s:?} (fixed, paper, tight, lex)")
-                })
-            })
-            .collect::<anyhow::Result<_>>()?,
-        (None, true) => vec![Variant::Paper],
+    let models: Vec<Model> = args.models.iter().map(|&m| m.into()).collect();
+    let variants: Vec<Variant> = match (&args.variants, args.printed_hard) {
+        (Some(v), _) => v.clone(),
+        (None, true) => vec![Variant::Printed],
         (None, false) => vec![Variant::Fixed],
     };
+    if !(args.mip_gap.is_finite() && (0.0..1.0).contains(&args.mip_gap)) {
+        bail!(
+            "--mip-gap must be a relative gap in [0, 1), got {}",
+            args.mip_gap
+        );
+    }
     if args.deliveries.is_empty() || args.deliveries.iter().any(|&d| d == 0 || d > 8) {
         bail!("--deliveries: each must be between 1 and 8");
     }
@@ -372,9 +360,10 @@ fn execute(
                 }
                 for &model in models {
                     for &variant in variants {
-                        // The Baseline is the same printed or fixed: it runs once, as `fixed`.
+                        // The Baseline has no equation of its own that is read differently:
+                        // it runs once, as `fixed`.
                         let variant = match variant {
-                            Variant::Paper if model == Model::Baseline => {
+                            Variant::Printed if model == Model::Baseline => {
                                 if variants.contains(&Variant::Fixed) {
                                     continue;
                                 }
@@ -399,7 +388,7 @@ fn execute(
                             scene: scene.clone(),
                             model: ModelOptions {
                                 model,
-                                paper_exact: variant == Variant::Paper,
+                                printed_hard: variant == Variant::Printed,
                                 tightened: matches!(variant, Variant::Tight | Variant::Lex),
                                 horizon: None,
                             },

@@ -55,7 +55,7 @@ pub struct Key {
     pub steps: u64,
     /// Model name.
     pub model: String,
-    /// `fixed` (this project's default), `paper` (as printed) or `tight` (with implied bounds).
+    /// `fixed` (this project's default), `printed` (the Hard models' Eqs. 31–33 as printed) or `tight` (with implied bounds).
     pub variant: String,
     /// Backend name.
     pub solver: String,
@@ -208,7 +208,7 @@ impl ResultRow {
         self.status == "optimal" && self.verified
     }
 
-    /// The model and variant as one label, e.g. `hard` or `hard (paper)`.
+    /// The model and variant as one label, e.g. `hard` or `hard (printed)`.
     pub fn label(&self) -> String {
         label(&self.key.model, &self.key.variant)
     }

@@ -242,7 +242,7 @@ fn face_col(b: &Builder<'_>, index: usize, face: Face, t: usize) -> Option<usize
 /// θ_{i,j,t} of Eqs. (31)–(32): θ^cry as printed, or θ^gsp + θ^plc ("held": pick, carry and
 /// place steps) by default; see the module docs of `formulation`.
 fn held(b: &Builder<'_>, i: usize, j: usize, t: usize) -> Affine {
-    if b.options.paper_exact {
+    if b.options.printed_hard {
         Affine::col(b.vars.carry[i][j][t])
     } else {
         Affine::col(b.vars.grasp[i][j][t]).add_col(b.vars.place[i][j][t], 1.0)
@@ -260,7 +260,7 @@ fn link(b: &mut Builder<'_>, group: Group, dlv_pair: usize, j: usize, ee_pairs: 
             let y = Affine::col(pair.z[r][t]);
             let face = region.face.ident();
             let mut ands = Vec::new();
-            if !b.options.paper_exact {
+            if !b.options.printed_hard {
                 // Only the forcing half of Eq. (31)/(32) matters: y = 1 confines the delivery
                 // and costs nothing, so any solution with a larger y stays a solution, at the
                 // same cost, when y is lowered to what the grippers force. The printed

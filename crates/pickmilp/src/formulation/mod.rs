@@ -3,20 +3,22 @@
 //!
 //! Where we read the paper differently, and why (see also ARCHITECTURE.md):
 //! - **Eq. (7)**: as printed, θ^pck_t = ¬θ^gsp_t ∧ θ^gsp_{t+1} is the step *before* a grasp,
-//!   which makes θ^cry = θ^gsp − θ^pck of Eq. (9) negative at every pick. We read the pick
-//!   state as the first step of a grasp, θ^pck_t = θ^gsp_t ∧ ¬θ^gsp_{t−1}, so θ^cry is
-//!   "grasped at t and at t − 1", symmetric with the place state of Eq. (8).
+//!   which makes θ^cry = θ^gsp − θ^pck of Eq. (9) equal −1 there, outside its range [0, 1]:
+//!   built as printed, no grasp could ever start and no scene with a delivery to move would
+//!   have a plan. We read the pick state as the first step of a grasp,
+//!   θ^pck_t = θ^gsp_t ∧ ¬θ^gsp_{t−1}, so θ^cry is "grasped at t and at t − 1", symmetric with
+//!   the place state of Eq. (8). This reading holds in every model and is not switchable.
 //! - **Hard model, pick and place steps**: Eqs. (31)–(32) tie a delivery's regions to its
 //!   gripper's only while it is *carried*. At the pick and place steps the delivery moves
 //!   (it is lifted, or set down) with no region constraint at all, so it can be lifted through
 //!   or set down into a neighbour. By default we tie the regions whenever the delivery is
-//!   *held*: θ = θ^gsp + θ^plc (pick, carry and place steps). `paper_exact` restores the
+//!   *held*: θ = θ^gsp + θ^plc (pick, carry and place steps). `printed_hard` restores the
 //!   printed θ^cry.
 //! - **J_route (Eq. 33)** as printed has weight 1 per binary, which outweighs J_time: the
 //!   route penalty then buys later completion, and with the pick/place fix the solver stalls.
 //!   By default we scale it so that J_dist + J_route < 1/(N_stp + 1), the smallest change of
 //!   J_time: Hard+Soft then keeps exactly the optimal completion time of Hard, and the term
-//!   stays a guide for branch and bound. `paper_exact` restores weight 1.
+//!   stays a guide for branch and bound. `printed_hard` restores weight 1.
 //! - **Several grippers**: the paper never keeps two grippers apart; we add the same region
 //!   encoding for every pair of grippers (groups `gg-region`, `gg-path`).
 //! - Rows that the column bounds already imply (a region's bounds on the two axes it does not
@@ -78,9 +80,13 @@ impl Model {
 pub struct ModelOptions {
     /// The model.
     pub model: Model,
-    /// Build the equations exactly as printed (θ^cry in Eqs. 31–32, weight 1 on J_route)
-    /// instead of our corrected default. For teaching and for reproducing the paper.
-    pub paper_exact: bool,
+    /// Build the Hard models' own equations exactly as printed instead of our readings: the
+    /// links (31)–(32) at carry steps only (θ^cry, which leaves the pick/place gap open) and as
+    /// the printed equalities, and J_route (33) with weight 1. For teaching and for reproducing
+    /// the paper. It changes nothing in the Baseline, which has no equation of its own that we
+    /// read differently; Eq. (7) keeps our reading everywhere (as printed it admits no grasp).
+    #[serde(alias = "paper_exact")]
+    pub printed_hard: bool,
     /// Add what distances and speed limits imply (see [`crate::bounds`]): grasp and done
     /// flags fixed to 0 before they can happen, gripper positions bounded by how far they
     /// can have moved. Exact: no feasible plan is lost, the optimum is the same.
@@ -91,6 +97,33 @@ pub struct ModelOptions {
     /// completion an optimal plan does not move, so the cut-off steps carry nothing.
     #[serde(default)]
     pub horizon: Option<usize>,
+}
+
+impl ModelOptions {
+    /// Whether a held delivery's regions are tied to its gripper's at every held step (pick,
+    /// carry and place), or have their own path rows: every model but the printed Hard ones,
+    /// whose links (31)–(32) hold at carry steps only. The bounds around the obstacles for a
+    /// carried delivery ([`crate::reach::held_steps_lower_bound`]) hold only then.
+    pub fn ties_held_deliveries(&self) -> bool {
+        !self.is_printed_hard()
+    }
+
+    /// Whether this is a Hard model with its equations as printed (`printed_hard` on the
+    /// Baseline changes nothing).
+    pub fn is_printed_hard(&self) -> bool {
+        self.printed_hard && self.model != Model::Baseline
+    }
+
+    /// Whether cutting the horizon at any step at or after the optimal completion keeps the
+    /// optimum. Without J_route an optimal plan does not move after completion (every move
+    /// costs J_dist, nothing is left to do), so the cut steps carry nothing and the weights of
+    /// the full horizon give every such plan the same objective. With J_route (Hard+Soft) a
+    /// gripper resting beside a delivery keeps paying at every step up to N, and moving away
+    /// after completion can pay: the steps after the cut carry cost, so Hard+Soft keeps its
+    /// whole horizon.
+    pub fn horizon_cut_is_exact(&self) -> bool {
+        self.model != Model::HardSoft
+    }
 }
 
 /// Column indices of one gripper or delivery position, per axis.
@@ -301,31 +334,43 @@ pub fn build(scene: &Scene, options: ModelOptions) -> Result<Formulation, SceneE
 /// their windows, [`crate::bounds::StepBounds::grasp_windows`]) and bounds each gripper's
 /// position at step t by the box it can reach from its start in t steps.
 fn tighten(b: &mut Builder<'_>) {
-    let bounds = crate::bounds::step_bounds(b.scene);
+    let bounds = crate::bounds::step_bounds(b.scene, b.options.ties_held_deliveries());
     let dt = b.scene.planning.dt;
     for (i, ee) in b.scene.end_effectors.iter().enumerate() {
         for t in 1..=b.steps {
-            let reach = ee.max_speed * dt * t as f64;
+            // Eq. (4) with |v| ≤ v̄: t steps move at most v̄ Δt t, widened by the proof slack
+            // so that a solver's rounding of the speeds is never cut off.
+            let reach = ee.max_speed * dt * t as f64 + DVec3::splat(crate::geometry::PROOF_SLACK_M);
             for a in 0..3 {
                 let col = &mut b.milp.columns[b.vars.p_ee[i][t][a]];
                 col.lower = col.lower.max(ee.start[a] - reach[a]);
                 col.upper = col.upper.min(ee.start[a] + reach[a]);
             }
         }
+        // Exact: a grasp puts gripper i at the pick position (Eq. 11), which it cannot reach
+        // before `earliest_grasp` (a lower bound on its steps from its start, around the
+        // obstacles, erring towards "reachable" by the proof slack).
         for j in 0..b.scene.deliveries.len() {
             for t in 0..bounds.earliest_grasp[i][j].min(b.steps + 1) {
                 b.milp.columns[b.vars.grasp[i][j][t]].upper = 0.0;
             }
         }
     }
+    // Exact: ψ = 1 puts a delivery that must move on its target (Eq. 14), which takes a
+    // grasp and a carry at least (Eqs. 13, 16); a delivery within the slack of its target is
+    // left free.
     for j in 0..b.scene.deliveries.len() {
         for t in 0..bounds.earliest_done[j].min(b.steps) {
             b.milp.columns[b.vars.at_target[j][t]].upper = 0.0;
         }
     }
+    // Exact: C_t = 1 needs every ψ_t = 1 (Eq. 26), so not before the latest earliest_done,
+    // nor (one gripper) before the best order's legs end, grasps following each other (Eq. 6).
     for t in 0..bounds.completion.min(b.steps + 1) {
         b.milp.columns[b.vars.complete[t]].upper = 0.0;
     }
+    // Exact: see `StepBounds::grasp_windows` (each delivery is grasped at most once, Eqs.
+    // 15–17, and with one gripper the grasps follow each other, each leg at least its bound).
     if let Some(windows) = bounds.grasp_windows(b.steps) {
         for (j, w) in windows.iter().enumerate() {
             for t in 0..=b.steps {

@@ -37,9 +37,12 @@ pub(super) fn add(b: &mut Builder<'_>) -> f64 {
     }
     // (33) J_route. As printed each column weighs 1, more than all of J_time. Our default
     // weight keeps J_dist + J_route below 1/(N+1): J_dist < N/(N+1)², which leaves
-    // 1/(N+1)² for J_route, shared by its columns.
-    let count = b.vars.route.len();
-    let weight = if b.options.paper_exact {
+    // 1/(N+1)² for J_route, shared by the route columns of the scene's whole horizon. The
+    // count is that of steps 0..=N whatever `built` is, so the weight (and every plan's
+    // objective) is a function of the scene alone, never of a horizon cut.
+    let per_step = b.vars.route.len() / (built + 1);
+    let count = per_step * (n + 1);
+    let weight = if b.options.printed_hard {
         1.0
     } else {
         1.0 / (steps_plus_one * steps_plus_one * (count as f64 + 1.0))
@@ -48,4 +51,36 @@ pub(super) fn add(b: &mut Builder<'_>) -> f64 {
         b.milp.objective[c] += weight;
     }
     weight
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::formulation::{build, Model, ModelOptions};
+
+    #[test]
+    fn the_route_weight_is_a_function_of_the_scene_alone() {
+        // A horizon cut used to divide J_route's weight by fewer columns: the same plan then had
+        // another objective in the cut model than in the full one.
+        let scene = crate::presets::preset("two-deliveries-wall")
+            .and_then(Result::ok)
+            .expect("preset");
+        let options = ModelOptions {
+            model: Model::HardSoft,
+            ..ModelOptions::default()
+        };
+        let full = build(&scene, options).expect("builds");
+        let cut = build(
+            &scene,
+            ModelOptions {
+                horizon: Some(scene.steps() / 2),
+                ..options
+            },
+        )
+        .expect("builds");
+        assert!(full.route_weight > 0.0);
+        assert_eq!(full.route_weight, cut.route_weight);
+        assert!(cut.vars.route.len() < full.vars.route.len());
+        // And Hard+Soft is never cut: its steps after completion carry route cost.
+        assert!(!options.horizon_cut_is_exact());
+    }
 }

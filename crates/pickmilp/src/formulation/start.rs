@@ -110,7 +110,7 @@ pub fn assignment(
         .flatten()
     };
     let hard = formulation.options.model != Model::Baseline;
-    let paper = formulation.options.paper_exact;
+    let paper = formulation.options.printed_hard;
     let difference = |kind: PairKind, a: usize, b: usize, t: usize| -> DVec3 {
         match kind {
             PairKind::EeObs => pos_ee(a, t) - scene.obstacles[b].center,

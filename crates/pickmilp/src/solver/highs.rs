@@ -12,8 +12,8 @@ use std::time::Instant;
 use highs_sys as ffi;
 
 use super::{
-    validate_options, MilpSolution, MilpSolver, Progress, SolveOptions, SolveStats, SolveStatus,
-    SolverError, SolverKind,
+    from_highs_status, validate_options, MilpSolution, MilpSolver, Progress, SolveOptions,
+    SolveStats, SolveStatus, SolverError, SolverKind,
 };
 use crate::milp::{ColumnKind, Milp};
 
@@ -225,6 +225,9 @@ impl MilpSolver for HighsSolver {
         if let Some(limit) = options.time_limit_secs {
             highs.set_double("time_limit", limit);
         }
+        if let Some(nodes) = options.node_limit {
+            highs.set_int("mip_max_nodes", i32::try_from(nodes).unwrap_or(i32::MAX));
+        }
         if let Err(message) = highs.pass(milp) {
             return Ok(MilpSolution::error(stats, message));
         }
@@ -282,22 +285,9 @@ impl MilpSolver for HighsSolver {
         let model_status = unsafe { ffi::Highs_getModelStatus(highs.0) };
         let has_solution = highs.int_info("primal_solution_status")
             == Some(i64::from(ffi::SOLUTION_STATUS_FEASIBLE));
-        let status = match model_status {
-            ffi::MODEL_STATUS_OPTIMAL => SolveStatus::Optimal,
-            ffi::MODEL_STATUS_INFEASIBLE => SolveStatus::Infeasible,
-            ffi::MODEL_STATUS_REACHED_TIME_LIMIT
-            | ffi::MODEL_STATUS_REACHED_INTERRUPT
-            | ffi::MODEL_STATUS_REACHED_ITERATION_LIMIT
-            | ffi::MODEL_STATUS_REACHED_SOLUTION_LIMIT => {
-                if has_solution {
-                    SolveStatus::Feasible
-                } else if state.cancelled {
-                    SolveStatus::Cancelled
-                } else {
-                    SolveStatus::TimeLimit
-                }
-            }
-            other => {
+        let status = match from_highs_status(model_status, has_solution, state.cancelled) {
+            Ok(status) => status,
+            Err(other) => {
                 let message =
                     format!("HiGHS ended with model status {other} (run status {run_status})");
                 return Ok(MilpSolution::error(stats, message));
@@ -428,12 +418,14 @@ pub fn solve_model_file(
     // SAFETY: valid instance.
     unsafe { ffi::Highs_run(highs.0) };
     // SAFETY: valid instance.
-    let status = match unsafe { ffi::Highs_getModelStatus(highs.0) } {
-        ffi::MODEL_STATUS_OPTIMAL => SolveStatus::Optimal,
-        ffi::MODEL_STATUS_INFEASIBLE => SolveStatus::Infeasible,
-        ffi::MODEL_STATUS_REACHED_TIME_LIMIT => SolveStatus::TimeLimit,
-        _ => SolveStatus::Error,
-    };
+    let has_solution =
+        highs.int_info("primal_solution_status") == Some(i64::from(ffi::SOLUTION_STATUS_FEASIBLE));
+    let status = from_highs_status(
+        unsafe { ffi::Highs_getModelStatus(highs.0) },
+        has_solution,
+        false,
+    )
+    .unwrap_or(SolveStatus::Error);
     // SAFETY: valid instance.
     let objective = status
         .has_solution()

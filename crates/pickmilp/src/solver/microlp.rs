@@ -88,7 +88,7 @@ impl MilpSolver for MicrolpSolver {
         };
         let mut solve_options = microlp::SolveOptions::default();
         solve_options.time_limit = remaining(Instant::now());
-        solve_options.node_limit = Some(SLICE_NODES);
+        solve_options.node_limit = Some(slice_nodes(options, 0));
         solve_options.mip_gap = options.mip_rel_gap;
         if let Some(start) = options.mip_start.as_ref().filter(|s| s.len() == vars.len()) {
             solve_options.warm_start =
@@ -121,16 +121,18 @@ impl MilpSolver for MicrolpSolver {
                 // Time and node limits, and any reason a later microlp adds: stop or resume.
                 _ => {
                     let out_of_time = deadline.is_some_and(|d| now >= d);
-                    if options.is_cancelled() || out_of_time {
+                    let out_of_nodes = options.node_limit.is_some_and(|n| s.nodes_solved >= n);
+                    if options.is_cancelled() || out_of_time || out_of_nodes {
                         break match (outcome.solution().is_some(), options.is_cancelled()) {
                             (true, _) => SolveStatus::Feasible,
                             (false, true) => SolveStatus::Cancelled,
-                            (false, false) => SolveStatus::TimeLimit,
+                            (false, false) if out_of_time => SolveStatus::TimeLimit,
+                            (false, false) => SolveStatus::NodeLimit,
                         };
                     }
                     let mut resume = ResumeOptions::default();
                     resume.time_limit = remaining(now);
-                    resume.node_limit = Some(SLICE_NODES);
+                    resume.node_limit = Some(slice_nodes(options, s.nodes_solved));
                     resume.mip_gap = Some(options.mip_rel_gap);
                     outcome = match outcome.resume_with(resume) {
                         Ok(o) => o,
@@ -163,6 +165,14 @@ impl MilpSolver for MicrolpSolver {
             message: None,
         })
     }
+}
+
+/// The nodes of the next slice: [`SLICE_NODES`], or fewer where the caller's node limit comes
+/// first (at least one, so that the search always moves).
+fn slice_nodes(options: &SolveOptions, solved: u64) -> u64 {
+    options.node_limit.map_or(SLICE_NODES, |limit| {
+        limit.saturating_sub(solved).clamp(1, SLICE_NODES)
+    })
 }
 
 fn finish_error(mut stats: SolveStats, started: Instant, e: microlp::Error) -> MilpSolution {

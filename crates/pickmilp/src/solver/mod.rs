@@ -103,6 +103,8 @@ pub enum SolveStatus {
     Infeasible,
     /// The time limit passed before any solution was found.
     TimeLimit,
+    /// A node (or iteration) limit passed before any solution was found.
+    NodeLimit,
     /// Stopped by the caller before any conclusion.
     Cancelled,
     /// The backend failed (numerical trouble, unbounded model, internal error).
@@ -117,6 +119,7 @@ impl SolveStatus {
             SolveStatus::Feasible => "feasible",
             SolveStatus::Infeasible => "infeasible",
             SolveStatus::TimeLimit => "time_limit",
+            SolveStatus::NodeLimit => "node_limit",
             SolveStatus::Cancelled => "cancelled",
             SolveStatus::Error => "error",
         }
@@ -143,6 +146,9 @@ pub struct SolveOptions {
     pub report_presolved_size: bool,
     /// Set to true from any thread to stop the solve.
     pub cancel: Option<Arc<AtomicBool>>,
+    /// Stop after this many branch-and-bound nodes (`None`: no limit). A count, so that a
+    /// stopped solve ends at the same point on every machine (what tests need).
+    pub node_limit: Option<u64>,
     /// A feasible assignment of every column to start from (a MIP start).
     pub mip_start: Option<Vec<f64>>,
     /// Run the backend's sub-MIP heuristics that search near the LP solution and near the
@@ -161,6 +167,7 @@ impl Default for SolveOptions {
             random_seed: 0,
             report_presolved_size: false,
             cancel: None,
+            node_limit: None,
             mip_start: None,
             sub_mip_heuristics: true,
         }
@@ -287,6 +294,101 @@ pub trait MilpSolver {
     ) -> Result<MilpSolution, SolverError>;
 }
 
+/// HiGHS's model status codes, the same in the native library and in its WebAssembly build
+/// (`kHighsModelStatus*` of `highs_c_api.h`, `highs.constants.modelStatus` in highs-js).
+pub mod highs_model_status {
+    /// Solved to optimality (within the gap).
+    pub const OPTIMAL: i32 = 7;
+    /// Proven infeasible.
+    pub const INFEASIBLE: i32 = 8;
+    /// The time limit passed.
+    pub const TIME_LIMIT: i32 = 13;
+    /// An iteration limit passed.
+    pub const ITERATION_LIMIT: i32 = 14;
+    /// A node, leaf or solution limit passed (HiGHS reports `mip_max_nodes` this way).
+    pub const SOLUTION_LIMIT: i32 = 16;
+    /// Interrupted by a callback (our Cancel).
+    pub const INTERRUPT: i32 = 17;
+}
+
+/// The one mapping of a HiGHS model status to ours, for both HiGHS backends. `Err` with the
+/// code for a status that is an error (model, presolve or solve error, unbounded, unknown).
+pub fn from_highs_status(
+    model_status: i32,
+    has_solution: bool,
+    cancelled: bool,
+) -> Result<SolveStatus, i32> {
+    use highs_model_status as h;
+    let stopped = |no_solution: SolveStatus| {
+        if has_solution {
+            SolveStatus::Feasible
+        } else {
+            no_solution
+        }
+    };
+    match model_status {
+        h::OPTIMAL => Ok(SolveStatus::Optimal),
+        h::INFEASIBLE => Ok(SolveStatus::Infeasible),
+        h::TIME_LIMIT => Ok(stopped(SolveStatus::TimeLimit)),
+        h::ITERATION_LIMIT | h::SOLUTION_LIMIT => Ok(stopped(SolveStatus::NodeLimit)),
+        h::INTERRUPT if cancelled => Ok(stopped(SolveStatus::Cancelled)),
+        // Our callback interrupts only to cancel or at the deadline.
+        h::INTERRUPT => Ok(stopped(SolveStatus::TimeLimit)),
+        other => Err(other),
+    }
+}
+
+/// How far (absolute, and relative to the objective) a backend's objective may differ from
+/// the objective of the values it returns before the answer is distrusted.
+const OBJECTIVE_MISMATCH: f64 = 1e-7;
+
+/// Solves with `backend`, not trusting what it says about a MIP start. HiGHS (1.16 natively,
+/// and the WebAssembly build) can carry a MIP start into its presolved model with the wrong
+/// objective value (its log says "feasible in the reduced space" with a value the start does
+/// not have); it then prunes with that value and claims as optimal a start that is not. The
+/// symptom is always visible: the objective it reports is not the objective of the values it
+/// returns. When that happens the answer is dropped and the model solved again without the
+/// start, in the time that is left.
+pub fn solve_checked(
+    backend: &dyn MilpSolver,
+    milp: &Milp,
+    options: &SolveOptions,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<MilpSolution, SolverError> {
+    let started = web_time::Instant::now();
+    let first = backend.solve(milp, options, progress)?;
+    let misvalued = match (&first.values, first.objective, &options.mip_start) {
+        (Some(x), Some(reported), Some(_)) if first.status.has_solution() => {
+            let actual = milp.objective_value(x);
+            (reported - actual).abs() > OBJECTIVE_MISMATCH * (1.0 + actual.abs())
+        }
+        _ => false,
+    };
+    if !misvalued {
+        return Ok(first);
+    }
+    let elapsed = started.elapsed().as_secs_f64();
+    let retry_options = SolveOptions {
+        mip_start: None,
+        time_limit_secs: options
+            .time_limit_secs
+            .map(|limit| (limit - elapsed).max(MIN_RETRY_SECS)),
+        ..options.clone()
+    };
+    let mut retry = backend.solve(milp, &retry_options, progress)?;
+    retry.stats.seconds += elapsed;
+    retry.message = Some(format!(
+        "{} misvalued the MIP start (reported objective {:.9}, the start's is {:.9}) and was run again without it",
+        backend.version(),
+        first.objective.unwrap_or(f64::NAN),
+        first.values.as_ref().map_or(f64::NAN, |x| milp.objective_value(x)),
+    ));
+    Ok(retry)
+}
+
+/// The least time (s) a retry of [`solve_checked`] is given when the limit has nearly passed.
+const MIN_RETRY_SECS: f64 = 0.1;
+
 /// Checks the options every backend shares (also for backends outside this crate).
 pub fn validate_options(options: &SolveOptions) -> Result<(), SolverError> {
     if let Some(limit) = options.time_limit_secs {
@@ -310,4 +412,81 @@ pub fn validate_options(options: &SolveOptions) -> Result<(), SolverError> {
         });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::milp::{ColumnKind, Group, Sense};
+
+    /// A backend that returns the MIP start it is given with a made-up objective, as HiGHS
+    /// did on a misvalued start, and solves honestly without one.
+    struct Misvaluing;
+
+    impl MilpSolver for Misvaluing {
+        fn kind(&self) -> SolverKind {
+            SolverKind::Microlp
+        }
+        fn version(&self) -> String {
+            "misvaluing".into()
+        }
+        fn solve(
+            &self,
+            milp: &Milp,
+            options: &SolveOptions,
+            progress: &mut dyn FnMut(&Progress),
+        ) -> Result<MilpSolution, SolverError> {
+            match &options.mip_start {
+                Some(start) => Ok(MilpSolution {
+                    status: SolveStatus::Optimal,
+                    values: Some(start.clone()),
+                    objective: Some(milp.objective_value(start) - 0.5),
+                    stats: SolveStats::for_model(milp),
+                    message: None,
+                }),
+                None => MicrolpSolver.solve(milp, options, progress),
+            }
+        }
+    }
+
+    #[test]
+    fn a_misvalued_start_is_dropped_and_the_model_solved_again() {
+        // min x + y, x + y ≥ 1, x, y binary; the start x = y = 1 is feasible, not optimal.
+        let mut milp = Milp::default();
+        let x = milp.add_column(
+            "x".into(),
+            0.0,
+            1.0,
+            ColumnKind::Binary,
+            Group::Completion26,
+        );
+        let y = milp.add_column(
+            "y".into(),
+            0.0,
+            1.0,
+            ColumnKind::Binary,
+            Group::Completion26,
+        );
+        milp.objective[x] = 1.0;
+        milp.objective[y] = 1.0;
+        milp.add_row(
+            "r".into(),
+            Group::Completion26,
+            vec![(x, 1.0), (y, 1.0)],
+            Sense::Ge,
+            1.0,
+        );
+        let options = SolveOptions {
+            mip_start: Some(vec![1.0, 1.0]),
+            ..SolveOptions::default()
+        };
+        let solution = solve_checked(&Misvaluing, &milp, &options, &mut |_| {}).expect("runs");
+        assert_eq!(solution.status, SolveStatus::Optimal);
+        assert_eq!(solution.objective, Some(1.0));
+        assert!(solution.message.is_some_and(|m| m.contains("misvalued")));
+        // An honest answer is kept as it is.
+        let honest = solve_checked(&MicrolpSolver, &milp, &options, &mut |_| {}).expect("runs");
+        assert!(honest.message.is_none());
+        assert_eq!(honest.objective, Some(1.0));
+    }
 }

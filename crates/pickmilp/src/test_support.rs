@@ -1,0 +1,65 @@
+//! Helpers of the unit tests: optima found by solving, never copied from earlier output.
+
+use crate::presets::preset;
+use crate::{Model, Scene, SolveRequest, SolveStatus};
+
+/// The bundled scene `name`.
+pub(crate) fn scene(name: &str) -> Scene {
+    preset(name)
+        .and_then(Result::ok)
+        .unwrap_or_else(|| panic!("no valid preset {name}"))
+}
+
+/// The optimal completion step of the Hard model of `scene`, solved as built with HiGHS.
+pub(crate) fn plain_optimum(scene: &Scene) -> usize {
+    let plan = crate::solve(scene, &SolveRequest::plain(Model::Hard), &mut |_| {})
+        .expect("the solve runs");
+    assert_eq!(plan.status, SolveStatus::Optimal, "{}", scene.name);
+    assert!(plan.verified, "{}: {:?}", scene.name, plan.violations);
+    plan.completion_step.expect("completes")
+}
+
+/// A test scene of `tests/scenes/`.
+pub(crate) fn test_scene(name: &str) -> Scene {
+    let path = format!(
+        "{}/../../tests/scenes/{name}.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    Scene::from_json(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+/// `steps` (N + 1 states) as a plan of `scene`, checked by the verifier.
+pub(crate) fn verified_plan(scene: &Scene, steps: Vec<crate::plan::PlanStep>) -> crate::Plan {
+    let mut plan = crate::Plan {
+        format: crate::plan::PLAN_FORMAT.into(),
+        status: SolveStatus::Feasible,
+        model: Model::Hard,
+        printed_hard: false,
+        solver: crate::SolverKind::Highs,
+        dt: scene.planning.dt,
+        objective: None,
+        j_time: None,
+        j_dist: None,
+        j_route: None,
+        completion_step: crate::plan::completion_step(scene, &steps),
+        stats: Default::default(),
+        verified: false,
+        violations: Vec::new(),
+        reasons: Vec::new(),
+        message: None,
+        steps,
+    };
+    plan.j_time = plan
+        .completion_step
+        .map(|c| c as f64 / (scene.steps() + 1) as f64);
+    let verdict = crate::verify(scene, &plan);
+    assert!(
+        verdict.is_valid(),
+        "{}: {:?}",
+        scene.name,
+        verdict.violations
+    );
+    plan.verified = true;
+    plan
+}
