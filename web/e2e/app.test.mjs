@@ -89,6 +89,9 @@ try {
   const three = await readFile(join(root, 'assets/scenes/three-deliveries.json'), 'utf8');
   await page.evaluate((json) => window.pickmilp.loadScene(json), three);
   check(await appTakes(JSON.parse(three).name), 'the three-delivery scene is loaded');
+  // At a small viewport: software WebGL's fill rate must not be what is measured.
+  const fullSize = page.viewportSize();
+  await page.setViewportSize({ width: 320, height: 240 });
   const live = await page.evaluate(async () => {
     let ticks = 0;
     let done = false;
@@ -99,8 +102,9 @@ try {
     done = true;
     return { status: plan.status, ticks, frames: window.pickmilp.frameCount() - framesBefore };
   });
+  if (fullSize) await page.setViewportSize(fullSize);
   check(live.status !== 'optimal', `the long solve ran to its limit (status ${live.status})`);
-  check(live.ticks >= 5 && live.frames >= 3, `the page animates while the solve runs (${live.ticks} animation frames, ${live.frames} app frames)`);
+  check(live.ticks >= 20 && live.frames >= 3, `the page animates while the solve runs (${live.ticks} animation frames, ${live.frames} app frames in 3 s)`);
   await page.waitForTimeout(1200);
   await page.screenshot({ path: join(out, 'solved.png') });
 

@@ -188,9 +188,17 @@ impl HighsJs {
         )?;
         let sub_mip = JsValue::from_bool(options.sub_mip_heuristics);
         set(&settings, "mip_heuristic_run_rens", &sub_mip)?;
+        set(
+            &settings,
+            "mip_allow_restart",
+            &JsValue::from_bool(options.restarts),
+        )?;
         set(&settings, "mip_heuristic_run_rins", &sub_mip)?;
         if let Some(limit) = options.time_limit_secs {
             set(&settings, "time_limit", &JsValue::from_f64(limit))?;
+        }
+        if let Some(cutoff) = options.objective_cutoff {
+            set(&settings, "objective_bound", &JsValue::from_f64(cutoff))?;
         }
         if let Some(nodes) = options.node_limit {
             set(&settings, "mip_max_nodes", &JsValue::from_f64(nodes as f64))?;

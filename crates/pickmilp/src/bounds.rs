@@ -19,8 +19,17 @@ use crate::scene::{grasp_offset_off, Scene};
 /// floating-point noise never raises a bound past a real plan.
 const STEP_EPSILON: f64 = 1e-9;
 
-/// The most deliveries whose orders are all enumerated for the completion bound (7! = 5040).
-const MAX_ENUMERATED_DELIVERIES: usize = 7;
+/// The most deliveries to move for which every assignment to the grippers and every order is
+/// considered (the subsets are enumerated: 2^12 per gripper); past it only distances bound.
+const MAX_SCHEDULED_DELIVERIES: usize = 12;
+
+/// The most deliveries one gripper's grasp windows enumerate the orders of (8! = 40 320);
+/// past it the windows are left open (no column fixed), which is always sound.
+const MAX_WINDOW_ORDER_DELIVERIES: usize = 8;
+
+/// The most assignments of deliveries to grippers enumerated one by one (for the best few, the
+/// constructive starts); past it only the optimal one is reported.
+const MAX_ENUMERATED_ASSIGNMENTS: usize = 4096;
 
 /// Fewest steps to move from `from` to `to` under the per-axis speed bound, exactly: a plan
 /// built with this many steps per move keeps the speed bound.
@@ -53,25 +62,46 @@ pub struct StepBounds {
     pub earliest_done: Vec<usize>,
     /// No plan completes before this step.
     pub completion: usize,
-    /// With one gripper, an order of the deliveries that attains `completion` in the bound.
-    pub best_order: Option<Vec<usize>>,
-    /// With one gripper (and few enough deliveries), the step bounds of each leg.
-    pub legs: Option<Legs>,
+    /// An assignment of the deliveries to the grippers, each with its order, that attains
+    /// `completion` in the bound (with one gripper: the best order); `None` when the
+    /// deliveries were too many to schedule.
+    pub best_assignment: Option<Vec<Vec<usize>>>,
+    /// The step bounds of each gripper's legs (when the deliveries were few enough).
+    pub legs: Option<Vec<Legs>>,
 }
 
-/// Lower bounds on the legs of a one-gripper plan (steps).
+/// Lower bounds on the legs of one gripper's part of a plan (steps).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Legs {
-    /// The deliveries that must move.
+    /// The deliveries that must move (the same for every gripper).
     pub to_move: Vec<usize>,
+    /// `first[j]`: from the start to the pick of delivery j (`earliest_grasp` of this gripper).
+    pub first: Vec<usize>,
     /// `carry[j]`: from the pick of delivery j to its place.
     pub carry: Vec<usize>,
     /// `between[a][b]`: from the place of a to the pick of b, empty.
     pub between: Vec<Vec<usize>>,
 }
 
-/// When a delivery can be picked, held and placed (one flag per step) in a plan that completes
-/// by a given step.
+impl Legs {
+    /// The step at which this gripper places the last of `order`, every leg at its bound
+    /// (0 for no delivery).
+    pub fn sequence_end(&self, order: &[usize]) -> usize {
+        let mut t = 0;
+        for (n, &j) in order.iter().enumerate() {
+            t += if n == 0 {
+                self.first[j]
+            } else {
+                self.between[order[n - 1]][j]
+            };
+            t += self.carry[j];
+        }
+        t
+    }
+}
+
+/// When a delivery can be picked, held and placed (one flag per step) by one gripper in a plan
+/// that completes by a given step.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct GraspWindow {
     /// The steps it can be picked at.
@@ -82,63 +112,446 @@ pub struct GraspWindow {
     pub place: Vec<bool>,
 }
 
+impl GraspWindow {
+    fn closed(steps: usize) -> Self {
+        Self {
+            pick: vec![false; steps],
+            hold: vec![false; steps],
+            place: vec![false; steps],
+        }
+    }
+
+    fn open(steps: usize) -> Self {
+        Self {
+            pick: vec![true; steps],
+            hold: vec![true; steps],
+            place: vec![true; steps],
+        }
+    }
+}
+
+/// For one gripper, the least step at which it can have done each subset of the deliveries to
+/// move (indexed by a bitmask over `to_move`), with the order that attains it.
+struct SubsetBounds {
+    /// `end[mask]`: the least sequence end over every order of the subset.
+    end: Vec<usize>,
+    /// `order[mask]`: an order attaining it (indices into the scene's deliveries).
+    order: Vec<Vec<usize>>,
+}
+
+impl SubsetBounds {
+    /// Dynamic programming over (subset, last delivery): the best way to do a subset ending
+    /// with a given delivery extends the best way to do the subset without it.
+    fn new(legs: &Legs) -> Self {
+        let n = legs.to_move.len();
+        let full = 1usize << n;
+        let mut best = vec![vec![usize::MAX; n]; full];
+        let mut parent = vec![vec![usize::MAX; n]; full];
+        for (k, &j) in legs.to_move.iter().enumerate() {
+            best[1 << k][k] = legs.first[j] + legs.carry[j];
+        }
+        for mask in 1..full {
+            for last in 0..n {
+                let t = best[mask][last];
+                if t == usize::MAX {
+                    continue;
+                }
+                for next in (0..n).filter(|&k| mask & (1 << k) == 0) {
+                    let (a, b) = (legs.to_move[last], legs.to_move[next]);
+                    let end = t + legs.between[a][b] + legs.carry[b];
+                    let grown = mask | (1 << next);
+                    if end < best[grown][next] {
+                        best[grown][next] = end;
+                        parent[grown][next] = last;
+                    }
+                }
+            }
+        }
+        let mut end = vec![0; full];
+        let mut order = vec![Vec::new(); full];
+        for mask in 1..full {
+            let Some((last, &t)) = best[mask].iter().enumerate().min_by_key(|(_, &t)| t) else {
+                continue;
+            };
+            end[mask] = t;
+            let (mut m, mut k) = (mask, last);
+            let mut reversed = Vec::new();
+            while k != usize::MAX {
+                reversed.push(legs.to_move[k]);
+                let p = parent[m][k];
+                m &= !(1 << k);
+                k = p;
+            }
+            reversed.reverse();
+            order[mask] = reversed;
+        }
+        Self { end, order }
+    }
+}
+
+/// `split[g][mask]`: the least, over every way to share the subset `mask` among the grippers
+/// `0..=g`, of the latest gripper's end — and how to share it (the last gripper's part).
+struct Splits {
+    end: Vec<Vec<usize>>,
+    part: Vec<Vec<usize>>,
+}
+
+impl Splits {
+    /// Over the grippers listed in `grippers`, in that order.
+    fn new(subsets: &[SubsetBounds], grippers: &[usize], full: usize) -> Self {
+        let mut end: Vec<Vec<usize>> = Vec::new();
+        let mut part: Vec<Vec<usize>> = Vec::new();
+        for (g, &i) in grippers.iter().enumerate() {
+            let mut e = vec![usize::MAX; full];
+            let mut p = vec![0; full];
+            for mask in 0..full {
+                // Every submask `t` of `mask` as gripper i's part.
+                let mut t = mask;
+                loop {
+                    let mine = subsets[i].end[t];
+                    let rest = if g == 0 {
+                        if mask == t {
+                            0
+                        } else {
+                            usize::MAX
+                        }
+                    } else {
+                        end[g - 1][mask & !t]
+                    };
+                    let both = mine.max(rest);
+                    if both < e[mask] {
+                        e[mask] = both;
+                        p[mask] = t;
+                    }
+                    if t == 0 {
+                        break;
+                    }
+                    t = (t - 1) & mask;
+                }
+            }
+            end.push(e);
+            part.push(p);
+        }
+        Self { end, part }
+    }
+
+    /// The least end for `mask` over every gripper (`usize::MAX` with no gripper).
+    fn best(&self, mask: usize) -> usize {
+        self.end
+            .last()
+            .map_or(if mask == 0 { 0 } else { usize::MAX }, |e| e[mask])
+    }
+}
+
 impl StepBounds {
-    /// With one gripper, each delivery's grasp window in plans that complete by `horizon`:
-    /// over every order whose legs fit, the steps between the earliest schedule (each leg at
-    /// its bound, from the start) and the latest one (each leg at its bound, back from the
-    /// horizon). `None` with several grippers, or when no order fits.
+    /// Each gripper's grasp windows for each delivery in plans that complete by `horizon`
+    /// (`[gripper][delivery]`): over every assignment of the deliveries to the grippers whose
+    /// parts all fit, and every order of a gripper's part that fits, the steps between the
+    /// earliest schedule (each leg at its bound, from the start) and the latest one (each leg
+    /// at its bound, back from the horizon). `None` when the deliveries were too many to
+    /// schedule, or when no assignment fits.
     ///
     /// Why no plan of the model is lost: a delivery is grasped at most once, because a grasp
     /// that ends puts ψ to 1 (Eq. 16), ψ never falls again (Eq. 17) and ψ = 1 forbids a grasp
-    /// (Eq. 15). One gripper holds one delivery at a time (Eq. 6), so the grasps of the
-    /// deliveries that must move follow each other in some order, each from the delivery's
-    /// start to its target, every leg at least its bound (grasps of deliveries already on their
-    /// targets only add time between them). So each pick lies between the earliest schedule of
-    /// its order and the latest one, and so do its carry and place steps.
-    pub fn grasp_windows(&self, horizon: usize) -> Option<Vec<GraspWindow>> {
+    /// (Eq. 15); and by one gripper only, since a hand-over would put two grippers at the same
+    /// grasp position at one step (Eqs. 11–12), which their own collision pair forbids. One
+    /// gripper holds one delivery at a time (Eq. 6), so each gripper's grasps follow each other
+    /// in some order, each from the delivery's start to its target, every leg at least its
+    /// bound (grasps of deliveries already on their targets, and waiting for another gripper,
+    /// only add time). So each pick lies between the earliest schedule of its order and the
+    /// latest one, and so do its carry and place steps, for the gripper that makes it.
+    pub fn grasp_windows(&self, horizon: usize) -> Option<Vec<Vec<GraspWindow>>> {
         let legs = self.legs.as_ref()?;
+        let n_ee = legs.len();
         let n_dlv = self.earliest_done.len();
+        let to_move = &legs.first().map(|l| l.to_move.clone())?;
+        let n = to_move.len();
+        let full = (1usize << n) - 1;
         let steps = horizon + 1;
-        let mut windows: Vec<GraspWindow> = (0..n_dlv)
-            .map(|j| {
-                let moves = legs.to_move.contains(&j);
-                GraspWindow {
-                    pick: vec![!moves; steps],
-                    hold: vec![!moves; steps],
-                    place: vec![!moves; steps],
-                }
+        let subsets: Vec<SubsetBounds> = legs.iter().map(SubsetBounds::new).collect();
+        // For each gripper, the best end of the others on each subset.
+        let others: Vec<Splits> = (0..n_ee)
+            .map(|i| {
+                let rest: Vec<usize> = (0..n_ee).filter(|&g| g != i).collect();
+                Splits::new(&subsets, &rest, full + 1)
+            })
+            .collect();
+        let mut windows: Vec<Vec<GraspWindow>> = (0..n_ee)
+            .map(|_| {
+                (0..n_dlv)
+                    .map(|j| {
+                        if to_move.contains(&j) {
+                            GraspWindow::closed(steps)
+                        } else {
+                            GraspWindow::open(steps)
+                        }
+                    })
+                    .collect()
             })
             .collect();
         let mut any = false;
-        let mut order = legs.to_move.clone();
-        let n = order.len();
-        permutations(&mut order, 0, &mut |o| {
-            let (mut pick, mut place) = (vec![0; n], vec![0; n]);
-            for k in 0..n {
-                pick[k] = if k == 0 {
-                    self.earliest_grasp[0][o[0]]
-                } else {
-                    place[k - 1] + legs.between[o[k - 1]][o[k]]
-                };
-                place[k] = pick[k] + legs.carry[o[k]];
+        for i in 0..n_ee {
+            for mask in 0..=full {
+                if subsets[i].end[mask] > horizon || others[i].best(full & !mask) > horizon {
+                    continue;
+                }
+                any = true;
+                if mask == 0 {
+                    continue;
+                }
+                let part: Vec<usize> = (0..n)
+                    .filter(|&k| mask & (1 << k) != 0)
+                    .map(|k| to_move[k])
+                    .collect();
+                if part.len() > MAX_WINDOW_ORDER_DELIVERIES {
+                    return None;
+                }
+                let mut order = part.clone();
+                permutations(&mut order, 0, &mut |o| {
+                    fill_windows(&legs[i], o, horizon, &mut windows[i]);
+                });
             }
-            if place[n - 1] > horizon {
-                return;
+        }
+        any.then_some(windows)
+    }
+}
+
+/// One way the grippers' grasps can follow each other: for each gripper, the deliveries it
+/// grasps, in order. Every plan has exactly one (each delivery that must move is grasped once,
+/// by one gripper; see [`StepBounds::grasp_windows`]).
+pub type Schedule = Vec<Vec<usize>>;
+
+impl StepBounds {
+    /// Every schedule whose legs, at their bounds, fit in `horizon`, each gripper's order ending
+    /// by it; `None` when the deliveries were too many to schedule or there are more than
+    /// `limit` such schedules. With it, the largest slack of any gripper in any schedule (the
+    /// steps its legs, at their bounds, end before the horizon: with none, each pick, carry and
+    /// place step is known).
+    pub fn schedules_that_fit(
+        &self,
+        horizon: usize,
+        limit: usize,
+    ) -> Option<(Vec<Schedule>, usize)> {
+        let legs = self.legs.as_ref()?;
+        let to_move = &legs.first()?.to_move;
+        let n_ee = legs.len();
+        let count = n_ee.checked_pow(to_move.len() as u32)?;
+        if count > MAX_ENUMERATED_ASSIGNMENTS {
+            return None;
+        }
+        let mut out: Vec<Schedule> = Vec::new();
+        let mut slack = 0;
+        for code in 0..count {
+            let mut parts = vec![Vec::new(); n_ee];
+            let mut c = code;
+            for &j in to_move {
+                parts[c % n_ee].push(j);
+                c /= n_ee;
             }
-            any = true;
-            let mut latest_place = horizon;
-            for k in (0..n).rev() {
-                let latest_pick = latest_place - legs.carry[o[k]];
-                let w = &mut windows[o[k]];
-                w.pick[pick[k]..=latest_pick].fill(true);
-                w.hold[pick[k]..latest_place].fill(true);
-                w.place[place[k]..=latest_place].fill(true);
-                if k > 0 {
-                    latest_place = latest_pick - legs.between[o[k - 1]][o[k]];
+            // Every order of each part that fits, combined.
+            let mut per_gripper: Vec<Vec<Vec<usize>>> = Vec::new();
+            for (i, part) in parts.iter().enumerate() {
+                if part.len() > MAX_WINDOW_ORDER_DELIVERIES {
+                    return None;
+                }
+                let mut fitting = Vec::new();
+                permutations(&mut part.clone(), 0, &mut |o| {
+                    let end = legs[i].sequence_end(o);
+                    if end <= horizon {
+                        if !part.is_empty() {
+                            slack = slack.max(horizon - end);
+                        }
+                        fitting.push(o.to_vec());
+                    }
+                });
+                if fitting.is_empty() {
+                    break;
+                }
+                per_gripper.push(fitting);
+            }
+            if per_gripper.len() < n_ee {
+                continue;
+            }
+            let mut index = vec![0usize; n_ee];
+            loop {
+                out.push(
+                    (0..n_ee)
+                        .map(|i| per_gripper[i][index[i]].clone())
+                        .collect(),
+                );
+                if out.len() > limit {
+                    return None;
+                }
+                let mut k = 0;
+                while k < n_ee {
+                    index[k] += 1;
+                    if index[k] < per_gripper[k].len() {
+                        break;
+                    }
+                    index[k] = 0;
+                    k += 1;
+                }
+                if k == n_ee {
+                    break;
                 }
             }
-        });
-        any.then_some(windows)
+        }
+        Some((out, slack))
+    }
+
+    /// The grasp windows (`[gripper][delivery]`) of the plans that follow `schedule` and
+    /// complete by `horizon`: each gripper's own order only, and no grasp of another gripper's
+    /// delivery. Exact for those plans by the argument of [`StepBounds::grasp_windows`].
+    pub fn schedule_windows(
+        &self,
+        schedule: &Schedule,
+        horizon: usize,
+    ) -> Option<Vec<Vec<GraspWindow>>> {
+        let legs = self.legs.as_ref()?;
+        let to_move = &legs.first()?.to_move;
+        let steps = horizon + 1;
+        let n_dlv = self.earliest_done.len();
+        let mut windows: Vec<Vec<GraspWindow>> = (0..legs.len())
+            .map(|_| {
+                (0..n_dlv)
+                    .map(|j| {
+                        if to_move.contains(&j) {
+                            GraspWindow::closed(steps)
+                        } else {
+                            GraspWindow::open(steps)
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        for (i, order) in schedule.iter().enumerate() {
+            if !order.is_empty() {
+                fill_windows(legs.get(i)?, order, horizon, &mut windows[i]);
+            }
+        }
+        Some(windows)
+    }
+}
+
+impl StepBounds {
+    /// A lower bound on J_dist (Eq. 29) of every plan that follows `schedule` when that
+    /// schedule is pinned at `horizon` (each gripper's legs at their bounds end exactly there,
+    /// so every pick and place step is known); `None` when it is not pinned.
+    ///
+    /// Why it holds: at its pick and place steps a gripper is exactly over the delivery's start
+    /// and target (Eqs. 11–12), at t = 0 at its start. Between two such waypoints it moves at
+    /// most `v̄ Δt` per step on each axis, and J_dist's weights grow with t (α ≥ 0); so each
+    /// axis's distance costs at least what it costs covered as early as possible at top speed.
+    /// Obstacles only lengthen the way. Distances are shortened by the proof slack.
+    pub fn pinned_distance_bound(
+        &self,
+        scene: &Scene,
+        schedule: &Schedule,
+        horizon: usize,
+    ) -> Option<f64> {
+        let legs = self.legs.as_ref()?;
+        let mut total = 0.0;
+        for (i, order) in schedule.iter().enumerate() {
+            if order.is_empty() {
+                continue;
+            }
+            let l = legs.get(i)?;
+            if l.sequence_end(order) != horizon {
+                return None;
+            }
+            let ee = &scene.end_effectors[i];
+            let over = |j: usize, p: DVec3| p + grasp_offset_off(ee, &scene.deliveries[j]);
+            let mut waypoints = vec![(0usize, ee.start)];
+            let mut t = 0;
+            for (k, &j) in order.iter().enumerate() {
+                t += if k == 0 {
+                    l.first[j]
+                } else {
+                    l.between[order[k - 1]][j]
+                };
+                waypoints.push((t, over(j, scene.deliveries[j].start)));
+                t += l.carry[j];
+                waypoints.push((t, over(j, scene.deliveries[j].target)));
+            }
+            let step = ee.max_speed * scene.planning.dt;
+            for w in waypoints.windows(2) {
+                let ((t0, a), (t1, b)) = (w[0], w[1]);
+                for axis in 0..3 {
+                    let distance = ((b[axis] - a[axis]).abs() - PROOF_SLACK_M).max(0.0);
+                    total += early_cost(scene, t0, t1, distance, step[axis]);
+                }
+            }
+        }
+        Some(total)
+    }
+}
+
+/// The least J_dist (on one axis of one gripper) of covering `distance` between steps `t0` and
+/// `t1` at most `step` per step: at top speed from `t0`, the weights growing with t. Divided by
+/// Δt: J_dist weighs speeds.
+fn early_cost(scene: &Scene, t0: usize, t1: usize, distance: f64, step: f64) -> f64 {
+    let mut left = distance;
+    let mut cost = 0.0;
+    for t in t0..t1 {
+        if left <= 0.0 {
+            break;
+        }
+        let moved = left.min(step);
+        cost += scene.distance_weight(t) * moved / scene.planning.dt;
+        left -= moved;
+    }
+    cost
+}
+
+/// The schedule `steps` follow: for each gripper, the deliveries it picks, in the order of
+/// their first pick step.
+pub fn schedule_of(scene: &Scene, steps: &[crate::plan::PlanStep]) -> Schedule {
+    let mut out: Schedule = vec![Vec::new(); scene.end_effectors.len()];
+    for step in steps {
+        for (i, e) in step.end_effectors.iter().enumerate() {
+            if e.action != crate::plan::Action::Pick {
+                continue;
+            }
+            let Some(j) = e
+                .delivery
+                .as_deref()
+                .and_then(|n| scene.deliveries.iter().position(|d| d.name == n))
+            else {
+                continue;
+            };
+            if scene.deliveries[j].must_move() && !out[i].contains(&j) {
+                out[i].push(j);
+            }
+        }
+    }
+    out
+}
+
+/// Marks in `windows` the steps of one order's earliest and latest schedules, when it fits.
+fn fill_windows(legs: &Legs, o: &[usize], horizon: usize, windows: &mut [GraspWindow]) {
+    let n = o.len();
+    let (mut pick, mut place) = (vec![0; n], vec![0; n]);
+    for k in 0..n {
+        pick[k] = if k == 0 {
+            legs.first[o[0]]
+        } else {
+            place[k - 1] + legs.between[o[k - 1]][o[k]]
+        };
+        place[k] = pick[k] + legs.carry[o[k]];
+    }
+    if place[n - 1] > horizon {
+        return;
+    }
+    let mut latest_place = horizon;
+    for k in (0..n).rev() {
+        let latest_pick = latest_place - legs.carry[o[k]];
+        let w = &mut windows[o[k]];
+        w.pick[pick[k]..=latest_pick].fill(true);
+        w.hold[pick[k]..latest_place].fill(true);
+        w.place[place[k]..=latest_place].fill(true);
+        if k > 0 {
+            latest_place = latest_pick - legs.between[o[k - 1]][o[k]];
+        }
     }
 }
 
@@ -203,67 +616,135 @@ pub fn step_bounds(scene: &Scene, held_chains: bool) -> StepBounds {
             }
         })
         .collect();
-    let mut completion = earliest_done.iter().copied().max().unwrap_or(0);
-    let mut best_order = None;
-    let mut legs = None;
+    let mut bounds = StepBounds {
+        completion: earliest_done.iter().copied().max().unwrap_or(0),
+        earliest_grasp,
+        earliest_done,
+        best_assignment: None,
+        legs: None,
+    };
     let to_move: Vec<usize> = (0..scene.deliveries.len())
         .filter(|&j| must_move(j))
         .collect();
-    if scene.end_effectors.len() == 1
-        && !to_move.is_empty()
-        && to_move.len() <= MAX_ENUMERATED_DELIVERIES
-    {
-        let ee = &scene.end_effectors[0];
-        let pick =
-            |j: usize| scene.deliveries[j].start + grasp_offset_off(ee, &scene.deliveries[j]);
-        let place =
-            |j: usize| scene.deliveries[j].target + grasp_offset_off(ee, &scene.deliveries[j]);
-        // Empty moves from each place to each pick, around the obstacles.
-        let n_dlv = scene.deliveries.len();
-        let mut between = vec![vec![0; n_dlv]; n_dlv];
-        for &a in &to_move {
-            for &b in to_move.iter().filter(|&&b| b != a) {
-                between[a][b] = chebyshev_lower_bound(place(a), pick(b), ee.max_speed, dt).max(
-                    crate::reach::gripper_steps_lower_bound(
-                        scene,
-                        0,
-                        (place(a), pick(b)),
-                        scene.steps(),
-                    ),
-                );
-            }
+    if !to_move.is_empty() && to_move.len() <= MAX_SCHEDULED_DELIVERIES {
+        let legs: Vec<Legs> = (0..scene.end_effectors.len())
+            .map(|i| gripper_legs(scene, &held, &bounds.earliest_grasp[i], i, &to_move))
+            .collect();
+        let subsets: Vec<SubsetBounds> = legs.iter().map(SubsetBounds::new).collect();
+        let full = (1usize << to_move.len()) - 1;
+        let everyone: Vec<usize> = (0..legs.len()).collect();
+        let splits = Splits::new(&subsets, &everyone, full + 1);
+        // Every gripper's grasps follow each other (Eq. 6), each delivery is grasped once and
+        // by one gripper (see `grasp_windows`): the best split's latest end bounds completion.
+        bounds.completion = bounds.completion.max(splits.best(full));
+        let mut assignment = vec![Vec::new(); legs.len()];
+        let mut mask = full;
+        for g in (0..legs.len()).rev() {
+            let part = splits.part[g][mask];
+            assignment[g] = subsets[g].order[part].clone();
+            mask &= !part;
         }
-        let mut order = to_move.clone();
-        let mut best = usize::MAX;
-        permutations(&mut order, 0, &mut |o| {
-            // One gripper grasps one delivery at a time (Eq. 6): grasps follow each other.
-            let mut t = earliest_grasp[0][o[0]];
-            for (n, &j) in o.iter().enumerate() {
-                if n > 0 {
-                    t += between[o[n - 1]][j];
-                }
-                t += carry_steps(scene, &held, 0, j);
-            }
-            if t < best {
-                best = t;
-                best_order = Some(o.to_vec());
-            }
-        });
-        completion = completion.max(best);
-        legs = Some(Legs {
-            carry: (0..n_dlv)
-                .map(|j| carry_steps(scene, &held, 0, j))
-                .collect(),
-            to_move,
-            between,
-        });
+        bounds.best_assignment = Some(assignment);
+        bounds.legs = Some(legs);
     }
-    StepBounds {
-        earliest_grasp,
-        earliest_done,
-        completion,
-        best_order,
-        legs,
+    bounds
+}
+
+/// The legs of gripper `i` among the deliveries `to_move`.
+fn gripper_legs(
+    scene: &Scene,
+    held: &[usize],
+    first: &[usize],
+    i: usize,
+    to_move: &[usize],
+) -> Legs {
+    let ee = &scene.end_effectors[i];
+    let dt = scene.planning.dt;
+    let at = |j: usize, p: DVec3| p + grasp_offset_off(ee, &scene.deliveries[j]);
+    let n_dlv = scene.deliveries.len();
+    // Empty moves from each place to each pick, around the obstacles.
+    let mut between = vec![vec![0; n_dlv]; n_dlv];
+    for &a in to_move {
+        for &b in to_move.iter().filter(|&&b| b != a) {
+            let (from, to) = (
+                at(a, scene.deliveries[a].target),
+                at(b, scene.deliveries[b].start),
+            );
+            between[a][b] = chebyshev_lower_bound(from, to, ee.max_speed, dt).max(
+                crate::reach::gripper_steps_lower_bound(scene, i, (from, to), scene.steps()),
+            );
+        }
+    }
+    Legs {
+        to_move: to_move.to_vec(),
+        first: first.to_vec(),
+        carry: (0..n_dlv).map(|j| carry_steps(scene, held, i, j)).collect(),
+        between,
+    }
+}
+
+/// The best few assignments of the deliveries to move to the grippers, by their bound: each
+/// gripper's part in its best order, with the latest gripper's end, earliest first. For the
+/// constructive starts. Empty when the deliveries were too many to schedule.
+pub fn best_assignments(bounds: &StepBounds, limit: usize) -> Vec<(usize, Vec<Vec<usize>>)> {
+    let Some(legs) = bounds.legs.as_ref() else {
+        return Vec::new();
+    };
+    let n_ee = legs.len();
+    let n = legs[0].to_move.len();
+    let subsets: Vec<SubsetBounds> = legs.iter().map(SubsetBounds::new).collect();
+    let count = n_ee.checked_pow(n as u32).unwrap_or(usize::MAX);
+    let mut out: Vec<(usize, Vec<Vec<usize>>)> = Vec::new();
+    if count > MAX_ENUMERATED_ASSIGNMENTS {
+        if let Some(a) = &bounds.best_assignment {
+            out.push((bounds.completion, a.clone()));
+        }
+        return out;
+    }
+    for code in 0..count {
+        // Delivery k goes to gripper (code / n_ee^k) mod n_ee.
+        let mut masks = vec![0usize; n_ee];
+        let mut c = code;
+        for k in 0..n {
+            masks[c % n_ee] |= 1 << k;
+            c /= n_ee;
+        }
+        let end = (0..n_ee)
+            .map(|i| subsets[i].end[masks[i]])
+            .max()
+            .unwrap_or(0);
+        let parts = (0..n_ee)
+            .map(|i| subsets[i].order[masks[i]].clone())
+            .collect();
+        out.push((end, parts));
+    }
+    out.sort_by_key(|(end, _)| *end);
+    out.truncate(limit);
+    out
+}
+
+/// Up to `limit` orders of `deliveries` for one gripper, the least sequence end (by `legs`)
+/// first: every order when there are at most [`MAX_WINDOW_ORDER_DELIVERIES`], else the best
+/// one of the subset bound and the given order. For constructive plans, which try them.
+pub fn ranked_orders(legs: &Legs, deliveries: &[usize], limit: usize) -> Vec<Vec<usize>> {
+    if deliveries.len() <= MAX_WINDOW_ORDER_DELIVERIES {
+        let mut all: Vec<(usize, Vec<usize>)> = Vec::new();
+        permutations(&mut deliveries.to_vec(), 0, &mut |o| {
+            all.push((legs.sequence_end(o), o.to_vec()));
+        });
+        all.sort();
+        all.truncate(limit);
+        return all.into_iter().map(|(_, o)| o).collect();
+    }
+    let mask: usize = deliveries
+        .iter()
+        .filter_map(|j| legs.to_move.iter().position(|k| k == j))
+        .fold(0, |m, k| m | (1 << k));
+    let best = SubsetBounds::new(legs).order[mask].clone();
+    if best == deliveries {
+        vec![best]
+    } else {
+        vec![best, deliveries.to_vec()]
     }
 }
 
@@ -333,15 +814,15 @@ mod tests {
             .and_then(Result::ok)
             .expect("preset");
         let b = step_bounds(&scene, true);
-        let windows = b.grasp_windows(b.completion).expect("one gripper");
-        for w in &windows {
+        let windows = b.grasp_windows(b.completion).expect("fits");
+        for w in &windows[0] {
             let picks = w.pick.iter().filter(|&&p| p).count();
             assert!((1..=2).contains(&picks), "{picks} pick steps");
             assert!(w.hold.iter().filter(|&&h| h).count() < b.completion);
         }
         // A longer horizon widens them; one shorter than the bound has none.
         let wide = b.grasp_windows(b.completion + 4).expect("fits");
-        assert!(wide[0].pick.iter().filter(|&&p| p).count() > 2);
+        assert!(wide[0][0].pick.iter().filter(|&&p| p).count() > 2);
         assert!(b.grasp_windows(b.completion - 1).is_none());
     }
 
@@ -359,5 +840,54 @@ mod tests {
             step_bounds(&open, true).completion < optimum,
             "the wall is what costs"
         );
+    }
+
+    #[test]
+    fn two_grippers_share_the_work_in_the_bound_and_the_windows() {
+        // Two boxes crossing the table in opposite directions, a gripper beside each start:
+        // shared, each gripper does its own box; alone, one gripper does both in a row.
+        let scene = preset("two-grippers").and_then(Result::ok).expect("preset");
+        let both = step_bounds(&scene, true);
+        let mut alone = scene.clone();
+        alone.end_effectors.truncate(1);
+        let one = step_bounds(&alone, true);
+        assert!(
+            both.completion < one.completion,
+            "{} vs {}",
+            both.completion,
+            one.completion
+        );
+        // The best share gives each gripper one delivery.
+        let parts = both.best_assignment.clone().expect("scheduled");
+        assert_eq!(parts.iter().map(Vec::len).collect::<Vec<_>>(), vec![1, 1]);
+        // The best assignments come sorted, the best first, equal to the bound.
+        let ranked = best_assignments(&both, 8);
+        assert_eq!(ranked.first().map(|(end, _)| *end), Some(both.completion));
+        assert!(ranked.windows(2).all(|w| w[0].0 <= w[1].0));
+        // At the bound each gripper has something to do in some share that fits.
+        let windows = both.grasp_windows(both.completion).expect("fits");
+        assert_eq!(windows.len(), 2);
+        let open = |w: &GraspWindow| w.pick.iter().any(|&p| p);
+        let per_gripper: Vec<usize> = windows
+            .iter()
+            .map(|w| w.iter().filter(|w| open(w)).count())
+            .collect();
+        assert!(per_gripper.iter().all(|&c| c >= 1), "{per_gripper:?}");
+    }
+
+    #[test]
+    fn ranked_orders_start_with_the_best_and_cover_every_order_of_few() {
+        let scene = preset("three-deliveries")
+            .and_then(Result::ok)
+            .expect("preset");
+        let b = step_bounds(&scene, true);
+        let legs = &b.legs.as_ref().expect("scheduled")[0];
+        let all = ranked_orders(legs, &legs.to_move, 100);
+        assert_eq!(all.len(), 6);
+        assert_eq!(legs.sequence_end(&all[0]), b.completion);
+        assert!(all
+            .windows(2)
+            .all(|w| legs.sequence_end(&w[0]) <= legs.sequence_end(&w[1])));
+        assert_eq!(ranked_orders(legs, &legs.to_move, 2).len(), 2);
     }
 }

@@ -269,26 +269,27 @@ pub fn bound_violations(scene: &Scene, plan: &Plan, held_chains: bool) -> Vec<St
             }
         }
     }
-    // With one gripper, every grasp lies inside the windows of the plan's own completion step.
+    // Every grasp lies inside its gripper's windows for the plan's own completion step.
     if let Some(windows) = plan.completion_step.and_then(|c| bounds.grasp_windows(c)) {
         for step in &plan.steps {
-            let e = &step.end_effectors[0];
-            let Some(j) = index(&e.delivery) else {
-                continue;
-            };
-            let w = &windows[j];
-            let t = step.t;
-            let inside = match e.action {
-                crate::Action::Pick => w.pick.get(t).copied().unwrap_or(false),
-                crate::Action::Carry => w.hold.get(t).copied().unwrap_or(false),
-                crate::Action::Place => w.place.get(t).copied().unwrap_or(false),
-                crate::Action::Move => true,
-            };
-            if !inside {
-                out.push(format!(
-                    "{:?} of {} at {t} is outside its grasp window",
-                    e.action, scene.deliveries[j].name
-                ));
+            for (i, e) in step.end_effectors.iter().enumerate() {
+                let Some(j) = index(&e.delivery) else {
+                    continue;
+                };
+                let w = &windows[i][j];
+                let t = step.t;
+                let inside = match e.action {
+                    crate::Action::Pick => w.pick.get(t).copied().unwrap_or(false),
+                    crate::Action::Carry => w.hold.get(t).copied().unwrap_or(false),
+                    crate::Action::Place => w.place.get(t).copied().unwrap_or(false),
+                    crate::Action::Move => true,
+                };
+                if !inside {
+                    out.push(format!(
+                        "{:?} of {} by {} at {t} is outside its grasp window",
+                        e.action, scene.deliveries[j].name, scene.end_effectors[i].name
+                    ));
+                }
             }
         }
     }

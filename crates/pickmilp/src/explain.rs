@@ -88,17 +88,28 @@ pub fn explain(scene: &Scene) -> Vec<Reason> {
     let given = scene.steps();
     if bounds.completion > given {
         let dt = scene.planning.dt;
-        let order = bounds
-            .best_order
-            .as_ref()
-            .map(|o| {
-                let names: Vec<&str> = o
+        let names = |o: &[usize]| {
+            o.iter()
+                .map(|&j| scene.deliveries[j].name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let order = match bounds.best_assignment.as_deref() {
+            Some([one]) => format!(", even in the best order ({})", names(one)),
+            Some(parts) => {
+                let shares: Vec<String> = parts
                     .iter()
-                    .map(|&j| scene.deliveries[j].name.as_str())
+                    .zip(&scene.end_effectors)
+                    .filter(|(p, _)| !p.is_empty())
+                    .map(|(p, e)| format!("{}: {}", e.name, names(p)))
                     .collect();
-                format!(", even in the best order ({})", names.join(", "))
-            })
-            .unwrap_or_default();
+                format!(
+                    ", even with the best share of the work ({})",
+                    shares.join("; ")
+                )
+            }
+            None => String::new(),
+        };
         reasons.push(Reason {
             kind: ReasonKind::HorizonTooShort { needed: bounds.completion, given },
             message: format!(

@@ -132,6 +132,33 @@ pub fn generate(
     }
 }
 
+/// Where the two grippers of the two-gripper family start: one on each side of the wall, at
+/// the height of the default scene's gripper.
+pub const TWO_GRIPPER_STARTS: [DVec3; 2] =
+    [DVec3::new(0.2, 0.15, 0.3), DVec3::new(0.6, -0.15, 0.3)];
+
+/// The most grippers an instance family has.
+pub const MAX_INSTANCE_GRIPPERS: usize = 2;
+
+/// `scene` with `grippers` grippers (1 or 2): one keeps the default scene's; two are placed at
+/// [`TWO_GRIPPER_STARTS`], both like the default one. The scene's name says how many.
+pub fn with_grippers(mut scene: Scene, grippers: usize) -> Scene {
+    if grippers == 2 {
+        let template = scene.end_effectors[0].clone();
+        scene.end_effectors = TWO_GRIPPER_STARTS
+            .iter()
+            .enumerate()
+            .map(|(i, &start)| EndEffector {
+                name: format!("gripper {}", i + 1),
+                start,
+                ..template.clone()
+            })
+            .collect();
+        scene.name = format!("{}, two grippers", scene.name);
+    }
+    scene
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -153,6 +180,18 @@ mod tests {
             generate(2, instance_seed(7, 2, 0), None, &PAPER_RANGES),
             generate(2, instance_seed(7, 2, 1), None, &PAPER_RANGES)
         );
+    }
+
+    #[test]
+    fn two_gripper_instances_are_valid_and_keep_their_deliveries() {
+        for index in 0..20 {
+            let one = generate(3, instance_seed(5, 3, index), Some(30), &PAPER_RANGES);
+            let two = with_grippers(one.clone(), 2);
+            two.validate().unwrap_or_else(|e| panic!("{index}: {e}"));
+            assert_eq!(two.end_effectors.len(), 2);
+            assert_eq!(two.deliveries, one.deliveries);
+            assert_eq!(with_grippers(one.clone(), 1), one);
+        }
     }
 
     #[test]

@@ -11,6 +11,7 @@
 //! `highs` feature, microlp is always there.
 
 pub mod bounds;
+pub mod decompose;
 pub mod diagnose;
 pub mod differential;
 pub mod explain;
@@ -27,6 +28,7 @@ pub mod presets;
 pub mod reach;
 pub mod regions;
 pub mod scene;
+pub mod shared_work;
 pub mod solver;
 pub mod verify;
 
@@ -126,20 +128,24 @@ struct Start {
 }
 
 /// The constructive start, or `None` when there is no such plan or the model cannot represent
-/// it. Two plans are tried, the earlier-completing first: the fastest legs in the model's own
-/// regions ([`reach`]) and the lift-travel-descend plan ([`heuristic`]), which also covers
-/// scenes the first cannot (gripper 0 blocked where another could go).
+/// it. The plans are tried earliest-completing first: with several grippers the shared work of
+/// [`shared_work`], the fastest legs of the first gripper in the model's own regions
+/// ([`reach`]) and the lift-travel-descend plan ([`heuristic`]), which also covers scenes the
+/// others cannot.
 fn constructive_start(
     scene: &Scene,
     full: &formulation::Formulation,
 ) -> Result<Option<Start>, SceneError> {
-    let mut candidates: Vec<_> = [
-        reach::fastest_plan(scene, full),
-        heuristic::constructive_plan(scene, scene.steps()),
-    ]
-    .into_iter()
-    .flatten()
-    .collect();
+    let bounds = bounds::step_bounds(scene, full.options.ties_held_deliveries());
+    let mut candidates: Vec<_> = shared_work::shared_plans(scene, full, &bounds);
+    candidates.extend(
+        [
+            reach::fastest_plan(scene, full),
+            heuristic::constructive_plan(scene, scene.steps()),
+        ]
+        .into_iter()
+        .flatten(),
+    );
     candidates.sort_by_key(|(_, completion)| *completion);
     for (steps, completion) in candidates {
         let candidate = if full.options.horizon_cut_is_exact() {
@@ -252,8 +258,8 @@ pub fn solve_observed(
     }
     let mut known_feasible = None;
     let mut verified_start = None;
-    let earliest_completion =
-        bounds::step_bounds(scene, request.model.ties_held_deliveries()).completion;
+    let step_bounds = bounds::step_bounds(scene, request.model.ties_held_deliveries());
+    let earliest_completion = step_bounds.completion;
     if request.constructive_start {
         if let Some(start) = constructive_start(scene, &formulation)? {
             if let Some(plan) = start_plan(scene, &start.formulation, &start.values, request.solver)
@@ -262,8 +268,10 @@ pub fn solve_observed(
                 verified_start = Some(plan);
             }
             // At the proven earliest completion the start is at or near the optimum: the
-            // sub-MIP searches for better plans only cost time.
-            options.sub_mip_heuristics = start.completion > earliest_completion;
+            // sub-MIP searches for better plans, and restarts of the search, only cost time.
+            let at_bound = start.completion <= earliest_completion;
+            options.sub_mip_heuristics = !at_bound;
+            options.restarts = !at_bound;
             formulation = start.formulation;
             options.mip_start = Some(start.values);
             known_feasible = Some((start.completion, start.steps));
@@ -281,6 +289,25 @@ pub fn solve_observed(
         )?;
         formulation = f;
         solution
+    } else if let Some(schedules) = request
+        .constructive_start
+        .then(|| decompose::worth_it(&step_bounds, &formulation))
+        .flatten()
+    {
+        let start_schedule = known_feasible
+            .as_ref()
+            .map(|(_, steps)| bounds::schedule_of(scene, steps));
+        let start = start_schedule.as_ref().zip(options.mip_start.as_deref());
+        decompose::solve(
+            scene,
+            &formulation,
+            &step_bounds,
+            &schedules,
+            start,
+            backend,
+            &options,
+            progress,
+        )?
     } else {
         solver::solve_checked(backend, &formulation.milp, &options, progress)?
     };

@@ -165,16 +165,9 @@ fn is_on(x: f64) -> bool {
 /// The distance term of Eq. (29) for a trajectory, from the positions themselves.
 pub fn distance_term(scene: &Scene, steps: &[PlanStep]) -> f64 {
     let n = scene.steps();
-    let n1 = (n + 1) as f64;
-    let speed_sum: f64 = scene
-        .end_effectors
-        .iter()
-        .map(|e| e.max_speed.element_sum())
-        .sum();
     let mut total = 0.0;
     for t in 0..n.min(steps.len().saturating_sub(1)) {
-        let w =
-            (1.0 + scene.planning.alpha).powf(t as f64 / n as f64 - 1.0) / (n1 * n1 * speed_sum);
+        let w = scene.distance_weight(t);
         for i in 0..scene.end_effectors.len() {
             let moved = steps[t + 1].end_effectors[i].position - steps[t].end_effectors[i].position;
             total += w * moved.abs().element_sum() / scene.planning.dt;
@@ -275,6 +268,31 @@ pub fn extract(
         Some(formulation.route_weight * v.route.iter().filter(|&&c| is_on(x[c])).count() as f64);
     plan.steps = steps;
     plan
+}
+
+/// `steps` (the scene's N + 1 states) as a feasible plan of `scene` with its completion step
+/// and J_time, not yet verified: for constructive plans checked outside a solve.
+pub fn plan_of_steps(scene: &Scene, steps: Vec<PlanStep>) -> Plan {
+    let completion_step = completion_step(scene, &steps);
+    Plan {
+        format: PLAN_FORMAT.into(),
+        status: SolveStatus::Feasible,
+        model: crate::formulation::Model::Hard,
+        printed_hard: false,
+        solver: SolverKind::default_for_build(),
+        dt: scene.planning.dt,
+        objective: None,
+        j_time: completion_step.map(|c| c as f64 / (scene.steps() + 1) as f64),
+        j_dist: Some(distance_term(scene, &steps)),
+        j_route: None,
+        completion_step,
+        stats: SolveStats::default(),
+        verified: false,
+        violations: Vec::new(),
+        reasons: Vec::new(),
+        message: None,
+        steps,
+    }
 }
 
 /// Extends a plan built over a shorter horizon to `steps + 1` states: everything waits where

@@ -32,6 +32,9 @@ use crate::scene::{grasp_offset_off, grasp_offset_on, Scene};
 /// The most boxes kept in one step's reachable set.
 pub const MAX_BOXES_PER_STEP: usize = 192;
 
+/// Orders tried for one gripper when there are too many deliveries to try them all.
+const MAX_RANKED_ORDERS: usize = 24;
+
 /// The most region combinations tried for one box in one step.
 const MAX_COMBINATIONS: usize = 512;
 
@@ -404,34 +407,35 @@ fn prune(mut boxes: Vec<Aabb>, sound: bool) -> Vec<Aabb> {
     kept
 }
 
-/// The objects constraining gripper 0 in a leg where `carried` (if any) moves with it and
-/// every other delivery rests at `resting`.
+/// The objects constraining gripper `g` in a leg where `carried` (if any) moves with it and
+/// every other delivery rests at `resting`; the other grippers stand at `grippers`.
 fn objects(
     scene: &Scene,
     formulation: &Formulation,
-    resting: &[DVec3],
+    g: usize,
+    (resting, grippers): (&[DVec3], &[DVec3]),
     carried: Option<usize>,
 ) -> Vec<Object> {
     let pairs = &formulation.vars.pairs;
     let obstacle = |k: usize| scene.obstacles[k].center;
-    let gripper = |i: usize| scene.end_effectors[i].start;
-    // Gripper 0's pairs first: each is an object keyed by the other thing.
+    // Gripper g's pairs first: each is an object keyed by the other thing.
     let mut objects: Vec<Object> = Vec::new();
     let mut key_of: Vec<(PairKind, usize)> = Vec::new();
     for p in pairs {
-        let other = match p.kind {
-            PairKind::EeObs if p.a == 0 => obstacle(p.b),
-            PairKind::EeDlv if p.a == 0 && Some(p.b) != carried => resting[p.b],
-            PairKind::EeEe if p.a == 0 => gripper(p.b),
+        let (other, moving_is_a, key) = match p.kind {
+            PairKind::EeObs if p.a == g => (obstacle(p.b), true, p.b),
+            PairKind::EeDlv if p.a == g && Some(p.b) != carried => (resting[p.b], true, p.b),
+            PairKind::EeEe if p.a == g => (grippers[p.b], true, p.b),
+            PairKind::EeEe if p.b == g => (grippers[p.a], false, p.a),
             _ => continue,
         };
-        key_of.push((p.kind, p.b));
+        key_of.push((p.kind, key));
         objects.push(Object {
             faces: p.regions.regions.iter().map(|r| r.face).collect(),
             parts: vec![Part {
                 regions: p.regions.clone(),
                 delivery: None,
-                moving_is_a: true,
+                moving_is_a,
                 other,
             }],
         });
@@ -447,7 +451,7 @@ fn objects(
             PairKind::DlvDlv if p.binary && Some(p.a) != carried => {
                 (p.b, false, resting[p.a], None)
             }
-            PairKind::EeDlv if p.a != 0 => (p.b, false, gripper(p.a), None),
+            PairKind::EeDlv if p.a != g => (p.b, false, grippers[p.a], None),
             _ => continue,
         };
         if carried.is_some_and(|c| c != delivery) {
@@ -471,11 +475,12 @@ fn objects(
     objects
 }
 
-/// States of a leg appended to `steps`: gripper 0 along `path`, with `action` on the way and
+/// States of a leg appended to `steps`: gripper `g` along `path`, with `action` on the way and
 /// `last_action` at the end; a carried delivery follows at `on` on the way and `off` at the end.
 fn append(
     scene: &Scene,
     steps: &mut Vec<PlanStep>,
+    g: usize,
     path: &[DVec3],
     (action, last_action): (Action, Action),
     delivery: usize,
@@ -486,7 +491,7 @@ fn append(
         let mut next = steps[steps.len() - 1].clone();
         next.t += 1;
         let act = if last { last_action } else { action };
-        next.end_effectors[0] = EndEffectorState {
+        next.end_effectors[g] = EndEffectorState {
             position: p,
             action: act,
             delivery: (act != Action::Move).then(|| scene.deliveries[delivery].name.clone()),
@@ -498,21 +503,24 @@ fn append(
     }
 }
 
-/// The plan for one order of deliveries, or `None` when a leg finds no way within `steps`.
-fn plan_in_order(
+/// The plan of gripper `g` alone for one order of deliveries (every other gripper waits at
+/// its start), or `None` when a leg finds no way within `steps`.
+pub(crate) fn plan_in_order(
     scene: &Scene,
     formulation: &Formulation,
+    g: usize,
     order: &[usize],
     steps: usize,
 ) -> Option<Vec<PlanStep>> {
-    let ee = &scene.end_effectors[0];
+    let ee = &scene.end_effectors[g];
     let step = ee.max_speed * scene.planning.dt;
     let mut plan = vec![PlanStep::start(scene)];
+    let grippers: Vec<DVec3> = scene.end_effectors.iter().map(|e| e.start).collect();
     let aabb = |(min, max): (DVec3, DVec3)| Aabb { min, max };
     let leg = |objects| Leg {
         objects,
         step,
-        range: aabb(formulation.ee_range[0]),
+        range: aabb(formulation.ee_range[g]),
         dlv_range: formulation.dlv_range.iter().copied().map(aabb).collect(),
         sound: false,
         slack: 0.0,
@@ -521,7 +529,7 @@ fn plan_in_order(
     for &j in order {
         let d = &scene.deliveries[j];
         let (on, off) = (grasp_offset_on(ee, d), grasp_offset_off(ee, d));
-        let here = plan[plan.len() - 1].end_effectors[0].position;
+        let here = plan[plan.len() - 1].end_effectors[g].position;
         let budget = steps.checked_sub(plan.len() - 1)?;
         // Held at the pick and at the place step: the delivery rests, `off` below.
         let resting = Hold {
@@ -531,7 +539,8 @@ fn plan_in_order(
         let empty = leg(objects(
             scene,
             formulation,
-            &plan[plan.len() - 1].deliveries,
+            g,
+            (&plan[plan.len() - 1].deliveries, &grippers),
             None,
         ));
         let to_pick = empty.fastest(
@@ -543,6 +552,7 @@ fn plan_in_order(
         append(
             scene,
             &mut plan,
+            g,
             &to_pick,
             (Action::Move, Action::Pick),
             j,
@@ -551,7 +561,8 @@ fn plan_in_order(
         let carry = leg(objects(
             scene,
             formulation,
-            &plan[plan.len() - 1].deliveries,
+            g,
+            (&plan[plan.len() - 1].deliveries, &grippers),
             Some(j),
         ));
         let carrying = Some(Hold {
@@ -568,6 +579,7 @@ fn plan_in_order(
         append(
             scene,
             &mut plan,
+            g,
             &to_place,
             (Action::Carry, Action::Place),
             j,
@@ -578,26 +590,32 @@ fn plan_in_order(
     Some(plan)
 }
 
-fn path_length(plan: &[PlanStep]) -> f64 {
+/// The L1 length of every gripper's path in `plan`.
+pub(crate) fn path_length(plan: &[PlanStep]) -> f64 {
     plan.windows(2)
         .map(|w| {
-            (w[1].end_effectors[0].position - w[0].end_effectors[0].position)
-                .abs()
-                .element_sum()
+            w[1].end_effectors
+                .iter()
+                .zip(&w[0].end_effectors)
+                .map(|(b, a)| (b.position - a.position).abs().element_sum())
+                .sum::<f64>()
         })
         .sum()
 }
 
-/// The fastest plan over every order (the shorter path among equally fast ones), with its
-/// completion step, padded (the gripper waits) to `formulation.steps + 1` states; `None`
-/// when no order fits in the horizon. `formulation` gives the regions.
-pub fn fastest_plan(scene: &Scene, formulation: &Formulation) -> Option<(Vec<PlanStep>, usize)> {
-    let steps = formulation.steps;
-    let to_move = scene.deliveries_to_move();
+/// The fastest plan of gripper `g` alone for `deliveries` over the orders `orders` (the
+/// shorter path among equally fast ones), unpadded; `None` when no order fits in `steps`.
+pub(crate) fn fastest_for(
+    scene: &Scene,
+    formulation: &Formulation,
+    g: usize,
+    orders: &[Vec<usize>],
+    steps: usize,
+) -> Option<Vec<PlanStep>> {
     let mut best: Option<Vec<PlanStep>> = None;
-    for order in crate::heuristic::orders(&to_move) {
+    for order in orders {
         let limit = best.as_ref().map_or(steps, |b| b.len() - 1);
-        if let Some(p) = plan_in_order(scene, formulation, &order, limit) {
+        if let Some(p) = plan_in_order(scene, formulation, g, order, limit) {
             let better = best.as_ref().is_none_or(|b| {
                 p.len() < b.len() || (p.len() == b.len() && path_length(&p) < path_length(b))
             });
@@ -606,9 +624,26 @@ pub fn fastest_plan(scene: &Scene, formulation: &Formulation) -> Option<(Vec<Pla
             }
         }
     }
-    let mut plan = best?;
+    best
+}
+
+/// The fastest plan of the first gripper alone over every order (the shorter path among
+/// equally fast ones), with its completion step, padded (the gripper waits) to
+/// `formulation.steps + 1` states; `None` when no order fits in the horizon. `formulation`
+/// gives the regions.
+pub fn fastest_plan(scene: &Scene, formulation: &Formulation) -> Option<(Vec<PlanStep>, usize)> {
+    let to_move = scene.deliveries_to_move();
+    let mut orders = crate::heuristic::orders(&to_move);
+    if orders.len() == 1 && to_move.len() > 1 {
+        // Too many deliveries for every order: the best few by the step bounds.
+        let bounds = crate::bounds::step_bounds(scene, formulation.options.ties_held_deliveries());
+        if let Some(legs) = &bounds.legs {
+            orders = crate::bounds::ranked_orders(&legs[0], &to_move, MAX_RANKED_ORDERS);
+        }
+    }
+    let mut plan = fastest_for(scene, formulation, 0, &orders, formulation.steps)?;
     let completion = plan.len() - 1;
-    crate::plan::pad_to(&mut plan, steps);
+    crate::plan::pad_to(&mut plan, formulation.steps);
     Some((plan, completion))
 }
 

@@ -153,6 +153,20 @@ impl Scene {
         self.planning.steps as usize
     }
 
+    /// The weight w_t of J_dist (Eq. 29) on each axis of each gripper's speed over the step
+    /// from t to t + 1: w_t = (1 + α)^{t/N − 1} / ((N + 1)² Σ_i ‖v̄_i‖₁), so that J_dist stays
+    /// below 1/(N + 1), the smallest change of J_time. The one definition, for the objective,
+    /// the plans and the bounds.
+    pub fn distance_weight(&self, t: usize) -> f64 {
+        let n = self.steps() as f64;
+        let speed_sum: f64 = self
+            .end_effectors
+            .iter()
+            .map(|e| e.max_speed.element_sum())
+            .sum();
+        (1.0 + self.planning.alpha).powf(t as f64 / n - 1.0) / ((n + 1.0) * (n + 1.0) * speed_sum)
+    }
+
     /// Indices of the deliveries not already on their targets: the ones a plan must move.
     pub fn deliveries_to_move(&self) -> Vec<usize> {
         (0..self.deliveries.len())

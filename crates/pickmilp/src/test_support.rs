@@ -31,28 +31,7 @@ pub(crate) fn test_scene(name: &str) -> Scene {
 
 /// `steps` (N + 1 states) as a plan of `scene`, checked by the verifier.
 pub(crate) fn verified_plan(scene: &Scene, steps: Vec<crate::plan::PlanStep>) -> crate::Plan {
-    let mut plan = crate::Plan {
-        format: crate::plan::PLAN_FORMAT.into(),
-        status: SolveStatus::Feasible,
-        model: Model::Hard,
-        printed_hard: false,
-        solver: crate::SolverKind::Highs,
-        dt: scene.planning.dt,
-        objective: None,
-        j_time: None,
-        j_dist: None,
-        j_route: None,
-        completion_step: crate::plan::completion_step(scene, &steps),
-        stats: Default::default(),
-        verified: false,
-        violations: Vec::new(),
-        reasons: Vec::new(),
-        message: None,
-        steps,
-    };
-    plan.j_time = plan
-        .completion_step
-        .map(|c| c as f64 / (scene.steps() + 1) as f64);
+    let mut plan = crate::plan::plan_of_steps(scene, steps);
     let verdict = crate::verify(scene, &plan);
     assert!(
         verdict.is_valid(),

@@ -328,33 +328,46 @@ pub fn verify(scene: &Scene, plan: &Plan) -> Verification {
     }
 
     // Collisions along every segment, for every pair.
-    for t in 0..n {
-        let bodies = |s: usize| -> Vec<Body<'_>> {
-            let step = &plan.steps[s];
-            let mut v = Vec::new();
-            for (i, ee) in scene.end_effectors.iter().enumerate() {
-                v.push(Body {
-                    name: &ee.name,
-                    center: step.end_effectors[i].position,
-                    half: ee.half_size(),
-                });
-            }
-            for (j, d) in scene.deliveries.iter().enumerate() {
-                v.push(Body {
-                    name: &d.name,
-                    center: step.deliveries[j],
-                    half: d.half_size(),
-                });
-            }
-            for o in &scene.obstacles {
-                v.push(Body {
-                    name: &o.name,
-                    center: o.center,
-                    half: 0.5 * o.size,
-                });
-            }
-            v
-        };
+    for v in collisions(scene, &plan.steps) {
+        out.push(v.t, v.message);
+    }
+    out
+}
+
+/// Every collision of two boxes along the straight segments between consecutive `steps`: each
+/// pair of grippers, deliveries and obstacles (obstacles never with each other), by the exact
+/// segment-versus-Minkowski-box test. Empty: collision-free.
+pub fn collisions(scene: &Scene, steps: &[crate::plan::PlanStep]) -> Vec<PlanViolation> {
+    let mut out = Verification::default();
+    let n_ee = scene.end_effectors.len();
+    let n_dlv = scene.deliveries.len();
+    let bodies = |s: usize| -> Vec<Body<'_>> {
+        let step = &steps[s];
+        let mut v = Vec::new();
+        for (i, ee) in scene.end_effectors.iter().enumerate() {
+            v.push(Body {
+                name: &ee.name,
+                center: step.end_effectors[i].position,
+                half: ee.half_size(),
+            });
+        }
+        for (j, d) in scene.deliveries.iter().enumerate() {
+            v.push(Body {
+                name: &d.name,
+                center: step.deliveries[j],
+                half: d.half_size(),
+            });
+        }
+        for o in &scene.obstacles {
+            v.push(Body {
+                name: &o.name,
+                center: o.center,
+                half: 0.5 * o.size,
+            });
+        }
+        v
+    };
+    for t in 0..steps.len().saturating_sub(1) {
         let (from, to) = (bodies(t), bodies(t + 1));
         // Obstacles never collide with each other; every other pair is checked.
         let movable = n_ee + n_dlv;
@@ -380,5 +393,5 @@ pub fn verify(scene: &Scene, plan: &Plan) -> Verification {
             }
         }
     }
-    out
+    out.violations
 }

@@ -10,6 +10,8 @@ use pickmilp::{Model, Scene};
 const KEPT: &[(&str, Model, bool)] = &[
     ("differential-route-weight", Model::HardSoft, false),
     ("differential-route-weight", Model::HardSoft, true),
+    ("differential-route-tail", Model::HardSoft, false),
+    ("differential-route-tail", Model::HardSoft, true),
     ("differential-misvalued-start", Model::Hard, false),
     ("differential-post-cluster", Model::Hard, false),
     ("differential-post-cluster", Model::Baseline, true),

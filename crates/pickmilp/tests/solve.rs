@@ -405,7 +405,7 @@ fn the_constructive_plan_is_verified_and_a_valid_mip_start() {
 fn lexicographic_hard_soft_keeps_the_full_horizons_objective() {
     // Phase 2 used to cut the horizon at the earliest completion, which drops J_route's cost
     // after it: another objective than the model's.
-    let scene = load("differential-route-weight");
+    let scene = load("differential-route-tail");
     let plain = run(&scene, Model::HardSoft, false, SolverKind::Highs, 1e-7);
     let mut request = fast_request(1e-7, true);
     request.model.model = Model::HardSoft;
@@ -490,41 +490,25 @@ fn the_constructive_plan_is_offered_verified_and_no_better_than_the_optimum() {
 }
 
 #[test]
-fn the_plain_optimum_picks_and_places_inside_the_grasp_windows() {
-    // The windows are fixed to 0 outside in the fast mode; the optimum of the model solved as
-    // built must never need a step outside them.
-    for name in ["one-delivery", "low-shelf", "tall-wall"] {
+fn the_plain_optimum_keeps_every_step_bound_and_grasp_window() {
+    // The windows and bounds fix columns in the fast mode; the optimum of the model solved as
+    // built must never need a step outside them (one gripper and two).
+    for name in ["one-delivery", "low-shelf", "tall-wall", "two-grippers"] {
         let scene = load(name);
         let plan = run(&scene, Model::Hard, false, SolverKind::Highs, 1e-6);
-        let completion = verified(&plan).completion_step.expect("completes");
-        let windows = pickmilp::bounds::step_bounds(&scene, true)
-            .grasp_windows(completion)
-            .expect("one gripper");
-        let mut picked = vec![false; scene.deliveries.len()];
-        for (t, step) in plan.steps.iter().enumerate().take(completion + 1) {
-            let state = &step.end_effectors[0];
-            let Some(j) = state
-                .delivery
-                .as_ref()
-                .and_then(|n| scene.deliveries.iter().position(|d| &d.name == n))
-            else {
-                continue;
-            };
-            let w = &windows[j];
-            match state.action {
-                pickmilp::Action::Pick if !picked[j] => {
-                    picked[j] = true;
-                    assert!(
-                        w.pick[t],
-                        "{name}: {} picked at {t}",
-                        scene.deliveries[j].name
-                    );
-                }
-                pickmilp::Action::Carry => assert!(w.hold[t], "{name}: held at {t}"),
-                pickmilp::Action::Place => assert!(w.place[t], "{name}: placed at {t}"),
-                _ => {}
-            }
-        }
-        assert!(picked.iter().all(|&p| p), "{name}: every delivery picked");
+        verified(&plan);
+        let broken = pickmilp::differential::bound_violations(&scene, &plan, true);
+        assert!(broken.is_empty(), "{name}: {broken:?}");
+        let picks = plan
+            .steps
+            .iter()
+            .flat_map(|s| &s.end_effectors)
+            .filter(|e| e.action == pickmilp::Action::Pick)
+            .count();
+        assert_eq!(
+            picks,
+            scene.deliveries_to_move().len(),
+            "{name}: one pick each"
+        );
     }
 }

@@ -20,7 +20,9 @@ use std::sync::{mpsc, Mutex};
 use anyhow::{bail, Context};
 use indicatif::{ProgressBar, ProgressStyle};
 use pickmilp::formulation::{Model, ModelOptions};
-use pickmilp::instances::{generate, instance_seed, PAPER_RANGES, STEPS_PER_DELIVERY};
+use pickmilp::instances::{
+    generate, instance_seed, with_grippers, MAX_INSTANCE_GRIPPERS, PAPER_RANGES, STEPS_PER_DELIVERY,
+};
 use pickmilp::solver::{SolveOptions, SolverKind, DEFAULT_MIP_REL_GAP};
 use pickmilp::SolveRequest;
 
@@ -35,6 +37,10 @@ pub struct BenchArgs {
     /// Instances per number of deliveries.
     #[arg(long, default_value_t = 200)]
     instances: usize,
+    /// Grippers of every instance: 1 (the paper's layout) or 2 (one on each side of the wall,
+    /// at (0.2, 0.15, 0.3) and (0.6, −0.15, 0.3)); instances of two grippers are named `g2-…`.
+    #[arg(long, default_value_t = 1)]
+    grippers: usize,
     /// Models, comma-separated.
     #[arg(
         long,
@@ -136,6 +142,8 @@ pub struct Settings {
     pub seed: u64,
     /// Whether a sweep was run.
     pub sweep: bool,
+    /// Grippers of every instance.
+    pub grippers: usize,
 }
 
 fn parse_sweep(text: &str) -> anyhow::Result<Vec<u64>> {
@@ -286,6 +294,12 @@ fn prepare(args: &BenchArgs) -> anyhow::Result<Prepared> {
     if args.deliveries.is_empty() || args.deliveries.iter().any(|&d| d == 0 || d > 8) {
         bail!("--deliveries: each must be between 1 and 8");
     }
+    if !(1..=MAX_INSTANCE_GRIPPERS).contains(&args.grippers) {
+        bail!(
+            "--grippers must be 1 or {MAX_INSTANCE_GRIPPERS}, got {}",
+            args.grippers
+        );
+    }
     if args.instances == 0 || args.jobs == 0 || args.threads == 0 {
         bail!("--instances, --jobs and --threads must be at least 1");
     }
@@ -349,9 +363,14 @@ fn execute(
             .unwrap_or_else(|| vec![args.steps_per_delivery * d as u64]);
         for i in 0..args.instances {
             let seed = instance_seed(args.seed, d, i);
-            let instance = format!("d{d}-i{i:03}");
+            let instance = if args.grippers == 1 {
+                format!("d{d}-i{i:03}")
+            } else {
+                format!("g{}-d{d}-i{i:03}", args.grippers)
+            };
             for &steps in &steps_list {
-                let scene = generate(d, seed, Some(steps), &PAPER_RANGES);
+                let scene =
+                    with_grippers(generate(d, seed, Some(steps), &PAPER_RANGES), args.grippers);
                 let file = out
                     .join("instances")
                     .join(format!("{instance}-n{steps}.json"));
@@ -474,6 +493,7 @@ fn execute(
         threads: args.threads,
         time_limit: args.time_limit,
         mip_gap: args.mip_gap,
+        grippers: args.grippers,
         jobs: args.jobs,
         seed: args.seed,
         sweep: sweep.is_some(),

@@ -174,7 +174,7 @@ pub fn write_report(
         "- Solver: {}, {} thread(s) per solve, time limit {} s, relative MIP gap {}",
         settings.solver, settings.threads, settings.time_limit, settings.mip_gap
     );
-    let _ = writeln!(md, "- Instances: seed {}; starts x ∈ [0.05, 0.30], targets x ∈ [0.50, 0.75], |y| ≤ 0.20 m, boxes 5 cm at least 1 cm apart; gripper, wall and workspace of the default scene; dt 0.5 s, speed bound (0.40, 0.20, 0.20) m/s, α = 1", settings.seed);
+    let _ = writeln!(md, "- Instances: seed {}; starts x ∈ [0.05, 0.30], targets x ∈ [0.50, 0.75], |y| ≤ 0.20 m, boxes 5 cm at least 1 cm apart; {}, wall and workspace of the default scene; dt 0.5 s, speed bound (0.40, 0.20, 0.20) m/s, α = 1", settings.seed, if settings.grippers == 2 { "two grippers, at (0.2, 0.15, 0.3) and (0.6, −0.15, 0.3), each like the default scene's" } else { "the gripper" });
     let _ = writeln!(md, "- Variants: `fixed` is this project's default model (pick/place gap closed, J_route scaled below J_time); `(printed)` is the Hard models' own equations (31)–(33) as printed: links at carry steps only, as equalities, J_route weight 1 (the Baseline has none of its own, and runs as `fixed`); `(tight)` is `fixed` with the fast exact mode (bounds from distances and speeds, a constructive MIP start, the horizon cut to its completion); `(lex)` is `tight` solved lexicographically (earliest completion first). Both keep the optimum.");
     if settings.jobs > 1 {
         let _ = writeln!(md, "\n> **Warning:** {} solves ran at once on {} cores: the timings are contended and not comparable with one-at-a-time runs.", settings.jobs, std::thread::available_parallelism().map_or(0, |n| n.get()));

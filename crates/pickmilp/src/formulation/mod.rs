@@ -364,28 +364,56 @@ fn tighten(b: &mut Builder<'_>) {
             b.milp.columns[b.vars.at_target[j][t]].upper = 0.0;
         }
     }
-    // Exact: C_t = 1 needs every ψ_t = 1 (Eq. 26), so not before the latest earliest_done,
-    // nor (one gripper) before the best order's legs end, grasps following each other (Eq. 6).
+    // Exact: C_t = 1 needs every ψ_t = 1 (Eq. 26), so not before the latest earliest_done, nor
+    // before the best share of the deliveries among the grippers ends, each gripper's grasps
+    // following each other (Eq. 6).
     for t in 0..bounds.completion.min(b.steps + 1) {
         b.milp.columns[b.vars.complete[t]].upper = 0.0;
     }
-    // Exact: see `StepBounds::grasp_windows` (each delivery is grasped at most once, Eqs.
-    // 15–17, and with one gripper the grasps follow each other, each leg at least its bound).
+    // Exact: see `StepBounds::grasp_windows` (each delivery is grasped at most once and by one
+    // gripper, Eqs. 11–17, and each gripper's grasps follow each other, every leg at least its
+    // bound).
     if let Some(windows) = bounds.grasp_windows(b.steps) {
-        for (j, w) in windows.iter().enumerate() {
-            for t in 0..=b.steps {
-                for (allowed, col) in [
-                    (w.pick[t], b.vars.pick[0][j][t]),
-                    (w.hold[t], b.vars.grasp[0][j][t]),
-                    (w.place[t], b.vars.place[0][j][t]),
-                ] {
-                    if !allowed {
-                        b.milp.columns[col].upper = 0.0;
+        for (i, per_gripper) in windows.iter().enumerate() {
+            for (j, w) in per_gripper.iter().enumerate() {
+                for t in 0..=b.steps {
+                    for (allowed, col) in [
+                        (w.pick[t], b.vars.pick[i][j][t]),
+                        (w.hold[t], b.vars.grasp[i][j][t]),
+                        (w.place[t], b.vars.place[i][j][t]),
+                    ] {
+                        if !allowed {
+                            b.milp.columns[col].upper = 0.0;
+                        }
                     }
                 }
             }
         }
     }
+}
+
+/// The formulation's MILP restricted to the grasp `windows` (`[gripper][delivery]`): every
+/// pick, grasp and place outside them fixed to 0. Same columns and rows, so a solution of it is
+/// one of `formulation` (and is read and checked with it).
+pub fn restricted(formulation: &Formulation, windows: &[Vec<crate::bounds::GraspWindow>]) -> Milp {
+    let mut milp = formulation.milp.clone();
+    let v = &formulation.vars;
+    for (i, per_gripper) in windows.iter().enumerate() {
+        for (j, w) in per_gripper.iter().enumerate() {
+            for t in 0..=formulation.steps {
+                for (allowed, col) in [
+                    (w.pick[t], v.pick[i][j][t]),
+                    (w.hold[t], v.grasp[i][j][t]),
+                    (w.place[t], v.place[i][j][t]),
+                ] {
+                    if !allowed {
+                        milp.columns[col].upper = 0.0;
+                    }
+                }
+            }
+        }
+    }
+    milp
 }
 
 /// The regions a pair of the formulation uses, for drawing and for teaching.

@@ -14,18 +14,9 @@ pub(super) fn add(b: &mut Builder<'_>) -> f64 {
     for t in 0..=built {
         b.milp.objective[b.vars.complete[t]] -= 1.0 / steps_plus_one;
     }
-    // (29) J_dist = Σ_t Σ_i w_t ‖u_{i,t}‖₁ with
-    // w_t = (1+α)^{t/N − 1} / ((N+1)² Σ_i ‖v̄_i‖₁), so that J_dist < 1/(N+1).
-    let alpha = b.scene.planning.alpha;
-    let speed_sum: f64 = b
-        .scene
-        .end_effectors
-        .iter()
-        .map(|e| e.max_speed.element_sum())
-        .sum();
+    // (29) J_dist = Σ_t Σ_i w_t ‖u_{i,t}‖₁, with the weights of `Scene::distance_weight`.
     for t in 0..built {
-        let w = (1.0 + alpha).powf(t as f64 / n as f64 - 1.0)
-            / (steps_plus_one * steps_plus_one * speed_sum);
+        let w = b.scene.distance_weight(t);
         for i in 0..b.vars.speed_slack.len() {
             for a in 0..3 {
                 b.milp.objective[b.vars.speed_slack[i][t][a]] += w;

@@ -220,6 +220,10 @@ impl MilpSolver for HighsSolver {
             i32::try_from(options.random_seed).unwrap_or(0),
         );
         highs.set_double("mip_rel_gap", options.mip_rel_gap);
+        highs.set_bool("mip_allow_restart", options.restarts);
+        if let Some(cutoff) = options.objective_cutoff {
+            highs.set_double("objective_bound", cutoff);
+        }
         highs.set_bool("mip_heuristic_run_rens", options.sub_mip_heuristics);
         highs.set_bool("mip_heuristic_run_rins", options.sub_mip_heuristics);
         if let Some(limit) = options.time_limit_secs {

@@ -156,6 +156,16 @@ pub struct SolveOptions {
     /// its start completes at the proven earliest step: the start is then at or near the
     /// optimum, and they only cost time (`docs/speed.md`).
     pub sub_mip_heuristics: bool,
+    /// Let the backend restart its search after the root when it has fixed many columns
+    /// (HiGHS's `mip_allow_restart`). The fast mode turns it off when its start completes at
+    /// the proven earliest step: the restarts then repeat the root's cut rounds for little
+    /// (`docs/speed.md`: 4 deliveries 8.0 s → 3.5 s on one instance).
+    pub restarts: bool,
+    /// Look only for plans whose objective is below this (HiGHS's `objective_bound`): a search
+    /// that finds none ends `Infeasible`, meaning "none better than the cutoff". For a
+    /// subproblem of a decomposition that already has an incumbent; backends that cannot use
+    /// it ignore it (they are only slower).
+    pub objective_cutoff: Option<f64>,
 }
 
 impl Default for SolveOptions {
@@ -170,6 +180,8 @@ impl Default for SolveOptions {
             node_limit: None,
             mip_start: None,
             sub_mip_heuristics: true,
+            restarts: true,
+            objective_cutoff: None,
         }
     }
 }
@@ -309,6 +321,8 @@ pub mod highs_model_status {
     pub const SOLUTION_LIMIT: i32 = 16;
     /// Interrupted by a callback (our Cancel).
     pub const INTERRUPT: i32 = 17;
+    /// The objective bound (our cutoff) was reached.
+    pub const OBJECTIVE_BOUND: i32 = 11;
 }
 
 /// The one mapping of a HiGHS model status to ours, for both HiGHS backends. `Err` with the
@@ -329,6 +343,8 @@ pub fn from_highs_status(
     match model_status {
         h::OPTIMAL => Ok(SolveStatus::Optimal),
         h::INFEASIBLE => Ok(SolveStatus::Infeasible),
+        // Only with a cutoff: nothing better than it.
+        h::OBJECTIVE_BOUND if !has_solution => Ok(SolveStatus::Infeasible),
         h::TIME_LIMIT => Ok(stopped(SolveStatus::TimeLimit)),
         h::ITERATION_LIMIT | h::SOLUTION_LIMIT => Ok(stopped(SolveStatus::NodeLimit)),
         h::INTERRUPT if cancelled => Ok(stopped(SolveStatus::Cancelled)),
