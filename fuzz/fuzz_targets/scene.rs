@@ -16,7 +16,7 @@ fuzz_target!(|data: &[u8]| {
     let again = Scene::from_json(&scene.to_json()).expect("an accepted scene round-trips");
     assert_eq!(again, scene, "round trip changes the scene");
     scene.validate().expect("an accepted scene validates");
-    let _ = pickmilp::explain::explain(&scene);
+    let _ = pickmilp::why::explain::explain(&scene);
     let _ = pickmilp::formulation::estimated_columns(&scene);
-    let _ = pickmilp::bounds::step_bounds(&scene);
+    let _ = pickmilp::analysis::bounds::step_bounds(&scene);
 });

@@ -8,6 +8,7 @@
 
 use std::process::{Command, ExitCode};
 
+mod layering;
 mod web;
 
 /// Crates the core library must never depend on: it knows no UI.
@@ -40,6 +41,7 @@ fn main() -> ExitCode {
         Some("dist") => setup()
             .and_then(|()| web::setup())
             .and_then(|()| web::build(true, "dist")),
+        Some("layering") => check_layering(),
         Some("fuzz") => fuzz(&args[1..]),
         Some("differential") => differential(&args[1..]),
         Some("e2e") => setup()
@@ -47,7 +49,8 @@ fn main() -> ExitCode {
             .and_then(|()| web::build(false, web::E2E_DIST))
             .and_then(|()| web::e2e(web::E2E_DIST, &args[1..])),
         _ => {
-            eprintln!("usage: cargo xtask <serve|dist|solve|test|e2e|differential|fuzz|setup>\n  serve         build the web app and serve it on http://127.0.0.1:8080\n  dist          write the release web build to dist/\n  solve [ARGS]  install what is missing, then `pickmilp solve ARGS` (release build)\n  test          every check CI runs (fmt, clippy native and wasm32, layering, tests, browser test)\n  e2e [FILES]   the browser test alone (FILES: extra scenes to load through the JS API)\n  differential [CASES [SEED]]\n                the default mode against the model as built on CASES generated scenes\n                (default 1000, seed 1; release build); results and disagreements in\n                target/differential/\n  fuzz [SECS]   run each fuzz target for SECS seconds (default 60; nightly + cargo-fuzz)\n  setup         install what a fresh machine lacks");
+            eprintln!("usage: cargo xtask <serve|dist|solve|test|e2e|differential|layering|fuzz|setup>\n  serve         build the web app and serve it on http://127.0.0.1:8080\n  dist          write the release web build to dist/\n  solve [ARGS]  install what is missing, then `pickmilp solve ARGS` (release build)\n  test          every check CI runs (fmt, clippy native and wasm32, layering, tests, browser test)\n  e2e [FILES]   the browser test alone (FILES: extra scenes to load through the JS API)\n  differential [CASES [SEED]]\n                the default mode against the model as built on CASES generated scenes\n                (default 1000, seed 1; release build); results and disagreements in\n                target/differential/\n  fuzz [SECS]   run each fuzz target for SECS seconds (default 60; nightly + cargo-fuzz)\n  layering      the core knows no UI crate, and each crate's modules keep their layers
+  setup         install what a fresh machine lacks");
             Err("unknown command".into())
         }
     };
@@ -143,8 +146,18 @@ fn setup() -> Result {
     Ok(())
 }
 
-/// The core crate's dependency tree must hold no UI crate.
+/// The core crate's dependency tree holds no UI crate, and every crate's modules keep their
+/// layers (see `layering.rs`).
 fn check_layering() -> Result {
+    check_no_ui_in_core()?;
+    let workspace = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .ok_or("xtask: no workspace folder above xtask/")?;
+    layering::check(workspace)
+}
+
+/// The core crate's dependency tree must hold no UI crate.
+fn check_no_ui_in_core() -> Result {
     let tree = output(
         "cargo",
         &[

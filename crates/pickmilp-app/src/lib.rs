@@ -5,24 +5,23 @@
 //! A library with thin mains (`main.rs` for the app, `bin/worker.rs` for the browser's solve
 //! worker), so that tests drive the very same app through egui_kittest. The core crate
 //! `pickmilp` does all the planning and verification; this crate only shows and edits.
+//!
+//! The modules are layers, each using only those below it, so that each can be read (and
+//! tested) without the ones above:
+//!
+//! - [`document`] and [`solve`]: the user's scene and one solve of it, on the core alone;
+//! - [`view3d`]: the 3D view, drawing and editing the document;
+//! - [`ui`]: the side and bottom panels, over the document, the solve and the view's types;
+//! - [`app`]: [`PickApp`], which owns the state and lays the panels out;
+//! - `web` (in the browser only): the wrapper around [`PickApp`] that starts it on the page
+//!   and adds the `window.pickmilp` JS API; nothing else knows of it.
 
 pub mod app;
-pub mod camera;
 pub mod document;
-pub mod files;
-pub mod formulation_ui;
-pub mod geometry;
-#[cfg(target_arch = "wasm32")]
-pub mod highs_js;
-pub mod inspector;
-pub mod job;
-pub mod render;
-pub mod runner;
-pub mod share;
-pub mod solve_ui;
-pub mod timeline;
+pub mod solve;
+pub mod ui;
 pub mod view3d;
+#[cfg(target_arch = "wasm32")]
 pub mod web;
-pub mod worker;
 
 pub use app::PickApp;

@@ -5,9 +5,10 @@ use egui_kittest::kittest::{NodeT as _, Queryable as _};
 use egui_kittest::Harness;
 use glam::Vec2;
 use pickmilp::{Action, SolveStatus, SolverKind};
-use pickmilp_app::camera::Projection;
 use pickmilp_app::document::Item;
-use pickmilp_app::{timeline, PickApp};
+use pickmilp_app::ui::timeline;
+use pickmilp_app::view3d::camera::Projection;
+use pickmilp_app::PickApp;
 
 const SIZE: egui::Vec2 = egui::vec2(1400.0, 900.0);
 
@@ -284,7 +285,7 @@ fn the_3d_view_draws_with_wgpu() {
 #[test]
 fn cancel_stops_a_long_solve_and_the_ui_stays_live() {
     let mut h = harness();
-    let three = pickmilp::presets::PRESETS
+    let three = pickmilp::scene::presets::PRESETS
         .iter()
         .find(|(n, _)| *n == "three-deliveries")
         .expect("bundled")

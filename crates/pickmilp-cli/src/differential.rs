@@ -1,14 +1,15 @@
 //! `pickmilp differential`: the default mode against the model as built, on generated
-//! adversarial scenes ([`pickmilp::differential`]). Writes one CSV row per case and, for every
+//! adversarial scenes ([`pickmilp::pipeline::differential`]). Writes one CSV row per case and, for every
 //! disagreement, the shrunk scene with its story in its `description`; resumable.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context};
-use pickmilp::differential::{
-    adversarial_case, compare, shrink, HarnessOptions, Verdict, SHRINK_BUDGET,
+use pickmilp::pipeline::differential::{
+    adversarial_case, compare, shrink, Case, HarnessOptions, Report, Verdict, SHRINK_BUDGET,
 };
+use pickmilp::solver::SolveOptions;
 
 /// Arguments of `pickmilp differential`.
 #[derive(clap::Args)]
@@ -37,7 +38,7 @@ pub struct DifferentialArgs {
     replay: Vec<PathBuf>,
     /// The model of replayed scenes.
     #[arg(long, value_enum, default_value = "hard")]
-    model: crate::ModelArg,
+    model: crate::args::ModelArg,
     /// Solve replayed scenes lexicographically on the default side.
     #[arg(long)]
     lexicographic: bool,
@@ -61,18 +62,10 @@ const HEADER: &str = "case,model,lexicographic,grippers,deliveries,obstacles,ste
 
 /// Runs the cases; `Ok` with the counts when no case disagreed.
 pub fn run(args: DifferentialArgs) -> Result<String, DifferentialError> {
-    if !(args.time_limit.is_finite() && args.time_limit > 0.0) {
-        return Err(DifferentialError::Invalid(anyhow::anyhow!(
-            "--time-limit must be a positive number of seconds, got {}",
-            args.time_limit
-        )));
-    }
-    if !(args.mip_gap.is_finite() && (0.0..1.0).contains(&args.mip_gap)) {
-        return Err(DifferentialError::Invalid(anyhow::anyhow!(
-            "--mip-gap must be in [0, 1), got {}",
-            args.mip_gap
-        )));
-    }
+    SolveOptions::check_time_limit(args.time_limit)
+        .map_err(|why| DifferentialError::Invalid(anyhow::anyhow!("--time-limit {why}")))?;
+    SolveOptions::check_mip_gap(args.mip_gap)
+        .map_err(|why| DifferentialError::Invalid(anyhow::anyhow!("--mip-gap {why}")))?;
     execute(&args).map_err(DifferentialError::Failed)
 }
 
@@ -105,25 +98,9 @@ fn execute(args: &DifferentialArgs) -> anyhow::Result<String> {
             continue;
         };
         if args.keep_all {
-            let dir = args.out.join("cases");
-            std::fs::create_dir_all(&dir)
-                .with_context(|| format!("cannot create {}", dir.display()))?;
-            let mut scene = case.scene.clone();
-            scene.description = format!(
-                "Differential case {key}, model {}{}.",
-                case.model.name(),
-                if case.lexicographic {
-                    ", lexicographic"
-                } else {
-                    ""
-                }
-            );
-            let path = dir.join(format!("{file_stem}.json"));
-            std::fs::write(&path, scene.to_json())
-                .with_context(|| format!("cannot write {}", path.display()))?;
+            write_case(args, &key, &file_stem, &case)?;
         }
         let report = compare(&case, &options)?;
-        let (d, p) = (&report.default, &report.plain);
         let (verdict, detail) = match &report.verdict {
             Verdict::Agree => {
                 agree += 1;
@@ -145,40 +122,9 @@ fn execute(args: &DifferentialArgs) -> anyhow::Result<String> {
                 ("disagree", why.clone())
             }
         };
-        let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.9}"));
-        let step = |v: Option<usize>| v.map_or(String::new(), |x| x.to_string());
-        writeln!(
-            csv,
-            "{key},{},{},{},{},{},{},{},{},{},{},{},{},{:.3},{:.3},{verdict},\"{}\"",
-            case.model.name(),
-            case.lexicographic,
-            case.scene.end_effectors.len(),
-            case.scene.deliveries.len(),
-            case.scene.obstacles.len(),
-            case.scene.steps(),
-            d.status.name(),
-            p.status.name(),
-            step(d.completion_step),
-            step(p.completion_step),
-            opt(d.objective),
-            opt(p.objective),
-            d.stats.seconds,
-            p.stats.seconds,
-            detail.replace('"', "'")
-        )?;
+        writeln!(csv, "{}", csv_row(&key, &case, &report, verdict, &detail))?;
         csv.flush()?;
-        eprintln!(
-            "case {key} ({}{}, {} grippers, {} deliveries, {} steps): {verdict} {detail}",
-            case.model.name(),
-            if case.lexicographic {
-                ", lexicographic"
-            } else {
-                ""
-            },
-            case.scene.end_effectors.len(),
-            case.scene.deliveries.len(),
-            case.scene.steps()
-        );
+        eprintln!("case {key} ({}): {verdict} {detail}", describe(&case));
     }
     let counts = format!(
         "{agree} agree, {unknown} unknown, {disagree} disagree (this run; {} earlier rows skipped)",
@@ -191,6 +137,72 @@ fn execute(args: &DifferentialArgs) -> anyhow::Result<String> {
         );
     }
     Ok(counts)
+}
+
+/// Writes the case's scene to OUT/cases/ (`--keep-all`).
+fn write_case(
+    args: &DifferentialArgs,
+    key: &str,
+    file_stem: &str,
+    case: &Case,
+) -> anyhow::Result<()> {
+    let dir = args.out.join("cases");
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let mut scene = case.scene.clone();
+    scene.description = format!(
+        "Differential case {key}, model {}{}.",
+        case.model.name(),
+        if case.lexicographic {
+            ", lexicographic"
+        } else {
+            ""
+        }
+    );
+    let path = dir.join(format!("{file_stem}.json"));
+    std::fs::write(&path, scene.to_json())
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}
+
+/// The case's row of `results.csv`.
+fn csv_row(key: &str, case: &Case, report: &Report, verdict: &str, detail: &str) -> String {
+    let (d, p) = (&report.default, &report.plain);
+    let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.9}"));
+    let step = |v: Option<usize>| v.map_or(String::new(), |x| x.to_string());
+    format!(
+        "{key},{},{},{},{},{},{},{},{},{},{},{},{},{:.3},{:.3},{verdict},\"{}\"",
+        case.model.name(),
+        case.lexicographic,
+        case.scene.end_effectors.len(),
+        case.scene.deliveries.len(),
+        case.scene.obstacles.len(),
+        case.scene.steps(),
+        d.status.name(),
+        p.status.name(),
+        step(d.completion_step),
+        step(p.completion_step),
+        opt(d.objective),
+        opt(p.objective),
+        d.stats.seconds,
+        p.stats.seconds,
+        detail.replace('"', "'")
+    )
+}
+
+/// The case in words, for the progress lines.
+fn describe(case: &Case) -> String {
+    format!(
+        "{}{}, {} grippers, {} deliveries, {} steps",
+        case.model.name(),
+        if case.lexicographic {
+            ", lexicographic"
+        } else {
+            ""
+        },
+        case.scene.end_effectors.len(),
+        case.scene.deliveries.len(),
+        case.scene.steps()
+    )
 }
 
 /// Every case of the run: its key in `results.csv` and the stem of its files.
@@ -221,7 +233,7 @@ fn case_keys(args: &DifferentialArgs) -> Vec<(String, String)> {
 fn load_case(
     args: &DifferentialArgs,
     key: &str,
-) -> anyhow::Result<Option<pickmilp::differential::Case>> {
+) -> anyhow::Result<Option<pickmilp::pipeline::differential::Case>> {
     if args.replay.is_empty() {
         let index = key
             .rsplit('/')
@@ -232,7 +244,7 @@ fn load_case(
     }
     let text = std::fs::read_to_string(key).with_context(|| format!("cannot read {key}"))?;
     let scene = pickmilp::Scene::from_json(&text).with_context(|| key.to_string())?;
-    Ok(Some(pickmilp::differential::Case {
+    Ok(Some(pickmilp::pipeline::differential::Case {
         scene,
         model: args.model.into(),
         lexicographic: args.lexicographic,
@@ -258,7 +270,7 @@ fn done_cases(path: &Path) -> anyhow::Result<Vec<String>> {
 /// how to replay it.
 fn keep(
     path: &Path,
-    case: &pickmilp::differential::Case,
+    case: &pickmilp::pipeline::differential::Case,
     key: &str,
     why: &str,
     options: &HarnessOptions,

@@ -16,45 +16,116 @@ use glam::DVec3;
 /// backend can return and the verifier accepts is ever ruled out.
 pub const PROOF_SLACK_M: f64 = 1e-5;
 
-/// An axis-aligned box given by its centre and its half size (metres).
+/// An axis-aligned box by its two corners (metres), possibly flat or a point: the one box type,
+/// for scene objects (built from centre and size) and for the reachable sets of
+/// [`crate::analysis::reach`] (intersected, dilated, merged).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Aabb {
-    /// Centre of the box.
-    pub center: DVec3,
-    /// Half of the box's full size along each axis; every component is positive.
-    pub half_size: DVec3,
+    /// Smallest corner.
+    pub min: DVec3,
+    /// Largest corner.
+    pub max: DVec3,
 }
 
 impl Aabb {
+    /// All of space.
+    pub const EVERYTHING: Aabb = Aabb {
+        min: DVec3::splat(f64::NEG_INFINITY),
+        max: DVec3::splat(f64::INFINITY),
+    };
+
+    /// Nothing at all (every intersection with it is empty).
+    pub const NOTHING: Aabb = Aabb {
+        min: DVec3::splat(f64::INFINITY),
+        max: DVec3::splat(f64::NEG_INFINITY),
+    };
+
     /// A box from its centre and its *full* size, the way scene files give boxes.
     pub fn from_center_size(center: DVec3, size: DVec3) -> Self {
+        Self::from_center_half(center, 0.5 * size)
+    }
+
+    /// A box from its centre and its half size.
+    pub fn from_center_half(center: DVec3, half: DVec3) -> Self {
         Self {
-            center,
-            half_size: 0.5 * size,
+            min: center - half,
+            max: center + half,
         }
     }
 
-    /// Smallest corner.
-    pub fn min(&self) -> DVec3 {
-        self.center - self.half_size
+    /// The box of one point.
+    pub fn point(p: DVec3) -> Self {
+        Self { min: p, max: p }
     }
 
-    /// Largest corner.
-    pub fn max(&self) -> DVec3 {
-        self.center + self.half_size
+    /// Centre.
+    pub fn center(&self) -> DVec3 {
+        0.5 * (self.min + self.max)
+    }
+
+    /// Half of the size along each axis.
+    pub fn half_size(&self) -> DVec3 {
+        0.5 * (self.max - self.min)
     }
 
     /// How deep the two boxes' interiors overlap: the smallest per-axis overlap, or a
     /// non-positive number when they are apart or only touch.
     pub fn penetration_depth(&self, other: &Aabb) -> f64 {
-        let overlap = (self.half_size + other.half_size) - (self.center - other.center).abs();
+        let overlap =
+            (self.half_size() + other.half_size()) - (self.center() - other.center()).abs();
         overlap.min_element()
     }
 
     /// Whether `self` lies inside `outer` (touching allowed) within `tolerance_m`.
     pub fn is_inside(&self, outer_min: DVec3, outer_max: DVec3, tolerance_m: f64) -> bool {
-        (self.min() - outer_min).min_element() >= -tolerance_m
-            && (outer_max - self.max()).min_element() >= -tolerance_m
+        (self.min - outer_min).min_element() >= -tolerance_m
+            && (outer_max - self.max).min_element() >= -tolerance_m
+    }
+
+    /// The common part of both boxes, counting boxes that miss each other by at most
+    /// `tolerance_m` as touching; `None` when they are farther apart.
+    pub fn intersect(&self, other: &Aabb, tolerance_m: f64) -> Option<Aabb> {
+        let min = self.min.max(other.min);
+        let max = self.max.min(other.max);
+        if (min - max).max_element() > tolerance_m {
+            return None;
+        }
+        Some(Aabb {
+            min,
+            max: max.max(min),
+        })
+    }
+
+    /// The box grown by `by` on every side.
+    pub fn dilate(&self, by: DVec3) -> Aabb {
+        Aabb {
+            min: self.min - by,
+            max: self.max + by,
+        }
+    }
+
+    /// Whether `other` lies inside `self` within `tolerance_m`.
+    pub fn contains(&self, other: &Aabb, tolerance_m: f64) -> bool {
+        (self.min - other.min).max_element() <= tolerance_m
+            && (other.max - self.max).max_element() <= tolerance_m
+    }
+
+    /// The point of the box nearest to `p`.
+    pub fn clamp(&self, p: DVec3) -> DVec3 {
+        p.clamp(self.min, self.max)
+    }
+
+    /// The sum of the sides (m): how large the box is, for keeping the largest.
+    pub fn extent(&self) -> f64 {
+        (self.max - self.min).element_sum()
+    }
+
+    /// The smallest box around both.
+    pub fn union(&self, other: &Aabb) -> Aabb {
+        Aabb {
+            min: self.min.min(other.min),
+            max: self.max.max(other.max),
+        }
     }
 }
 

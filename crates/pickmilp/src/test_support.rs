@@ -1,6 +1,6 @@
 //! Helpers of the unit tests: optima found by solving, never copied from earlier output.
 
-use crate::presets::preset;
+use crate::scene::presets::preset;
 use crate::{Model, Scene, SolveRequest, SolveStatus};
 
 /// The bundled scene `name`.

@@ -1,13 +1,15 @@
 //! The independent verifier: checks a plan against the scene's geometry, never against the
 //! MILP. A solver's answer is trusted only once it passes here (as microlp checks its
-//! answers against a shadow model): bounds, speed limits, grasp geometry, deliveries moving
-//! only while held, every straight segment collision-free for every pair of boxes by an exact
-//! segment-versus-Minkowski-box test, every delivery on its target, J_time recomputed.
+//! answers against a shadow model). One check per property: the plan's shape, the start,
+//! the workspace, the speed limits, the grasps (actions and geometry), deliveries resting
+//! unless held, every delivery on its target with J_time recomputed, and every straight
+//! segment collision-free for every pair of boxes by an exact segment-versus-Minkowski-box
+//! test. It knows the scene, the plan and the geometry, nothing else (`cargo xtask layering`).
 
 use glam::DVec3;
 
 use crate::geometry::{segment_penetration, Aabb};
-use crate::plan::{Action, Plan, PLAN_FORMAT};
+use crate::plan::{Action, Plan, PlanStep, PLAN_FORMAT};
 use crate::scene::{grasp_offset_off, grasp_offset_on, Scene};
 
 /// How far (m) a position may be from where it should be and still count as there: solver
@@ -60,53 +62,63 @@ impl Verification {
 /// The most violations reported for one plan.
 const MAX_REPORTED: usize = 50;
 
-/// A box in the world at one step: name, centre, half size.
-struct Body<'a> {
-    name: &'a str,
-    center: DVec3,
-    half: DVec3,
-}
-
 /// Checks `plan` against `scene`.
 pub fn verify(scene: &Scene, plan: &Plan) -> Verification {
     let mut out = Verification::default();
+    if !check_shape(scene, plan, &mut out) {
+        return out;
+    }
+    check_start(scene, &plan.steps, &mut out);
+    check_workspace(scene, &plan.steps, &mut out);
+    check_speeds(scene, &plan.steps, &mut out);
+    check_grasps(scene, &plan.steps, &mut out);
+    check_rest(scene, &plan.steps, &mut out);
+    check_targets_and_j_time(scene, plan, &mut out);
+    for v in collisions(scene, &plan.steps) {
+        out.push(v.t, v.message);
+    }
+    out
+}
+
+/// The format, a status with a plan, N + 1 well-formed steps with finite positions, the
+/// scene's dt. `false` when the rest cannot be checked.
+fn check_shape(scene: &Scene, plan: &Plan, out: &mut Verification) -> bool {
     let n = scene.steps();
     if plan.format != PLAN_FORMAT {
         out.push(
             None,
             format!("format is \"{}\", expected \"{PLAN_FORMAT}\"", plan.format),
         );
-        return out;
+        return false;
     }
     if !plan.status.has_solution() {
         out.push(
             None,
             format!("status {} carries no plan", plan.status.name()),
         );
-        return out;
+        return false;
     }
     if plan.steps.len() != n + 1 {
         out.push(
             None,
             format!("{} steps, the scene needs {}", plan.steps.len(), n + 1),
         );
-        return out;
+        return false;
     }
-    let n_ee = scene.end_effectors.len();
-    let n_dlv = scene.deliveries.len();
+    let (n_ee, n_dlv) = (scene.end_effectors.len(), scene.deliveries.len());
     for (t, step) in plan.steps.iter().enumerate() {
         if step.t != t || step.end_effectors.len() != n_ee || step.deliveries.len() != n_dlv {
             out.push(
                 Some(t),
                 "step has the wrong index or the wrong number of grippers or deliveries".into(),
             );
-            return out;
+            return false;
         }
         let finite = step.end_effectors.iter().all(|e| e.position.is_finite())
             && step.deliveries.iter().all(|d| d.is_finite());
         if !finite {
             out.push(Some(t), "a position is not finite".into());
-            return out;
+            return false;
         }
     }
     if (plan.dt - scene.planning.dt).abs() > 1e-12 {
@@ -118,14 +130,21 @@ pub fn verify(scene: &Scene, plan: &Plan) -> Verification {
             ),
         );
     }
-    let delivery_index = |name: &Option<String>| -> Option<usize> {
-        name.as_deref()
-            .and_then(|n| scene.deliveries.iter().position(|d| d.name == n))
-    };
-    let close = |a: DVec3, b: DVec3| (a - b).abs().max_element() <= POSITION_TOLERANCE_M;
+    true
+}
 
-    // Start.
-    let first = &plan.steps[0];
+fn close(a: DVec3, b: DVec3) -> bool {
+    (a - b).abs().max_element() <= POSITION_TOLERANCE_M
+}
+
+fn delivery_index(scene: &Scene, name: &Option<String>) -> Option<usize> {
+    name.as_deref()
+        .and_then(|n| scene.deliveries.iter().position(|d| d.name == n))
+}
+
+/// Everything starts where the scene says.
+fn check_start(scene: &Scene, steps: &[PlanStep], out: &mut Verification) {
+    let first = &steps[0];
     for (i, ee) in scene.end_effectors.iter().enumerate() {
         if !close(first.end_effectors[i].position, ee.start) {
             out.push(
@@ -142,34 +161,38 @@ pub fn verify(scene: &Scene, plan: &Plan) -> Verification {
             );
         }
     }
+}
 
-    // Workspace and speed.
+/// Every box stays inside the workspace at every step.
+fn check_workspace(scene: &Scene, steps: &[PlanStep], out: &mut Verification) {
     let ws = &scene.workspace;
-    for step in &plan.steps {
-        for (i, ee) in scene.end_effectors.iter().enumerate() {
-            let b = Aabb {
-                center: step.end_effectors[i].position,
-                half_size: ee.half_size(),
-            };
+    for step in steps {
+        let boxes = scene
+            .end_effectors
+            .iter()
+            .zip(&step.end_effectors)
+            .map(|(ee, s)| (&ee.name, Aabb::from_center_half(s.position, ee.half_size())))
+            .chain(
+                scene
+                    .deliveries
+                    .iter()
+                    .zip(&step.deliveries)
+                    .map(|(d, &p)| (&d.name, Aabb::from_center_half(p, d.half_size()))),
+            );
+        for (name, b) in boxes {
             if !b.is_inside(ws.min, ws.max, POSITION_TOLERANCE_M) {
-                out.push(Some(step.t), format!("{} leaves the workspace", ee.name));
-            }
-        }
-        for (j, d) in scene.deliveries.iter().enumerate() {
-            let b = Aabb {
-                center: step.deliveries[j],
-                half_size: d.half_size(),
-            };
-            if !b.is_inside(ws.min, ws.max, POSITION_TOLERANCE_M) {
-                out.push(Some(step.t), format!("{} leaves the workspace", d.name));
+                out.push(Some(step.t), format!("{name} leaves the workspace"));
             }
         }
     }
-    for t in 0..n {
+}
+
+/// No gripper moves more than `v̄ Δt` along an axis in one step.
+fn check_speeds(scene: &Scene, steps: &[PlanStep], out: &mut Verification) {
+    for t in 0..steps.len() - 1 {
         for (i, ee) in scene.end_effectors.iter().enumerate() {
-            let moved = (plan.steps[t + 1].end_effectors[i].position
-                - plan.steps[t].end_effectors[i].position)
-                .abs();
+            let moved =
+                (steps[t + 1].end_effectors[i].position - steps[t].end_effectors[i].position).abs();
             let limit = ee.max_speed * scene.planning.dt;
             for a in 0..3 {
                 if moved[a] > limit[a] + POSITION_TOLERANCE_M {
@@ -184,13 +207,16 @@ pub fn verify(scene: &Scene, plan: &Plan) -> Verification {
             }
         }
     }
+}
 
-    // Actions, grasp geometry and who holds what.
+/// Actions follow each other as a grasp does (pick, carry…, place), name a delivery of the
+/// scene, and put the gripper in grasp position over it.
+fn check_grasps(scene: &Scene, steps: &[PlanStep], out: &mut Verification) {
+    let n = steps.len() - 1;
     for (i, ee) in scene.end_effectors.iter().enumerate() {
         for t in 0..=n {
-            let state = &plan.steps[t].end_effectors[i];
-            let prev = (t > 0).then(|| &plan.steps[t - 1].end_effectors[i]);
-            let j = delivery_index(&state.delivery);
+            let state = &steps[t].end_effectors[i];
+            let prev = (t > 0).then(|| &steps[t - 1].end_effectors[i]);
             if state.action == Action::Move {
                 if state.delivery.is_some() {
                     out.push(Some(t), format!("{} moves but names a delivery", ee.name));
@@ -200,7 +226,7 @@ pub fn verify(scene: &Scene, plan: &Plan) -> Verification {
                 }
                 continue;
             }
-            let Some(j) = j else {
+            let Some(j) = delivery_index(scene, &state.delivery) else {
                 out.push(
                     Some(t),
                     format!(
@@ -211,48 +237,42 @@ pub fn verify(scene: &Scene, plan: &Plan) -> Verification {
                 continue;
             };
             let dlv = &scene.deliveries[j];
-            let same_as_prev = prev
-                .is_some_and(|p| p.action.is_grasping() && delivery_index(&p.delivery) == Some(j));
-            let offset = match state.action {
-                Action::Pick => {
-                    if prev.is_some_and(|p| p.action.is_grasping()) {
-                        out.push(
-                            Some(t),
-                            format!(
-                                "{} picks {} while still holding a delivery",
-                                ee.name, dlv.name
-                            ),
-                        );
-                    }
-                    grasp_offset_off(ee, dlv)
-                }
-                Action::Carry => {
-                    if !same_as_prev {
-                        out.push(
-                            Some(t),
-                            format!("{} carries {} without having picked it", ee.name, dlv.name),
-                        );
-                    }
-                    grasp_offset_on(ee, dlv)
-                }
-                Action::Place => {
-                    if !same_as_prev {
-                        out.push(
-                            Some(t),
-                            format!("{} places {} without holding it", ee.name, dlv.name),
-                        );
-                    }
-                    grasp_offset_off(ee, dlv)
-                }
-                Action::Move => DVec3::ZERO,
+            let same_as_prev = prev.is_some_and(|p| {
+                p.action.is_grasping() && delivery_index(scene, &p.delivery) == Some(j)
+            });
+            let (offset, problem) = match state.action {
+                Action::Pick => (
+                    grasp_offset_off(ee, dlv),
+                    prev.is_some_and(|p| p.action.is_grasping()).then(|| {
+                        format!(
+                            "{} picks {} while still holding a delivery",
+                            ee.name, dlv.name
+                        )
+                    }),
+                ),
+                Action::Carry => (
+                    grasp_offset_on(ee, dlv),
+                    (!same_as_prev).then(|| {
+                        format!("{} carries {} without having picked it", ee.name, dlv.name)
+                    }),
+                ),
+                Action::Place => (
+                    grasp_offset_off(ee, dlv),
+                    (!same_as_prev)
+                        .then(|| format!("{} places {} without holding it", ee.name, dlv.name)),
+                ),
+                Action::Move => (DVec3::ZERO, None),
             };
+            if let Some(problem) = problem {
+                out.push(Some(t), problem);
+            }
             if state.action.is_grasping() && t == n {
                 out.push(
                     Some(t),
                     format!("{} still holds {} at the last step", ee.name, dlv.name),
                 );
             }
-            if !close(state.position, plan.steps[t].deliveries[j] + offset) {
+            if !close(state.position, steps[t].deliveries[j] + offset) {
                 out.push(
                     Some(t),
                     format!(
@@ -263,20 +283,22 @@ pub fn verify(scene: &Scene, plan: &Plan) -> Verification {
             }
         }
     }
+}
+
+/// A delivery is held by at most one gripper, and moves only over a segment it is held at.
+fn check_rest(scene: &Scene, steps: &[PlanStep], out: &mut Verification) {
+    let n = steps.len() - 1;
     for t in 0..=n {
         for (j, d) in scene.deliveries.iter().enumerate() {
-            let holders = plan.steps[t]
+            let holders = steps[t]
                 .end_effectors
                 .iter()
-                .filter(|e| e.action.is_grasping() && delivery_index(&e.delivery) == Some(j))
+                .filter(|e| e.action.is_grasping() && delivery_index(scene, &e.delivery) == Some(j))
                 .count();
             if holders > 1 {
                 out.push(Some(t), format!("{} is held by {holders} grippers", d.name));
             }
-            if t < n
-                && !close(plan.steps[t + 1].deliveries[j], plan.steps[t].deliveries[j])
-                && holders == 0
-            {
+            if t < n && !close(steps[t + 1].deliveries[j], steps[t].deliveries[j]) && holders == 0 {
                 out.push(
                     Some(t),
                     format!("{} moves while no gripper holds it", d.name),
@@ -284,93 +306,96 @@ pub fn verify(scene: &Scene, plan: &Plan) -> Verification {
             }
         }
     }
+}
 
-    // Every delivery on its target at the end, and J_time.
-    let last = &plan.steps[n];
+/// Every delivery ends on its target, and the plan's completion step and J_time are the ones
+/// its states give.
+fn check_targets_and_j_time(scene: &Scene, plan: &Plan, out: &mut Verification) {
+    let steps = &plan.steps;
+    let n = steps.len() - 1;
     for (j, d) in scene.deliveries.iter().enumerate() {
-        if !close(last.deliveries[j], d.target) {
+        if !close(steps[n].deliveries[j], d.target) {
             out.push(Some(n), format!("{} does not end on its target", d.name));
         }
     }
     let done_at = |t: usize| {
         scene.deliveries.iter().enumerate().all(|(j, d)| {
-            let held = plan.steps[t]
+            let held = steps[t]
                 .end_effectors
                 .iter()
-                .any(|e| e.action.is_grasping() && delivery_index(&e.delivery) == Some(j));
-            !held && close(plan.steps[t].deliveries[j], d.target)
+                .any(|e| e.action.is_grasping() && delivery_index(scene, &e.delivery) == Some(j));
+            !held && close(steps[t].deliveries[j], d.target)
         })
     };
-    let completion = (0..=n).rev().take_while(|&t| done_at(t)).last();
-    match completion {
-        Some(c) => {
-            let j_time = c as f64 / (n + 1) as f64;
-            if plan.completion_step != Some(c) {
-                out.push(
-                    None,
-                    format!(
-                        "completion step is {c}, the plan says {:?}",
-                        plan.completion_step
-                    ),
-                );
-            }
-            if plan.j_time.is_none_or(|j| (j - j_time).abs() > 1e-9) {
-                out.push(
-                    None,
-                    format!("J_time is {j_time:.6}, the plan says {:?}", plan.j_time),
-                );
-            }
-        }
-        None => out.push(
+    let Some(c) = (0..=n).rev().take_while(|&t| done_at(t)).last() else {
+        out.push(
             Some(n),
             "not every delivery rests on its target at the end".into(),
-        ),
+        );
+        return;
+    };
+    let j_time = c as f64 / (n + 1) as f64;
+    if plan.completion_step != Some(c) {
+        out.push(
+            None,
+            format!(
+                "completion step is {c}, the plan says {:?}",
+                plan.completion_step
+            ),
+        );
     }
+    if plan.j_time.is_none_or(|j| (j - j_time).abs() > 1e-9) {
+        out.push(
+            None,
+            format!("J_time is {j_time:.6}, the plan says {:?}", plan.j_time),
+        );
+    }
+}
 
-    // Collisions along every segment, for every pair.
-    for v in collisions(scene, &plan.steps) {
-        out.push(v.t, v.message);
-    }
-    out
+/// A box in the world at one step: name, centre, half size.
+struct Body<'a> {
+    name: &'a str,
+    center: DVec3,
+    half: DVec3,
+}
+
+/// Every box of `scene` at `step`: grippers, deliveries, obstacles.
+fn bodies<'a>(scene: &'a Scene, step: &PlanStep) -> Vec<Body<'a>> {
+    let grippers = scene
+        .end_effectors
+        .iter()
+        .zip(&step.end_effectors)
+        .map(|(ee, s)| Body {
+            name: &ee.name,
+            center: s.position,
+            half: ee.half_size(),
+        });
+    let deliveries = scene
+        .deliveries
+        .iter()
+        .zip(&step.deliveries)
+        .map(|(d, &p)| Body {
+            name: &d.name,
+            center: p,
+            half: d.half_size(),
+        });
+    let obstacles = scene.obstacles.iter().map(|o| Body {
+        name: &o.name,
+        center: o.center,
+        half: 0.5 * o.size,
+    });
+    grippers.chain(deliveries).chain(obstacles).collect()
 }
 
 /// Every collision of two boxes along the straight segments between consecutive `steps`: each
 /// pair of grippers, deliveries and obstacles (obstacles never with each other), by the exact
-/// segment-versus-Minkowski-box test. Empty: collision-free.
-pub fn collisions(scene: &Scene, steps: &[crate::plan::PlanStep]) -> Vec<PlanViolation> {
+/// segment-versus-Minkowski-box test. Empty: collision-free. The constructive starts check
+/// themselves with it too.
+pub fn collisions(scene: &Scene, steps: &[PlanStep]) -> Vec<PlanViolation> {
     let mut out = Verification::default();
-    let n_ee = scene.end_effectors.len();
-    let n_dlv = scene.deliveries.len();
-    let bodies = |s: usize| -> Vec<Body<'_>> {
-        let step = &steps[s];
-        let mut v = Vec::new();
-        for (i, ee) in scene.end_effectors.iter().enumerate() {
-            v.push(Body {
-                name: &ee.name,
-                center: step.end_effectors[i].position,
-                half: ee.half_size(),
-            });
-        }
-        for (j, d) in scene.deliveries.iter().enumerate() {
-            v.push(Body {
-                name: &d.name,
-                center: step.deliveries[j],
-                half: d.half_size(),
-            });
-        }
-        for o in &scene.obstacles {
-            v.push(Body {
-                name: &o.name,
-                center: o.center,
-                half: 0.5 * o.size,
-            });
-        }
-        v
-    };
+    let movable = scene.end_effectors.len() + scene.deliveries.len();
     for t in 0..steps.len().saturating_sub(1) {
-        let (from, to) = (bodies(t), bodies(t + 1));
-        // Obstacles never collide with each other; every other pair is checked.
-        let movable = n_ee + n_dlv;
+        let (from, to) = (bodies(scene, &steps[t]), bodies(scene, &steps[t + 1]));
         for a in 0..movable {
             for b in (a + 1)..from.len() {
                 let depth = segment_penetration(

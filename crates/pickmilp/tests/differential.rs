@@ -2,7 +2,7 @@
 //! replayed, and a bounded run of fresh generated cases. The long runs are
 //! `cargo xtask differential CASES` (see docs/speed.md and the closing notes for counts).
 
-use pickmilp::differential::{adversarial_case, compare, Case, HarnessOptions, Verdict};
+use pickmilp::pipeline::differential::{adversarial_case, compare, Case, HarnessOptions, Verdict};
 use pickmilp::{Model, Scene};
 
 /// Every disagreement the harness found, kept: (file under `tests/scenes/`, model,

@@ -219,8 +219,11 @@ fn the_fast_mode_keeps_the_hard_optimum_which_the_baseline_never_beats() {
             // completing no earlier than the bound and the optimum.
             let full = pickmilp::formulation::build(&scene, pickmilp::ModelOptions::default())
                 .expect("builds");
-            if let Some((steps, completion)) = pickmilp::reach::fastest_plan(&scene, &full) {
-                prop_assert!(completion >= pickmilp::bounds::step_bounds(&scene, true).completion);
+            if let Some((steps, completion)) = pickmilp::start::fastest::fastest_plan(&scene, &full)
+            {
+                prop_assert!(
+                    completion >= pickmilp::analysis::bounds::step_bounds(&scene, true).completion
+                );
                 if let (SolveStatus::Optimal, Some(best)) = (hard.status, hard.completion_step) {
                     prop_assert!(completion >= best, "{completion} before the optimum {best}");
                 }

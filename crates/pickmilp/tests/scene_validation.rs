@@ -286,7 +286,7 @@ fn targets_inside_obstacles_or_each_other() {
 
 #[test]
 fn every_bundled_preset_is_valid() {
-    for (name, json) in pickmilp::presets::PRESETS {
+    for (name, json) in pickmilp::scene::presets::PRESETS {
         Scene::from_json(json).unwrap_or_else(|e| panic!("{name}: {e}"));
     }
 }

@@ -3,7 +3,7 @@
 //! proven, exported files mean what our model means, and solves are deterministic.
 
 use pickmilp::formulation::{self, Model, ModelOptions};
-use pickmilp::presets::preset;
+use pickmilp::scene::presets::preset;
 use pickmilp::solver::{SolveOptions, SolveStatus, SolverKind};
 use pickmilp::{solve, Plan, Scene, SolveRequest};
 
@@ -184,8 +184,8 @@ fn exported_lp_and_mps_have_our_optimum() {
         let dir = std::env::temp_dir().join(format!("pickmilp-export-{}", std::process::id()));
         std::fs::create_dir_all(&dir).expect("temp dir");
         for (ext, text) in [
-            ("lp", pickmilp::export::to_lp(&f.milp, "t")),
-            ("mps", pickmilp::export::to_mps(&f.milp, "t")),
+            ("lp", pickmilp::milp::export::to_lp(&f.milp, "t")),
+            ("mps", pickmilp::milp::export::to_mps(&f.milp, "t")),
         ] {
             let path = dir.join(format!("model-{}.{ext}", model.name()));
             std::fs::write(&path, text).expect("write");
@@ -294,10 +294,12 @@ impl pickmilp::solver::MilpSolver for NoPlanBackend<'_> {
 fn cheap_checks_explain_a_swap_and_a_short_horizon_without_solving() {
     let plan = run(&load("swap"), Model::Hard, false, SolverKind::Highs, 1e-4);
     assert_eq!(plan.status, SolveStatus::Infeasible);
-    let cycle = plan
-        .reasons
-        .iter()
-        .find(|r| matches!(r.kind, pickmilp::explain::ReasonKind::TargetCycle { .. }));
+    let cycle = plan.reasons.iter().find(|r| {
+        matches!(
+            r.kind,
+            pickmilp::why::explain::ReasonKind::TargetCycle { .. }
+        )
+    });
     let cycle = cycle.unwrap_or_else(|| panic!("no cycle reason: {:?}", plan.reasons));
     assert!(cycle.message.contains("A → B"), "{}", cycle.message);
     assert_eq!(plan.stats.nodes, None, "no solver ran");
@@ -307,7 +309,9 @@ fn cheap_checks_explain_a_swap_and_a_short_horizon_without_solving() {
     let plan = run(&scene, Model::Hard, false, SolverKind::Highs, 1e-4);
     assert_eq!(plan.status, SolveStatus::Infeasible);
     let short = plan.reasons.iter().find_map(|r| match r.kind {
-        pickmilp::explain::ReasonKind::HorizonTooShort { needed, given } => Some((needed, given)),
+        pickmilp::why::explain::ReasonKind::HorizonTooShort { needed, given } => {
+            Some((needed, given))
+        }
         _ => None,
     });
     let (needed, given) = short.unwrap_or_else(|| panic!("no horizon reason: {:?}", plan.reasons));
@@ -341,7 +345,7 @@ fn the_constructive_plan_is_verified_and_a_valid_mip_start() {
     for name in ["low-shelf", "tall-wall"] {
         let scene = load(name);
         assert!(
-            pickmilp::heuristic::constructive_plan(&scene, scene.steps()).is_none(),
+            pickmilp::start::lift::constructive_plan(&scene, scene.steps()).is_none(),
             "{name}"
         );
     }
@@ -352,10 +356,10 @@ fn the_constructive_plan_is_verified_and_a_valid_mip_start() {
         "lift-through",
     ] {
         let scene = load(name);
-        let (steps, completion) = pickmilp::heuristic::constructive_plan(&scene, scene.steps())
+        let (steps, completion) = pickmilp::start::lift::constructive_plan(&scene, scene.steps())
             .unwrap_or_else(|| panic!("{name}: no constructive plan"));
         assert!(
-            completion >= pickmilp::bounds::step_bounds(&scene, true).completion,
+            completion >= pickmilp::analysis::bounds::step_bounds(&scene, true).completion,
             "{name}"
         );
         // As a plan of the scene, it passes the verifier.
@@ -446,18 +450,18 @@ fn an_infeasibility_only_the_solver_sees_is_traced_to_the_obstacle_rows() {
     scene.obstacles[0].size.z = 0.2;
     let plan = run(&scene, Model::Hard, false, SolverKind::Highs, 1e-4);
     let optimum = verified(&plan).completion_step.expect("completes");
-    let bound = pickmilp::bounds::step_bounds(&scene, true).completion;
+    let bound = pickmilp::analysis::bounds::step_bounds(&scene, true).completion;
     assert!(
         optimum > bound,
         "the detour costs steps: optimum {optimum}, bound {bound}"
     );
     scene.planning.steps = (optimum - 1) as u64;
-    assert!(pickmilp::explain::explain(&scene).is_empty());
+    assert!(pickmilp::why::explain::explain(&scene).is_empty());
     let plan = run(&scene, Model::Hard, false, SolverKind::Highs, 1e-4);
     assert_eq!(plan.status, SolveStatus::Infeasible);
     let reason = plan.reasons.first().expect("a reason");
     match &reason.kind {
-        pickmilp::explain::ReasonKind::SolverProved { groups } => {
+        pickmilp::why::explain::ReasonKind::SolverProved { groups } => {
             assert!(
                 groups.iter().any(|g| g == "(18)"),
                 "{groups:?}: {}",
@@ -497,7 +501,7 @@ fn the_plain_optimum_keeps_every_step_bound_and_grasp_window() {
         let scene = load(name);
         let plan = run(&scene, Model::Hard, false, SolverKind::Highs, 1e-6);
         verified(&plan);
-        let broken = pickmilp::differential::bound_violations(&scene, &plan, true);
+        let broken = pickmilp::pipeline::differential::bound_violations(&scene, &plan, true);
         assert!(broken.is_empty(), "{name}: {broken:?}");
         let picks = plan
             .steps

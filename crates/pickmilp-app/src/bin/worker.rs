@@ -1,9 +1,9 @@
-//! The browser's solve worker (see `pickmilp_app::worker`). Natively it has nothing to do:
+//! The browser's solve worker (see `pickmilp_app::solve::worker`). Natively it has nothing to do:
 //! the native app solves on a thread.
 
 #[cfg(target_arch = "wasm32")]
 fn main() {
-    pickmilp_app::worker::start();
+    pickmilp_app::solve::worker::start();
 }
 
 #[cfg(not(target_arch = "wasm32"))]

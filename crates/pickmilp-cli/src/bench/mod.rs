@@ -20,7 +20,7 @@ use std::sync::{mpsc, Mutex};
 use anyhow::{bail, Context};
 use indicatif::{ProgressBar, ProgressStyle};
 use pickmilp::formulation::{Model, ModelOptions};
-use pickmilp::instances::{
+use pickmilp::scene::instances::{
     generate, instance_seed, with_grippers, MAX_INSTANCE_GRIPPERS, PAPER_RANGES, STEPS_PER_DELIVERY,
 };
 use pickmilp::solver::{SolveOptions, SolverKind, DEFAULT_MIP_REL_GAP};
@@ -48,7 +48,7 @@ pub struct BenchArgs {
         value_delimiter = ',',
         default_value = "baseline,hard,hard-soft"
     )]
-    models: Vec<crate::ModelArg>,
+    models: Vec<crate::args::ModelArg>,
     /// Solve the Hard models with their own equations (31)–(33) as printed instead of this
     /// project's readings (the variant `printed`; the Baseline runs as `fixed`).
     #[arg(long, conflicts_with = "variants")]
@@ -61,7 +61,7 @@ pub struct BenchArgs {
     variants: Option<Vec<Variant>>,
     /// Backend.
     #[arg(long, value_enum, default_value = "highs")]
-    solver: crate::SolverArg,
+    solver: crate::args::SolverArg,
     /// Threads per solve.
     #[arg(long, default_value_t = 1)]
     threads: usize,
@@ -303,8 +303,8 @@ fn prepare(args: &BenchArgs) -> anyhow::Result<Prepared> {
     if args.instances == 0 || args.jobs == 0 || args.threads == 0 {
         bail!("--instances, --jobs and --threads must be at least 1");
     }
-    if !(args.time_limit.is_finite() && args.time_limit > 0.0) {
-        bail!("--time-limit must be a positive number of seconds");
+    if let Err(why) = SolveOptions::check_time_limit(args.time_limit) {
+        bail!("--time-limit {why}");
     }
     let sweep = args.sweep_steps.as_deref().map(parse_sweep).transpose()?;
     Ok(Prepared {
@@ -340,11 +340,68 @@ fn execute(
         .with_context(|| format!("cannot create {}", out.display()))?;
     let results_path = out.join("results.csv");
     let progress_path = out.join("progress.csv");
+    let done = resume(&results_path, &progress_path)?;
+    let wanted = Wanted {
+        solver,
+        models,
+        variants,
+        sweep: sweep.as_deref(),
+    };
+    let (jobs, skipped) = plan_jobs(args, &out, &wanted, &done)?;
+    let options = SolveOptions {
+        time_limit_secs: Some(args.time_limit),
+        threads: args.threads,
+        mip_rel_gap: args.mip_gap,
+        report_presolved_size: solver == SolverKind::Highs,
+        ..SolveOptions::default()
+    };
+    if skipped > 0 {
+        eprintln!(
+            "resuming: {skipped} solves already in {}",
+            results_path.display()
+        );
+    }
+    run_jobs(
+        args.jobs,
+        jobs,
+        solver,
+        &options,
+        &results_path,
+        &progress_path,
+    )?;
+    let settings = Settings {
+        command,
+        solver: backend.version(),
+        threads: args.threads,
+        time_limit: args.time_limit,
+        mip_gap: args.mip_gap,
+        grippers: args.grippers,
+        jobs: args.jobs,
+        seed: args.seed,
+        sweep: sweep.is_some(),
+    };
+    let all_rows = read_results(&results_path)?;
+    let progress = read_progress(&progress_path)?;
+    summary::write_report(&out, &settings, &all_rows, &progress)?;
+    Ok(out.join("summary.md"))
+}
 
+/// What a run solves: with which backend, which models and variants, at which horizons
+/// (`sweep`; else N_stp per delivery).
+struct Wanted<'a> {
+    solver: SolverKind,
+    models: &'a [Model],
+    variants: &'a [Variant],
+    sweep: Option<&'a [u64]>,
+}
+
+/// Resume: the solves already done, keeping only their progress rows (those of solves that
+/// did not finish are dropped, to be written again).
+fn resume(results_path: &Path, progress_path: &Path) -> anyhow::Result<HashSet<Key>> {
     // Resume: keep what is done, drop progress rows of solves that did not finish.
-    let done_rows = read_results(&results_path)?;
+    let done_rows = read_results(results_path)?;
     let done: HashSet<Key> = done_rows.iter().map(|r| r.key.clone()).collect();
-    let kept: Vec<ProgressRow> = read_progress(&progress_path)?
+    let kept: Vec<ProgressRow> = read_progress(progress_path)?
         .into_iter()
         .filter(|p| done.contains(&p.key))
         .collect();
@@ -353,14 +410,29 @@ fn execute(
         text.push_str(&p.to_csv());
         text.push('\n');
     }
-    fs::write(&progress_path, text)?;
+    fs::write(progress_path, text)?;
+    Ok(done)
+}
 
+/// The solves still to do, in order, writing each instance's scene once; and how many were
+/// done already.
+fn plan_jobs(
+    args: &BenchArgs,
+    out: &Path,
+    wanted: &Wanted<'_>,
+    done: &HashSet<Key>,
+) -> anyhow::Result<(VecDeque<Job>, usize)> {
+    let Wanted {
+        solver,
+        models,
+        variants,
+        sweep,
+    } = *wanted;
     let mut jobs = VecDeque::new();
     let mut skipped = 0usize;
     for &d in &args.deliveries {
-        let steps_list = sweep
-            .clone()
-            .unwrap_or_else(|| vec![args.steps_per_delivery * d as u64]);
+        let steps_list =
+            sweep.map_or_else(|| vec![args.steps_per_delivery * d as u64], <[u64]>::to_vec);
         for i in 0..args.instances {
             let seed = instance_seed(args.seed, d, i);
             let instance = if args.grippers == 1 {
@@ -419,19 +491,19 @@ fn execute(
             }
         }
     }
-    let options = SolveOptions {
-        time_limit_secs: Some(args.time_limit),
-        threads: args.threads,
-        mip_rel_gap: args.mip_gap,
-        report_presolved_size: solver == SolverKind::Highs,
-        ..SolveOptions::default()
-    };
-    if skipped > 0 {
-        eprintln!(
-            "resuming: {skipped} solves already in {}",
-            results_path.display()
-        );
-    }
+    Ok((jobs, skipped))
+}
+
+/// Runs the jobs on `threads` workers, appending each row as it finishes (so that a stopped
+/// run resumes); the first error stops handing out work.
+fn run_jobs(
+    threads: usize,
+    jobs: VecDeque<Job>,
+    solver: SolverKind,
+    options: &SolveOptions,
+    results_path: &Path,
+    progress_path: &Path,
+) -> anyhow::Result<()> {
     let bar = ProgressBar::new(jobs.len() as u64);
     bar.set_style(
         ProgressStyle::with_template(
@@ -443,9 +515,9 @@ fn execute(
     let (sender, receiver) = mpsc::channel::<anyhow::Result<(ResultRow, Vec<ProgressRow>)>>();
     let mut failure: Option<anyhow::Error> = None;
     std::thread::scope(|scope| {
-        for _ in 0..args.jobs {
+        for _ in 0..threads {
             let sender = sender.clone();
-            let (queue, options) = (&queue, &options);
+            let queue = &queue;
             scope.spawn(move || loop {
                 let job = match queue.lock() {
                     Ok(mut q) => q.pop_front(),
@@ -468,9 +540,9 @@ fn execute(
                     row.seconds
                 ));
                 for p in &progress {
-                    append_line(&progress_path, PROGRESS_COLUMNS, &p.to_csv())?;
+                    append_line(progress_path, PROGRESS_COLUMNS, &p.to_csv())?;
                 }
-                append_line(&results_path, RESULT_COLUMNS, &row.to_csv())
+                append_line(results_path, RESULT_COLUMNS, &row.to_csv())
             }) {
                 Ok(()) => bar.inc(1),
                 Err(e) => {
@@ -487,19 +559,5 @@ fn execute(
     if let Some(e) = failure {
         return Err(e);
     }
-    let settings = Settings {
-        command,
-        solver: backend.version(),
-        threads: args.threads,
-        time_limit: args.time_limit,
-        mip_gap: args.mip_gap,
-        grippers: args.grippers,
-        jobs: args.jobs,
-        seed: args.seed,
-        sweep: sweep.is_some(),
-    };
-    let all_rows = read_results(&results_path)?;
-    let progress = read_progress(&progress_path)?;
-    summary::write_report(&out, &settings, &all_rows, &progress)?;
-    Ok(out.join("summary.md"))
+    Ok(())
 }

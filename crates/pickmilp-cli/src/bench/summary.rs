@@ -152,7 +152,26 @@ fn traces(rows: &[&ResultRow], progress: &BTreeMap<Key, Vec<&ProgressRow>>) -> V
         .collect()
 }
 
-/// Writes `summary.md` and `figures/*.svg` for every row of the run.
+/// The rows of one number of deliveries, and of its most common horizon (the main figures').
+struct Group<'a> {
+    /// The number of deliveries.
+    deliveries: usize,
+    /// Every row of this number of deliveries (all horizons, for the sweep).
+    rows: Vec<&'a ResultRow>,
+    /// Rows per horizon.
+    counts: BTreeMap<u64, usize>,
+    /// The most common horizon.
+    main_steps: u64,
+    /// The (model, variant) pairs of the main horizon, in the table's order.
+    labs: Vec<(String, String)>,
+    /// The main horizon's rows per label.
+    per_label: BTreeMap<String, Vec<&'a ResultRow>>,
+    /// The main horizon's rows.
+    main: Vec<&'a ResultRow>,
+}
+
+/// Writes `summary.md` and `figures/*.svg` for every row of the run: the settings, then per
+/// number of deliveries the results table, the reductions against Baseline and the figures.
 pub fn write_report(
     out: &Path,
     settings: &Settings,
@@ -166,6 +185,28 @@ pub fn write_report(
         by_key.entry(p.key.clone()).or_default().push(p);
     }
     let mut md = String::new();
+    write_settings(&mut md, settings);
+    let mut deliveries: Vec<usize> = rows.iter().map(|r| r.deliveries).collect();
+    deliveries.sort_unstable();
+    deliveries.dedup();
+    for &d in &deliveries {
+        let group = group_of(rows, d);
+        write_results_table(&mut md, &group);
+        if group.per_label.contains_key("baseline") {
+            write_reductions(&mut md, &group);
+        }
+        write_figures(&mut md, &fig_dir, &group, &by_key)?;
+        if settings.sweep && group.counts.len() > 1 {
+            write_sweep(&mut md, &fig_dir, &group)?;
+        }
+        md.push('\n');
+    }
+    std::fs::write(out.join("summary.md"), md).context("cannot write summary.md")?;
+    Ok(())
+}
+
+/// The report's head: the command, the machine and the settings.
+fn write_settings(md: &mut String, settings: &Settings) {
     let _ = writeln!(md, "# PickMILP evaluation\n");
     let _ = writeln!(md, "Command: `{}`\n", settings.command);
     let _ = writeln!(md, "- Machine: {}", machine());
@@ -180,267 +221,303 @@ pub fn write_report(
         let _ = writeln!(md, "\n> **Warning:** {} solves ran at once on {} cores: the timings are contended and not comparable with one-at-a-time runs.", settings.jobs, std::thread::available_parallelism().map_or(0, |n| n.get()));
     }
     let _ = writeln!(md, "\nTime is the wall-clock time of the solve; a solve that hit the limit counts at its time, and a time reduction is left out (–) where fewer than half of the solves of either side were optimal. Binaries after presolve are HiGHS's count (– for other backends). Every plan was checked by the independent verifier.\n");
+}
 
-    let mut deliveries: Vec<usize> = rows.iter().map(|r| r.deliveries).collect();
-    deliveries.sort_unstable();
-    deliveries.dedup();
-    for &d in &deliveries {
-        let rows_d: Vec<&ResultRow> = rows.iter().filter(|r| r.deliveries == d).collect();
-        // The main figures use the most common horizon of this number of deliveries.
-        let mut counts: BTreeMap<u64, usize> = BTreeMap::new();
-        for r in &rows_d {
-            *counts.entry(r.key.steps).or_default() += 1;
-        }
-        let main_steps = counts
-            .iter()
-            .max_by_key(|(s, c)| (**c, std::cmp::Reverse(**s)))
-            .map_or(0, |(s, _)| *s);
-        let main: Vec<&ResultRow> = rows_d
-            .iter()
-            .copied()
-            .filter(|r| r.key.steps == main_steps)
-            .collect();
-        let labs = labels(&main);
-        let _ = writeln!(md, "## {}, N_stp = {main_steps}\n", deliveries_name(d));
-        let _ = writeln!(md, "| model | solves | optimal | feasible only | no plan | infeasible | failed verification | time median [q1, q3] (s) | first plan median (s) | binaries | binaries presolved | LP iterations median | nodes median | J_time mean (verified plans) |");
-        let _ = writeln!(
-            md,
-            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-        );
-        let mut per_label: BTreeMap<String, Vec<&ResultRow>> = BTreeMap::new();
-        for (m, v) in &labs {
+/// The rows of `d` deliveries.
+fn group_of(rows: &[ResultRow], d: usize) -> Group<'_> {
+    let rows_d: Vec<&ResultRow> = rows.iter().filter(|r| r.deliveries == d).collect();
+    // The main figures use the most common horizon of this number of deliveries.
+    let mut counts: BTreeMap<u64, usize> = BTreeMap::new();
+    for r in &rows_d {
+        *counts.entry(r.key.steps).or_default() += 1;
+    }
+    let main_steps = counts
+        .iter()
+        .max_by_key(|(s, c)| (**c, std::cmp::Reverse(**s)))
+        .map_or(0, |(s, _)| *s);
+    let main: Vec<&ResultRow> = rows_d
+        .iter()
+        .copied()
+        .filter(|r| r.key.steps == main_steps)
+        .collect();
+    let labs = labels(&main);
+    let per_label = labs
+        .iter()
+        .map(|(m, v)| {
             let rs: Vec<&ResultRow> = main
                 .iter()
                 .copied()
                 .filter(|r| &r.key.model == m && &r.key.variant == v)
                 .collect();
-            let secs: Vec<f64> = rs.iter().map(|r| r.seconds).collect();
-            let firsts: Vec<f64> = rs.iter().filter_map(|r| r.first_plan_seconds).collect();
-            let iters: Vec<f64> = rs
-                .iter()
+            (label(m, v), rs)
+        })
+        .collect();
+    Group {
+        deliveries: d,
+        rows: rows_d,
+        counts,
+        main_steps,
+        labs,
+        per_label,
+        main,
+    }
+}
+
+/// The results table: per model and variant, the outcomes, times, sizes and J_time.
+fn write_results_table(md: &mut String, group: &Group<'_>) {
+    let (d, main_steps) = (group.deliveries, group.main_steps);
+    let _ = writeln!(md, "## {}, N_stp = {main_steps}\n", deliveries_name(d));
+    let _ = writeln!(md, "| model | solves | optimal | feasible only | no plan | infeasible | failed verification | time median [q1, q3] (s) | first plan median (s) | binaries | binaries presolved | LP iterations median | nodes median | J_time mean (verified plans) |");
+    let _ = writeln!(
+        md,
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    );
+    for (m, v) in &group.labs {
+        let rs = &group.per_label[&label(m, v)];
+        let secs: Vec<f64> = rs.iter().map(|r| r.seconds).collect();
+        let firsts: Vec<f64> = rs.iter().filter_map(|r| r.first_plan_seconds).collect();
+        let iters: Vec<f64> = rs
+            .iter()
+            .filter_map(|r| r.lp_iterations.map(|x| x as f64))
+            .collect();
+        let nodes: Vec<f64> = rs
+            .iter()
+            .filter_map(|r| r.nodes.map(|x| x as f64))
+            .collect();
+        let bins: Vec<f64> = rs.iter().map(|r| r.binaries as f64).collect();
+        let pre: Vec<f64> = rs
+            .iter()
+            .filter_map(|r| r.binaries_presolved.map(|x| x as f64))
+            .collect();
+        let jt: Vec<f64> = rs
+            .iter()
+            .filter(|r| r.verified)
+            .filter_map(|r| r.j_time)
+            .collect();
+        let count = |f: &dyn Fn(&ResultRow) -> bool| rs.iter().filter(|r| f(r)).count();
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {} | {} [{}, {}] | {} | {} | {} | {} | {} | {} |",
+            label(m, v),
+            rs.len(),
+            count(&|r| r.is_optimal()),
+            count(&|r| r.status == "feasible"),
+            count(&|r| r.status == "time_limit" || r.status == "cancelled"),
+            count(&|r| r.status == "infeasible"),
+            count(&|r| (r.status == "optimal" || r.status == "feasible") && !r.verified),
+            fmt(median(&secs), 2),
+            fmt(quantile(&secs, 0.25), 2),
+            fmt(quantile(&secs, 0.75), 2),
+            fmt(median(&firsts), 2),
+            fmt(mean(&bins), 0),
+            fmt(mean(&pre), 0),
+            fmt(median(&iters), 0),
+            fmt(median(&nodes), 0),
+            fmt(mean(&jt), 4),
+        );
+    }
+}
+
+/// Reductions against the Baseline of the same variant, beside the paper's.
+fn write_reductions(md: &mut String, group: &Group<'_>) {
+    let (d, labs, per_label) = (group.deliveries, &group.labs, &group.per_label);
+    let fixed_base = &per_label["baseline"];
+    // Each variant is compared with the Baseline of the same variant where there is one.
+    let base_of = |v: &str| per_label.get(&label("baseline", v)).unwrap_or(fixed_base);
+    let bin = |rs: &[&ResultRow]| {
+        mean(
+            &rs.iter()
+                .map(|r| r.binaries_presolved.unwrap_or(r.binaries) as f64)
+                .collect::<Vec<_>>(),
+        )
+    };
+    let iters = |rs: &[&ResultRow]| {
+        mean(
+            &rs.iter()
                 .filter_map(|r| r.lp_iterations.map(|x| x as f64))
-                .collect();
-            let nodes: Vec<f64> = rs
-                .iter()
-                .filter_map(|r| r.nodes.map(|x| x as f64))
-                .collect();
-            let bins: Vec<f64> = rs.iter().map(|r| r.binaries as f64).collect();
-            let pre: Vec<f64> = rs
-                .iter()
-                .filter_map(|r| r.binaries_presolved.map(|x| x as f64))
-                .collect();
-            let jt: Vec<f64> = rs
-                .iter()
-                .filter(|r| r.verified)
-                .filter_map(|r| r.j_time)
-                .collect();
-            let count = |f: &dyn Fn(&ResultRow) -> bool| rs.iter().filter(|r| f(r)).count();
-            let _ = writeln!(
-                md,
-                "| {} | {} | {} | {} | {} | {} | {} | {} [{}, {}] | {} | {} | {} | {} | {} | {} |",
-                label(m, v),
-                rs.len(),
-                count(&|r| r.is_optimal()),
-                count(&|r| r.status == "feasible"),
-                count(&|r| r.status == "time_limit" || r.status == "cancelled"),
-                count(&|r| r.status == "infeasible"),
-                count(&|r| (r.status == "optimal" || r.status == "feasible") && !r.verified),
-                fmt(median(&secs), 2),
-                fmt(quantile(&secs, 0.25), 2),
-                fmt(quantile(&secs, 0.75), 2),
-                fmt(median(&firsts), 2),
-                fmt(mean(&bins), 0),
-                fmt(mean(&pre), 0),
-                fmt(median(&iters), 0),
-                fmt(median(&nodes), 0),
-                fmt(mean(&jt), 4),
-            );
-            per_label.insert(label(m, v), rs);
-        }
-        // Reductions against Baseline.
-        if let Some(fixed_base) = per_label.get("baseline") {
-            // Each variant is compared with the Baseline of the same variant where there is one.
-            let base_of = |v: &str| per_label.get(&label("baseline", v)).unwrap_or(fixed_base);
-            let bin = |rs: &[&ResultRow]| {
-                mean(
-                    &rs.iter()
-                        .map(|r| r.binaries_presolved.unwrap_or(r.binaries) as f64)
-                        .collect::<Vec<_>>(),
-                )
-            };
-            let iters = |rs: &[&ResultRow]| {
-                mean(
-                    &rs.iter()
-                        .filter_map(|r| r.lp_iterations.map(|x| x as f64))
-                        .collect::<Vec<_>>(),
-                )
-            };
-            let _ = writeln!(md, "\nAgainst Baseline of the same variant (ours vs the paper's Gurobi figures; \"yes\" = within {AGREEMENT_PP} percentage points):\n");
-            let _ = writeln!(md, "| model | binaries | paper | agree | time (median) | paper | agree | LP iterations (mean) | paper | agree |");
-            let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|");
-            for (m, v) in labs.iter().filter(|(m, _)| m != "baseline") {
-                let rs = &per_label[&label(m, v)];
-                let base = base_of(v);
-                let base_secs: Vec<f64> = base.iter().map(|r| r.seconds).collect();
-                let secs: Vec<f64> = rs.iter().map(|r| r.seconds).collect();
-                // Times of solves stopped by the limit compare nothing: say so instead.
-                let mostly_optimal = |rows: &[&ResultRow]| {
-                    2 * rows.iter().filter(|r| r.is_optimal()).count() >= rows.len()
-                };
-                let time_change = if mostly_optimal(rs) && mostly_optimal(base) {
-                    pct(median(&secs), median(&base_secs))
-                } else {
-                    None
-                };
-                let ours = (
-                    pct(bin(rs), bin(base)),
-                    time_change,
-                    pct(iters(rs), iters(base)),
-                );
-                let paper = PAPER_REDUCTIONS
-                    .iter()
-                    .find(|p| p.deliveries == d && p.model == m)
-                    .map_or((None, None, None), |p| (p.binaries, p.time, p.iterations));
-                let p = |x: Option<f64>| fmt(x, 0) + if x.is_some() { " %" } else { "" };
-                let _ = writeln!(
-                    md,
-                    "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-                    label(m, v),
-                    p(ours.0),
-                    p(paper.0),
-                    agreement(ours.0, paper.0),
-                    p(ours.1),
-                    p(paper.1),
-                    agreement(ours.1, paper.1),
-                    p(ours.2),
-                    p(paper.2),
-                    agreement(ours.2, paper.2),
-                );
-            }
-        }
-        // Figures.
-        let names: Vec<String> = labs.iter().map(|(m, v)| label(m, v)).collect();
-        let series = |f: &dyn Fn(&ResultRow) -> Option<f64>| -> Vec<Series<'_>> {
-            names
-                .iter()
-                .map(|n| Series {
-                    label: n,
-                    values: per_label[n].iter().filter_map(|r| f(r)).collect(),
+                .collect::<Vec<_>>(),
+        )
+    };
+    let _ = writeln!(md, "\nAgainst Baseline of the same variant (ours vs the paper's Gurobi figures; \"yes\" = within {AGREEMENT_PP} percentage points):\n");
+    let _ = writeln!(md, "| model | binaries | paper | agree | time (median) | paper | agree | LP iterations (mean) | paper | agree |");
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|");
+    for (m, v) in labs.iter().filter(|(m, _)| m != "baseline") {
+        let rs = &per_label[&label(m, v)];
+        let base = base_of(v);
+        let base_secs: Vec<f64> = base.iter().map(|r| r.seconds).collect();
+        let secs: Vec<f64> = rs.iter().map(|r| r.seconds).collect();
+        // Times of solves stopped by the limit compare nothing: say so instead.
+        let mostly_optimal =
+            |rows: &[&ResultRow]| 2 * rows.iter().filter(|r| r.is_optimal()).count() >= rows.len();
+        let time_change = if mostly_optimal(rs) && mostly_optimal(base) {
+            pct(median(&secs), median(&base_secs))
+        } else {
+            None
+        };
+        let ours = (
+            pct(bin(rs), bin(base)),
+            time_change,
+            pct(iters(rs), iters(base)),
+        );
+        let paper = PAPER_REDUCTIONS
+            .iter()
+            .find(|p| p.deliveries == d && p.model == m)
+            .map_or((None, None, None), |p| (p.binaries, p.time, p.iterations));
+        let p = |x: Option<f64>| fmt(x, 0) + if x.is_some() { " %" } else { "" };
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            label(m, v),
+            p(ours.0),
+            p(paper.0),
+            agreement(ours.0, paper.0),
+            p(ours.1),
+            p(paper.1),
+            agreement(ours.1, paper.1),
+            p(ours.2),
+            p(paper.2),
+            agreement(ours.2, paper.2),
+        );
+    }
+}
+
+/// The five figures of the main horizon, linked from the report.
+fn write_figures(
+    md: &mut String,
+    fig_dir: &Path,
+    group: &Group<'_>,
+    by_key: &BTreeMap<Key, Vec<&ProgressRow>>,
+) -> anyhow::Result<()> {
+    let (d, main_steps, labs, per_label, main) = (
+        group.deliveries,
+        group.main_steps,
+        &group.labs,
+        &group.per_label,
+        &group.main,
+    );
+    // Figures.
+    let names: Vec<String> = labs.iter().map(|(m, v)| label(m, v)).collect();
+    let series = |f: &dyn Fn(&ResultRow) -> Option<f64>| -> Vec<Series<'_>> {
+        names
+            .iter()
+            .map(|n| Series {
+                label: n,
+                values: per_label[n].iter().filter_map(|r| f(r)).collect(),
+            })
+            .collect()
+    };
+    let horizon = main.iter().map(|r| r.seconds).fold(0.0, f64::max);
+    let files = [
+        (
+            format!("time-boxplot-d{d}.svg"),
+            "computation time per model",
+        ),
+        (
+            format!("time-histogram-d{d}.svg"),
+            "computation time: histogram and kernel density",
+        ),
+        (
+            format!("gap-d{d}.svg"),
+            "mean relative MIP gap over time, 99 % confidence band",
+        ),
+        (
+            format!("binaries-d{d}.svg"),
+            "binaries after presolve, mean and 99 % confidence interval",
+        ),
+        (
+            format!("iterations-d{d}.svg"),
+            "LP iterations, mean and 99 % confidence interval",
+        ),
+    ];
+    let title = |what: &str| format!("{} (N_stp = {main_steps}): {what}", deliveries_name(d));
+    figures::boxplot(
+        &fig_dir.join(&files[0].0),
+        &title("time"),
+        "computation time (s)",
+        &series(&|r| Some(r.seconds)),
+    )
+    .map_err(|e| anyhow::anyhow!("{}: {e}", files[0].0))?;
+    figures::histogram_kde(
+        &fig_dir.join(&files[1].0),
+        &title("time"),
+        "computation time (s)",
+        &series(&|r| Some(r.seconds)),
+    )
+    .map_err(|e| anyhow::anyhow!("{}: {e}", files[1].0))?;
+    let gap_series: Vec<(&str, Vec<GapTrace>)> = names
+        .iter()
+        .map(|n| (n.as_str(), traces(&per_label[n], by_key)))
+        .collect();
+    figures::gap_over_time(
+        &fig_dir.join(&files[2].0),
+        &title("MIP gap"),
+        &gap_series,
+        horizon,
+    )
+    .map_err(|e| anyhow::anyhow!("{}: {e}", files[2].0))?;
+    figures::bars_ci(
+        &fig_dir.join(&files[3].0),
+        &title("binaries"),
+        "binaries after presolve",
+        &series(&|r| Some(r.binaries_presolved.unwrap_or(r.binaries) as f64)),
+    )
+    .map_err(|e| anyhow::anyhow!("{}: {e}", files[3].0))?;
+    figures::bars_ci(
+        &fig_dir.join(&files[4].0),
+        &title("LP iterations"),
+        "simplex iterations",
+        &series(&|r| r.lp_iterations.map(|x| x as f64)),
+    )
+    .map_err(|e| anyhow::anyhow!("{}: {e}", files[4].0))?;
+    let _ = writeln!(md, "\nFigures:\n");
+    for (file, what) in &files {
+        let _ = writeln!(md, "- [{what}](figures/{file})");
+    }
+    Ok(())
+}
+
+/// Time and J_time against N_stp, over every horizon of the sweep.
+fn write_sweep(md: &mut String, fig_dir: &Path, group: &Group<'_>) -> anyhow::Result<()> {
+    let (d, labs, counts, rows_d) = (group.deliveries, &group.labs, &group.counts, &group.rows);
+    let names: Vec<String> = labs.iter().map(|(m, v)| label(m, v)).collect();
+    let sweep_series =
+        |f: &dyn Fn(&ResultRow) -> Option<f64>| -> Vec<(&str, figures::SweepPoints)> {
+            labs.iter()
+                .zip(&names)
+                .map(|((m, v), n)| {
+                    let pts = counts
+                        .keys()
+                        .map(|&s| {
+                            let vals = rows_d
+                                .iter()
+                                .filter(|r| {
+                                    r.key.steps == s && &r.key.model == m && &r.key.variant == v
+                                })
+                                .filter_map(|r| f(r))
+                                .collect();
+                            (s, vals)
+                        })
+                        .collect();
+                    (n.as_str(), pts)
                 })
                 .collect()
         };
-        let horizon = main.iter().map(|r| r.seconds).fold(0.0, f64::max);
-        let files = [
-            (
-                format!("time-boxplot-d{d}.svg"),
-                "computation time per model",
-            ),
-            (
-                format!("time-histogram-d{d}.svg"),
-                "computation time: histogram and kernel density",
-            ),
-            (
-                format!("gap-d{d}.svg"),
-                "mean relative MIP gap over time, 99 % confidence band",
-            ),
-            (
-                format!("binaries-d{d}.svg"),
-                "binaries after presolve, mean and 99 % confidence interval",
-            ),
-            (
-                format!("iterations-d{d}.svg"),
-                "LP iterations, mean and 99 % confidence interval",
-            ),
-        ];
-        let title = |what: &str| format!("{} (N_stp = {main_steps}): {what}", deliveries_name(d));
-        figures::boxplot(
-            &fig_dir.join(&files[0].0),
-            &title("time"),
-            "computation time (s)",
-            &series(&|r| Some(r.seconds)),
-        )
-        .map_err(|e| anyhow::anyhow!("{}: {e}", files[0].0))?;
-        figures::histogram_kde(
-            &fig_dir.join(&files[1].0),
-            &title("time"),
-            "computation time (s)",
-            &series(&|r| Some(r.seconds)),
-        )
-        .map_err(|e| anyhow::anyhow!("{}: {e}", files[1].0))?;
-        let gap_series: Vec<(&str, Vec<GapTrace>)> = names
-            .iter()
-            .map(|n| (n.as_str(), traces(&per_label[n], &by_key)))
-            .collect();
-        figures::gap_over_time(
-            &fig_dir.join(&files[2].0),
-            &title("MIP gap"),
-            &gap_series,
-            horizon,
-        )
-        .map_err(|e| anyhow::anyhow!("{}: {e}", files[2].0))?;
-        figures::bars_ci(
-            &fig_dir.join(&files[3].0),
-            &title("binaries"),
-            "binaries after presolve",
-            &series(&|r| Some(r.binaries_presolved.unwrap_or(r.binaries) as f64)),
-        )
-        .map_err(|e| anyhow::anyhow!("{}: {e}", files[3].0))?;
-        figures::bars_ci(
-            &fig_dir.join(&files[4].0),
-            &title("LP iterations"),
-            "simplex iterations",
-            &series(&|r| r.lp_iterations.map(|x| x as f64)),
-        )
-        .map_err(|e| anyhow::anyhow!("{}: {e}", files[4].0))?;
-        let _ = writeln!(md, "\nFigures:\n");
-        for (file, what) in &files {
-            let _ = writeln!(md, "- [{what}](figures/{file})");
-        }
-        if settings.sweep && counts.len() > 1 {
-            let sweep_series =
-                |f: &dyn Fn(&ResultRow) -> Option<f64>| -> Vec<(&str, figures::SweepPoints)> {
-                    labs.iter()
-                        .zip(&names)
-                        .map(|((m, v), n)| {
-                            let pts = counts
-                                .keys()
-                                .map(|&s| {
-                                    let vals = rows_d
-                                        .iter()
-                                        .filter(|r| {
-                                            r.key.steps == s
-                                                && &r.key.model == m
-                                                && &r.key.variant == v
-                                        })
-                                        .filter_map(|r| f(r))
-                                        .collect();
-                                    (s, vals)
-                                })
-                                .collect();
-                            (n.as_str(), pts)
-                        })
-                        .collect()
-                };
-            let t = format!("sweep-time-d{d}.svg");
-            let j = format!("sweep-jtime-d{d}.svg");
-            figures::sweep(
-                &fig_dir.join(&t),
-                &format!("{}: computation time against N_stp", deliveries_name(d)),
-                "computation time (s)",
-                &sweep_series(&|r| Some(r.seconds)),
-            )
-            .map_err(|e| anyhow::anyhow!("{t}: {e}"))?;
-            figures::sweep(
-                &fig_dir.join(&j),
-                &format!("{}: J_time against N_stp", deliveries_name(d)),
-                "J_time",
-                &sweep_series(&|r| if r.is_optimal() { r.j_time } else { None }),
-            )
-            .map_err(|e| anyhow::anyhow!("{j}: {e}"))?;
-            let _ = writeln!(md, "- [computation time against N_stp](figures/{t})\n- [J_time against N_stp (optimal solves)](figures/{j})");
-        }
-        md.push('\n');
-    }
-    std::fs::write(out.join("summary.md"), md).context("cannot write summary.md")?;
+    let t = format!("sweep-time-d{d}.svg");
+    let j = format!("sweep-jtime-d{d}.svg");
+    figures::sweep(
+        &fig_dir.join(&t),
+        &format!("{}: computation time against N_stp", deliveries_name(d)),
+        "computation time (s)",
+        &sweep_series(&|r| Some(r.seconds)),
+    )
+    .map_err(|e| anyhow::anyhow!("{t}: {e}"))?;
+    figures::sweep(
+        &fig_dir.join(&j),
+        &format!("{}: J_time against N_stp", deliveries_name(d)),
+        "J_time",
+        &sweep_series(&|r| if r.is_optimal() { r.j_time } else { None }),
+    )
+    .map_err(|e| anyhow::anyhow!("{j}: {e}"))?;
+    let _ = writeln!(md, "- [computation time against N_stp](figures/{t})\n- [J_time against N_stp (optimal solves)](figures/{j})");
     Ok(())
 }

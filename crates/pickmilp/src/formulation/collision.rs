@@ -5,8 +5,8 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 use super::{Affine, Builder, Model};
+use crate::analysis::regions::{pair_regions, Face, PairRegions};
 use crate::milp::{ColumnKind, Group, Sense};
-use crate::regions::{pair_regions, Face, PairRegions};
 
 /// Which two kinds of object a collision pair relates.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -116,19 +116,19 @@ fn add_pair(
     if regions.always_clear.is_some() {
         return None;
     }
-    let (region_group, path_group) = kind.groups();
-    let n = b.steps;
     let prefix = format!("{}_{ia}_{ib}", kind.ident());
     let col_kind = if binary {
         ColumnKind::Binary
     } else {
         ColumnKind::Continuous
     };
-    let mut z = Vec::new();
-    for region in &regions.regions {
-        let face = region.face.ident();
-        z.push(
-            (0..=n)
+    let (region_group, _) = kind.groups();
+    let z: Vec<Vec<usize>> = regions
+        .regions
+        .iter()
+        .map(|region| {
+            let face = region.face.ident();
+            (0..=b.steps)
                 .map(|t| {
                     b.col(
                         format!("{prefix}_{face}_t{t}"),
@@ -138,21 +138,41 @@ fn add_pair(
                         region_group,
                     )
                 })
-                .collect::<Vec<_>>(),
-        );
+                .collect()
+        })
+        .collect();
+    let pair = PairVars {
+        kind,
+        a: ia,
+        b: ib,
+        regions,
+        d_range: (d_min, d_max),
+        z,
+        binary,
+    };
+    region_rows(b, &pair, &prefix);
+    if binary {
+        path_rows(b, &pair, &prefix);
     }
-    for t in 0..=n {
-        let d = difference(b, kind, ia, ib, t);
-        for (r, region) in regions.regions.iter().enumerate() {
+    b.vars.pairs.push(pair);
+    Some(b.vars.pairs.len() - 1)
+}
+
+/// (18)–(21): z = 1 ⇒ the pair's difference is in the region; z = 0 leaves it anywhere in its
+/// range. The big-M is the distance from the region's bound to the far end of the range.
+fn region_rows(b: &mut Builder<'_>, pair: &PairVars, prefix: &str) {
+    let (region_group, _) = pair.kind.groups();
+    let (d_min, d_max) = pair.d_range;
+    for t in 0..=b.steps {
+        let d = difference(b, pair.kind, pair.a, pair.b, t);
+        for (r, region) in pair.regions.regions.iter().enumerate() {
             let a = region.face.axis();
-            let zc = z[r][t];
+            let zc = pair.z[r][t];
             let name = format!(
                 "{}_{prefix}_{}_t{t}",
                 region_group.ident(),
                 region.face.ident()
             );
-            // z = 1 ⇒ the difference is in the region; z = 0 leaves it anywhere in its range.
-            // The big-M is the distance from the region's bound to the far end of the range.
             if region.face.is_minus() {
                 let lhs = d[a].clone().add_col(zc, d_max[a] - region.bound);
                 b.row(
@@ -174,59 +194,37 @@ fn add_pair(
             }
         }
     }
-    if binary {
-        // (22)–(25): ∨_r (z_{r,t} ∧ z_{r,t+1}) = 1, by Eqs. (2)–(3): an auxiliary
-        // w_{r,t} ≤ z_{r,t}, w_{r,t} ≤ z_{r,t+1} per region and Σ_r w_{r,t} ≥ 1.
-        for t in 0..n {
-            let mut any = Affine::default();
-            for (r, region) in regions.regions.iter().enumerate() {
-                let w = b.col(
-                    format!("w{prefix}_{}_t{t}", region.face.ident()),
-                    0.0,
-                    1.0,
-                    ColumnKind::Continuous,
-                    path_group,
-                );
-                let name = format!(
-                    "{}_{prefix}_{}_t{t}",
-                    path_group.ident(),
-                    region.face.ident()
-                );
-                b.row(
-                    path_group,
-                    format!("{name}_a"),
-                    Affine::col(w),
-                    Sense::Le,
-                    Affine::col(z[r][t]),
-                );
-                b.row(
-                    path_group,
-                    format!("{name}_b"),
-                    Affine::col(w),
-                    Sense::Le,
-                    Affine::col(z[r][t + 1]),
-                );
-                any = any.add_col(w, 1.0);
-            }
-            b.row(
+}
+
+/// (22)–(25): ∨_r (z_{r,t} ∧ z_{r,t+1}) = 1, by Eqs. (2)–(3): an auxiliary w_{r,t} ≤ z_{r,t},
+/// w_{r,t} ≤ z_{r,t+1} per region and Σ_r w_{r,t} ≥ 1 (w ≥ z + z' − 1 is not needed: a larger
+/// w only helps the sum, and Σ w ≥ 1 with w below both z forces one shared region).
+fn path_rows(b: &mut Builder<'_>, pair: &PairVars, prefix: &str) {
+    let (_, path_group) = pair.kind.groups();
+    for t in 0..b.steps {
+        let mut any = Affine::default();
+        for (r, region) in pair.regions.regions.iter().enumerate() {
+            let face = region.face.ident();
+            let w = b.col(
+                format!("w{prefix}_{face}_t{t}"),
+                0.0,
+                1.0,
+                ColumnKind::Continuous,
                 path_group,
-                format!("{}_{prefix}_t{t}", path_group.ident()),
-                any,
-                Sense::Ge,
-                Affine::constant(1.0),
             );
+            let name = format!("{}_{prefix}_{face}_t{t}", path_group.ident());
+            let (wa, now, next) = (
+                Affine::col(w),
+                Affine::col(pair.z[r][t]),
+                Affine::col(pair.z[r][t + 1]),
+            );
+            b.row(path_group, format!("{name}_a"), wa.clone(), Sense::Le, now);
+            b.row(path_group, format!("{name}_b"), wa, Sense::Le, next);
+            any = any.add_col(w, 1.0);
         }
+        let name = format!("{}_{prefix}_t{t}", path_group.ident());
+        b.row(path_group, name, any, Sense::Ge, Affine::constant(1.0));
     }
-    b.vars.pairs.push(PairVars {
-        kind,
-        a: ia,
-        b: ib,
-        regions,
-        d_range: (d_min, d_max),
-        z,
-        binary,
-    });
-    Some(b.vars.pairs.len() - 1)
 }
 
 /// The column of `face` of pair `index`, at step t, if the pair has that region.
@@ -252,126 +250,111 @@ fn held(b: &Builder<'_>, i: usize, j: usize, t: usize) -> Affine {
 /// Eqs. (31)/(32): y_{r,t} = ∨_i (z^{ee}_{i,r,t} ∧ θ_{i,j,t}) for every region r of the
 /// delivery pair `dlv_pair`, where `ee_pairs[i]` is gripper i's pair with the same other object.
 fn link(b: &mut Builder<'_>, group: Group, dlv_pair: usize, j: usize, ee_pairs: &[usize]) {
-    let n = b.steps;
     let pair = b.vars.pairs[dlv_pair].clone();
     let prefix = format!("{}_{}_{}", group.ident(), pair.a, pair.b);
-    for t in 0..=n {
+    let link = Link {
+        group,
+        prefix: &prefix,
+        j,
+        ee_pairs,
+    };
+    for t in 0..=b.steps {
         for (r, region) in pair.regions.regions.iter().enumerate() {
             let y = Affine::col(pair.z[r][t]);
-            let face = region.face.ident();
-            let mut ands = Vec::new();
-            if !b.options.printed_hard {
-                // Only the forcing half of Eq. (31)/(32) matters: y = 1 confines the delivery
-                // and costs nothing, so any solution with a larger y stays a solution, at the
-                // same cost, when y is lowered to what the grippers force. The printed
-                // equality's y ≤ z, y ≤ θ, y ≤ Σ w (and the auxiliaries w) therefore leave the
-                // optimum unchanged; we keep y ≥ z_i + θ_i − 1 for each gripper i.
-                for (i, &ee_pair) in ee_pairs.iter().enumerate() {
-                    let Some(gz) = face_col(b, ee_pair, region.face, t) else {
-                        continue;
-                    };
-                    let theta = held(b, i, j, t);
-                    let name = format!("{prefix}_{face}_i{i}_t{t}");
-                    let forced = Affine::col(gz)
-                        .plus(&theta, 1.0)
-                        .plus(&Affine::constant(-1.0), 1.0);
-                    b.row(group, name, y.clone(), Sense::Ge, forced);
-                }
-                continue;
-            }
-            for (i, &ee_pair) in ee_pairs.iter().enumerate() {
-                let theta = held(b, i, j, t);
-                let Some(gz) = face_col(b, ee_pair, region.face, t) else {
-                    continue;
-                };
-                let gz = Affine::col(gz);
-                if ee_pairs.len() == 1 {
-                    ands.push(None);
-                    let name = format!("{prefix}_{face}_t{t}");
-                    b.row(group, format!("{name}_a"), y.clone(), Sense::Le, gz.clone());
-                    b.row(
-                        group,
-                        format!("{name}_b"),
-                        y.clone(),
-                        Sense::Le,
-                        theta.clone(),
-                    );
-                    b.row(
-                        group,
-                        format!("{name}_c"),
-                        y.clone(),
-                        Sense::Ge,
-                        gz.plus(&theta, 1.0).plus(&Affine::constant(-1.0), 1.0),
-                    );
-                } else {
-                    let w = b.col(
-                        format!("l{prefix}_{face}_i{i}_t{t}"),
-                        0.0,
-                        1.0,
-                        ColumnKind::Continuous,
-                        group,
-                    );
-                    let wa = Affine::col(w);
-                    let name = format!("{prefix}_{face}_i{i}_t{t}");
-                    b.row(
-                        group,
-                        format!("{name}_a"),
-                        wa.clone(),
-                        Sense::Le,
-                        gz.clone(),
-                    );
-                    b.row(
-                        group,
-                        format!("{name}_b"),
-                        wa.clone(),
-                        Sense::Le,
-                        theta.clone(),
-                    );
-                    b.row(
-                        group,
-                        format!("{name}_c"),
-                        wa.clone(),
-                        Sense::Ge,
-                        gz.plus(&theta, 1.0).plus(&Affine::constant(-1.0), 1.0),
-                    );
-                    b.row(group, format!("{name}_or"), y.clone(), Sense::Ge, wa);
-                    ands.push(Some(w));
-                }
-            }
-            if ee_pairs.len() > 1 || ands.is_empty() {
-                // y ≤ Σ_i w_i (an empty sum: no gripper can use this face, so y = 0).
-                let mut sum = Affine::default();
-                for w in ands.into_iter().flatten() {
-                    sum = sum.add_col(w, 1.0);
-                }
-                b.row(
-                    group,
-                    format!("{prefix}_{face}_t{t}_sum"),
-                    y,
-                    Sense::Le,
-                    sum,
-                );
+            if b.options.printed_hard {
+                printed_link_rows(b, &link, &y, region.face, t);
+            } else {
+                forcing_link_rows(b, &link, &y, region.face, t);
             }
         }
-        // A gripper may not use, while holding the delivery, a face whose region the held
-        // delivery cannot be in at all.
-        for (i, &ee_pair) in ee_pairs.iter().enumerate() {
-            let ee_regions = b.vars.pairs[ee_pair].regions.regions.clone();
-            for region in ee_regions
-                .iter()
-                .filter(|r| pair.regions.region(r.face).is_none())
-            {
-                if let Some(gz) = face_col(b, ee_pair, region.face, t) {
-                    let theta = held(b, i, j, t);
-                    let name = format!("{prefix}_{}_i{i}_t{t}_no", region.face.ident());
-                    b.row(
-                        group,
-                        name,
-                        Affine::col(gz).plus(&theta, 1.0),
-                        Sense::Le,
-                        Affine::constant(1.0),
-                    );
-                }
+        forbidden_faces(b, &link, &pair, t);
+    }
+}
+
+/// One delivery pair's links to the grippers' pairs with the same other object.
+struct Link<'a> {
+    group: Group,
+    prefix: &'a str,
+    j: usize,
+    ee_pairs: &'a [usize],
+}
+
+/// Our (31)/(32): only the forcing half matters. y = 1 confines the delivery and costs nothing,
+/// so any solution with a larger y stays a solution, at the same cost, when y is lowered to what
+/// the grippers force. The printed equality's y ≤ z, y ≤ θ, y ≤ Σ w (and the auxiliaries w)
+/// therefore leave the optimum unchanged; we keep y ≥ z_i + θ_i − 1 for each gripper i.
+fn forcing_link_rows(b: &mut Builder<'_>, link: &Link<'_>, y: &Affine, face: Face, t: usize) {
+    for (i, &ee_pair) in link.ee_pairs.iter().enumerate() {
+        let Some(gz) = face_col(b, ee_pair, face, t) else {
+            continue;
+        };
+        let theta = held(b, i, link.j, t);
+        let name = format!("{}_{}_i{i}_t{t}", link.prefix, face.ident());
+        let forced = Affine::col(gz)
+            .plus(&theta, 1.0)
+            .plus(&Affine::constant(-1.0), 1.0);
+        b.row(link.group, name, y.clone(), Sense::Ge, forced);
+    }
+}
+
+/// (31)/(32) as printed: y = ∨_i (z_i ∧ θ_i), by Eqs. (2)–(3); with one gripper, y = z ∧ θ.
+fn printed_link_rows(b: &mut Builder<'_>, link: &Link<'_>, y: &Affine, face: Face, t: usize) {
+    let (group, prefix) = (link.group, link.prefix);
+    let f = face.ident();
+    let mut ands = Vec::new();
+    for (i, &ee_pair) in link.ee_pairs.iter().enumerate() {
+        let theta = held(b, i, link.j, t);
+        let Some(gz) = face_col(b, ee_pair, face, t) else {
+            continue;
+        };
+        let gz = Affine::col(gz);
+        if link.ee_pairs.len() == 1 {
+            ands.push(None);
+            b.and(group, &format!("{prefix}_{f}_t{t}"), y, (&gz, &theta), true);
+        } else {
+            let w = b.col(
+                format!("l{prefix}_{f}_i{i}_t{t}"),
+                0.0,
+                1.0,
+                ColumnKind::Continuous,
+                group,
+            );
+            let (wa, name) = (Affine::col(w), format!("{prefix}_{f}_i{i}_t{t}"));
+            b.and(group, &name, &wa, (&gz, &theta), true);
+            b.row(group, format!("{name}_or"), y.clone(), Sense::Ge, wa);
+            ands.push(Some(w));
+        }
+    }
+    if link.ee_pairs.len() > 1 || ands.is_empty() {
+        // y ≤ Σ_i w_i (an empty sum: no gripper can use this face, so y = 0).
+        let sum = ands
+            .into_iter()
+            .flatten()
+            .fold(Affine::default(), |s, w| s.add_col(w, 1.0));
+        b.row(
+            group,
+            format!("{prefix}_{f}_t{t}_sum"),
+            y.clone(),
+            Sense::Le,
+            sum,
+        );
+    }
+}
+
+/// A gripper may not use, while holding the delivery, a face whose region the held delivery
+/// cannot be in at all.
+fn forbidden_faces(b: &mut Builder<'_>, link: &Link<'_>, pair: &PairVars, t: usize) {
+    for (i, &ee_pair) in link.ee_pairs.iter().enumerate() {
+        let ee_regions = b.vars.pairs[ee_pair].regions.regions.clone();
+        for region in ee_regions
+            .iter()
+            .filter(|r| pair.regions.region(r.face).is_none())
+        {
+            if let Some(gz) = face_col(b, ee_pair, region.face, t) {
+                let theta = held(b, i, link.j, t);
+                let name = format!("{}_{}_i{i}_t{t}_no", link.prefix, region.face.ident());
+                let lhs = Affine::col(gz).plus(&theta, 1.0);
+                b.row(link.group, name, lhs, Sense::Le, Affine::constant(1.0));
             }
         }
     }

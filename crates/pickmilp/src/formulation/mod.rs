@@ -27,53 +27,26 @@
 
 mod collision;
 mod dynamics;
+mod extract;
 mod objective;
 mod start;
+mod tighten;
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
+use crate::analysis::regions::PairRegions;
 use crate::milp::{ColumnKind, Group, Milp, Sense};
-use crate::regions::PairRegions;
 use crate::scene::{Scene, SceneError, SceneErrorKind};
 
+pub use crate::milp::Model;
 pub use collision::{PairKind, PairVars};
+pub use extract::extract;
 pub use start::assignment;
 
 /// The largest MILP we build, in columns. A scene that would exceed it is refused before
 /// anything is allocated; past this no backend here solves it in useful time.
 pub const MAX_MILP_COLUMNS: usize = 400_000;
-
-/// Which of the paper's models to build.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum Model {
-    /// Eqs. (4)–(30): every collision pair has its own region binaries.
-    Baseline,
-    /// Eqs. (4)–(23), (26)–(29), (31)–(32): a delivery's regions follow its gripper's.
-    #[default]
-    Hard,
-    /// Hard plus the route penalty J_route of Eq. (33).
-    HardSoft,
-}
-
-impl Model {
-    /// The name used on the command line and in plan files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Model::Baseline => "baseline",
-            Model::Hard => "hard",
-            Model::HardSoft => "hard-soft",
-        }
-    }
-
-    /// Parses [`Model::name`].
-    pub fn from_name(name: &str) -> Option<Model> {
-        [Model::Baseline, Model::Hard, Model::HardSoft]
-            .into_iter()
-            .find(|m| m.name() == name)
-    }
-}
 
 /// What to build.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
@@ -87,7 +60,7 @@ pub struct ModelOptions {
     /// read differently; Eq. (7) keeps our reading everywhere (as printed it admits no grasp).
     #[serde(alias = "paper_exact")]
     pub printed_hard: bool,
-    /// Add what distances and speed limits imply (see [`crate::bounds`]): grasp and done
+    /// Add what distances and speed limits imply (see [`crate::analysis::bounds`]): grasp and done
     /// flags fixed to 0 before they can happen, gripper positions bounded by how far they
     /// can have moved. Exact: no feasible plan is lost, the optimum is the same.
     #[serde(default)]
@@ -103,7 +76,7 @@ impl ModelOptions {
     /// Whether a held delivery's regions are tied to its gripper's at every held step (pick,
     /// carry and place), or have their own path rows: every model but the printed Hard ones,
     /// whose links (31)–(32) hold at carry steps only. The bounds around the obstacles for a
-    /// carried delivery ([`crate::reach::held_steps_lower_bound`]) hold only then.
+    /// carried delivery ([`crate::analysis::reach::held_steps_lower_bound`]) hold only then.
     pub fn ties_held_deliveries(&self) -> bool {
         !self.is_printed_hard()
     }
@@ -239,6 +212,37 @@ impl Builder<'_> {
             .add_row(name, group, expr.terms, sense, -expr.constant);
     }
 
+    /// Eq. (2) for two operands: `out = a ∧ b` as `out ≤ a` (row `{name}_a`), `out ≤ b`
+    /// (`{name}_b`, left out when `b_row` is false because the bounds imply it) and
+    /// `out ≥ a + b − 1` (`{name}_c`), for operands with values in [0, 1].
+    pub fn and(
+        &mut self,
+        group: Group,
+        name: &str,
+        out: &Affine,
+        (a, b): (&Affine, &Affine),
+        b_row: bool,
+    ) {
+        self.row(
+            group,
+            format!("{name}_a"),
+            out.clone(),
+            Sense::Le,
+            a.clone(),
+        );
+        if b_row {
+            self.row(
+                group,
+                format!("{name}_b"),
+                out.clone(),
+                Sense::Le,
+                b.clone(),
+            );
+        }
+        let both = a.clone().plus(b, 1.0).plus(&Affine::constant(-1.0), 1.0);
+        self.row(group, format!("{name}_c"), out.clone(), Sense::Ge, both);
+    }
+
     /// Big-M pair "when `on` = 1, `expr` = 0", where `expr` ranges over `[lo, hi]` by the
     /// bounds and `on` is an affine expression with values in [0, 1]:
     /// `lo (1 − on) ≤ expr ≤ hi (1 − on)`. The M values are exactly `hi` and `−lo`, the
@@ -314,7 +318,7 @@ pub fn build(scene: &Scene, options: ModelOptions) -> Result<Formulation, SceneE
     };
     dynamics::add_columns(&mut b);
     if options.tightened {
-        tighten(&mut b);
+        tighten::tighten(&mut b);
     }
     dynamics::add_rows(&mut b);
     collision::add(&mut b);
@@ -330,72 +334,13 @@ pub fn build(scene: &Scene, options: ModelOptions) -> Result<Formulation, SceneE
     })
 }
 
-/// Fixes what the step bounds rule out (with one gripper, picks, grasps and places outside
-/// their windows, [`crate::bounds::StepBounds::grasp_windows`]) and bounds each gripper's
-/// position at step t by the box it can reach from its start in t steps.
-fn tighten(b: &mut Builder<'_>) {
-    let bounds = crate::bounds::step_bounds(b.scene, b.options.ties_held_deliveries());
-    let dt = b.scene.planning.dt;
-    for (i, ee) in b.scene.end_effectors.iter().enumerate() {
-        for t in 1..=b.steps {
-            // Eq. (4) with |v| ≤ v̄: t steps move at most v̄ Δt t, widened by the proof slack
-            // so that a solver's rounding of the speeds is never cut off.
-            let reach = ee.max_speed * dt * t as f64 + DVec3::splat(crate::geometry::PROOF_SLACK_M);
-            for a in 0..3 {
-                let col = &mut b.milp.columns[b.vars.p_ee[i][t][a]];
-                col.lower = col.lower.max(ee.start[a] - reach[a]);
-                col.upper = col.upper.min(ee.start[a] + reach[a]);
-            }
-        }
-        // Exact: a grasp puts gripper i at the pick position (Eq. 11), which it cannot reach
-        // before `earliest_grasp` (a lower bound on its steps from its start, around the
-        // obstacles, erring towards "reachable" by the proof slack).
-        for j in 0..b.scene.deliveries.len() {
-            for t in 0..bounds.earliest_grasp[i][j].min(b.steps + 1) {
-                b.milp.columns[b.vars.grasp[i][j][t]].upper = 0.0;
-            }
-        }
-    }
-    // Exact: ψ = 1 puts a delivery that must move on its target (Eq. 14), which takes a
-    // grasp and a carry at least (Eqs. 13, 16); a delivery within the slack of its target is
-    // left free.
-    for j in 0..b.scene.deliveries.len() {
-        for t in 0..bounds.earliest_done[j].min(b.steps) {
-            b.milp.columns[b.vars.at_target[j][t]].upper = 0.0;
-        }
-    }
-    // Exact: C_t = 1 needs every ψ_t = 1 (Eq. 26), so not before the latest earliest_done, nor
-    // before the best share of the deliveries among the grippers ends, each gripper's grasps
-    // following each other (Eq. 6).
-    for t in 0..bounds.completion.min(b.steps + 1) {
-        b.milp.columns[b.vars.complete[t]].upper = 0.0;
-    }
-    // Exact: see `StepBounds::grasp_windows` (each delivery is grasped at most once and by one
-    // gripper, Eqs. 11–17, and each gripper's grasps follow each other, every leg at least its
-    // bound).
-    if let Some(windows) = bounds.grasp_windows(b.steps) {
-        for (i, per_gripper) in windows.iter().enumerate() {
-            for (j, w) in per_gripper.iter().enumerate() {
-                for t in 0..=b.steps {
-                    for (allowed, col) in [
-                        (w.pick[t], b.vars.pick[i][j][t]),
-                        (w.hold[t], b.vars.grasp[i][j][t]),
-                        (w.place[t], b.vars.place[i][j][t]),
-                    ] {
-                        if !allowed {
-                            b.milp.columns[col].upper = 0.0;
-                        }
-                    }
-                }
-            }
-        }
-    }
-}
-
 /// The formulation's MILP restricted to the grasp `windows` (`[gripper][delivery]`): every
 /// pick, grasp and place outside them fixed to 0. Same columns and rows, so a solution of it is
 /// one of `formulation` (and is read and checked with it).
-pub fn restricted(formulation: &Formulation, windows: &[Vec<crate::bounds::GraspWindow>]) -> Milp {
+pub fn restricted(
+    formulation: &Formulation,
+    windows: &[Vec<crate::analysis::schedule::GraspWindow>],
+) -> Milp {
     let mut milp = formulation.milp.clone();
     let v = &formulation.vars;
     for (i, per_gripper) in windows.iter().enumerate() {

@@ -52,7 +52,7 @@ mod tests {
     fn the_route_weight_is_a_function_of_the_scene_alone() {
         // A horizon cut used to divide J_route's weight by fewer columns: the same plan then had
         // another objective in the cut model than in the full one.
-        let scene = crate::presets::preset("two-deliveries-wall")
+        let scene = crate::scene::presets::preset("two-deliveries-wall")
             .and_then(Result::ok)
             .expect("preset");
         let options = ModelOptions {

@@ -9,8 +9,8 @@ use glam::DVec3;
 
 use super::collision::PairKind;
 use super::{Formulation, Model};
-use crate::plan::PlanStep;
-use crate::regions::Region;
+use crate::analysis::regions::Region;
+use crate::plan::{Action, PlanStep};
 use crate::scene::Scene;
 
 /// Tolerance for "inside a region" when deriving flags (m): well inside solver tolerances.
@@ -29,174 +29,232 @@ pub fn assignment(
     formulation: &Formulation,
     steps: &[PlanStep],
 ) -> Option<Vec<f64>> {
-    let n = formulation.steps;
-    if steps.len() != n + 1 {
+    if steps.len() != formulation.steps + 1 {
         return None;
     }
-    let v = &formulation.vars;
-    let milp = &formulation.milp;
-    let mut x = vec![0.0; milp.columns.len()];
-    let n_ee = scene.end_effectors.len();
-    let n_dlv = scene.deliveries.len();
-    let dt = scene.planning.dt;
-    let index_of = |name: &Option<String>| {
-        name.as_deref()
-            .and_then(|nm| scene.deliveries.iter().position(|d| d.name == nm))
-    };
-    // grasp[i][j][t]
-    let mut grasp = vec![vec![vec![false; n + 1]; n_dlv]; n_ee];
-    for (t, s) in steps.iter().enumerate() {
-        for (i, e) in s.end_effectors.iter().enumerate() {
-            if e.action.is_grasping() {
-                grasp[i][index_of(&e.delivery)?][t] = true;
-            }
-        }
-    }
-    let pos_ee = |i: usize, t: usize| steps[t].end_effectors[i].position;
-    let pos_dlv = |j: usize, t: usize| steps[t].deliveries[j];
-    for i in 0..n_ee {
-        for t in 0..=n {
-            for a in 0..3 {
-                x[v.p_ee[i][t][a]] = pos_ee(i, t)[a];
-            }
-            if t < n {
-                let vel = (pos_ee(i, t + 1) - pos_ee(i, t)) / dt;
-                for a in 0..3 {
-                    x[v.v_ee[i][t][a]] = vel[a];
-                    x[v.speed_slack[i][t][a]] = vel[a].abs();
+    let plan = Given::new(scene, formulation, steps)?;
+    let mut x = vec![0.0; formulation.milp.columns.len()];
+    plan.motion_and_actions(&mut x);
+    plan.targets_and_completion(&mut x);
+    plan.gripper_region_flags(&mut x);
+    plan.linked_region_flags(&mut x);
+    // Auxiliaries: path (w ≤ z_t, w ≤ z_{t+1}) and link (w = z ∧ θ) columns, by their rows.
+    fill_auxiliaries(&formulation.milp, &mut x);
+    let broken = formulation.milp.check(&x, START_CHECK_TOLERANCE);
+    broken.is_empty().then_some(x)
+}
+
+/// The plan being turned into column values, with what every part needs to know of it.
+struct Given<'a> {
+    scene: &'a Scene,
+    formulation: &'a Formulation,
+    steps: &'a [PlanStep],
+    /// `grasp[i][j][t]`: gripper i holds delivery j at step t (pick or carry).
+    grasp: Vec<Vec<Vec<bool>>>,
+}
+
+impl<'a> Given<'a> {
+    /// `None` when a state names a delivery the scene does not have.
+    fn new(scene: &'a Scene, formulation: &'a Formulation, steps: &'a [PlanStep]) -> Option<Self> {
+        let (n, n_ee, n_dlv) = (
+            formulation.steps,
+            scene.end_effectors.len(),
+            scene.deliveries.len(),
+        );
+        let mut grasp = vec![vec![vec![false; n + 1]; n_dlv]; n_ee];
+        let given = Self {
+            scene,
+            formulation,
+            steps,
+            grasp: Vec::new(),
+        };
+        for (t, s) in steps.iter().enumerate() {
+            for (i, e) in s.end_effectors.iter().enumerate() {
+                if e.action.is_grasping() {
+                    grasp[i][given.index_of(&e.delivery)?][t] = true;
                 }
             }
-            for j in 0..n_dlv {
-                let g = grasp[i][j][t];
-                let g_prev = t > 0 && grasp[i][j][t - 1];
-                let pick = g && !g_prev;
-                x[v.grasp[i][j][t]] = f64::from(u8::from(g));
-                x[v.pick[i][j][t]] = f64::from(u8::from(pick));
-                x[v.place[i][j][t]] = f64::from(u8::from(!g && g_prev));
-                x[v.carry[i][j][t]] = f64::from(u8::from(g && !pick));
+        }
+        Some(Self { grasp, ..given })
+    }
+
+    fn index_of(&self, name: &Option<String>) -> Option<usize> {
+        name.as_deref()
+            .and_then(|nm| self.scene.deliveries.iter().position(|d| d.name == nm))
+    }
+
+    fn pos_ee(&self, i: usize, t: usize) -> DVec3 {
+        self.steps[t].end_effectors[i].position
+    }
+
+    fn pos_dlv(&self, j: usize, t: usize) -> DVec3 {
+        self.steps[t].deliveries[j]
+    }
+
+    /// The delivery gripper i holds at step t (pick, carry or place), if any.
+    fn held_by(&self, i: usize, t: usize) -> Option<usize> {
+        let state = &self.steps[t].end_effectors[i];
+        matches!(state.action, Action::Pick | Action::Carry | Action::Place)
+            .then(|| self.index_of(&state.delivery))
+            .flatten()
+    }
+
+    /// θ of the Hard model's links for gripper i at step t: carried only (printed), or held.
+    fn linked_now(&self, i: usize, t: usize) -> bool {
+        if self.formulation.options.printed_hard {
+            self.steps[t].end_effectors[i].action == Action::Carry
+        } else {
+            self.held_by(i, t).is_some()
+        }
+    }
+
+    fn difference(&self, kind: PairKind, a: usize, b: usize, t: usize) -> DVec3 {
+        match kind {
+            PairKind::EeObs => self.pos_ee(a, t) - self.scene.obstacles[b].center,
+            PairKind::EeDlv => self.pos_ee(a, t) - self.pos_dlv(b, t),
+            PairKind::DlvObs => self.pos_dlv(a, t) - self.scene.obstacles[b].center,
+            PairKind::DlvDlv => self.pos_dlv(a, t) - self.pos_dlv(b, t),
+            PairKind::EeEe => self.pos_ee(a, t) - self.pos_ee(b, t),
+        }
+    }
+
+    /// Positions, velocities, speed slacks (Eqs. 4, 27) and the action states (Eqs. 6–9).
+    fn motion_and_actions(&self, x: &mut [f64]) {
+        let (v, n, dt) = (
+            &self.formulation.vars,
+            self.formulation.steps,
+            self.scene.planning.dt,
+        );
+        let on = |b: bool| f64::from(u8::from(b));
+        for i in 0..self.scene.end_effectors.len() {
+            for t in 0..=n {
+                for a in 0..3 {
+                    x[v.p_ee[i][t][a]] = self.pos_ee(i, t)[a];
+                }
+                if t < n {
+                    let vel = (self.pos_ee(i, t + 1) - self.pos_ee(i, t)) / dt;
+                    for a in 0..3 {
+                        x[v.v_ee[i][t][a]] = vel[a];
+                        x[v.speed_slack[i][t][a]] = vel[a].abs();
+                    }
+                }
+                for j in 0..self.scene.deliveries.len() {
+                    let g = self.grasp[i][j][t];
+                    let g_prev = t > 0 && self.grasp[i][j][t - 1];
+                    let pick = g && !g_prev;
+                    x[v.grasp[i][j][t]] = on(g);
+                    x[v.pick[i][j][t]] = on(pick);
+                    x[v.place[i][j][t]] = on(!g && g_prev);
+                    x[v.carry[i][j][t]] = on(g && !pick);
+                }
             }
         }
     }
-    for j in 0..n_dlv {
-        let target = scene.deliveries[j].target;
-        // ψ: on the target, not held, from then on (it only rises, Eq. 17).
-        let mut done_from = n + 1;
-        for t in (0..=n).rev() {
-            let held = (0..n_ee).any(|i| grasp[i][j][t]);
-            if held || (pos_dlv(j, t) - target).abs().max_element() > REGION_TOLERANCE_M {
-                break;
+
+    /// ψ: on the target, not held, from then on (it only rises, Eq. 17); and C (Eq. 26).
+    fn targets_and_completion(&self, x: &mut [f64]) {
+        let (v, n) = (&self.formulation.vars, self.formulation.steps);
+        let n_dlv = self.scene.deliveries.len();
+        for j in 0..n_dlv {
+            let target = self.scene.deliveries[j].target;
+            let mut done_from = n + 1;
+            for t in (0..=n).rev() {
+                let held = (0..self.scene.end_effectors.len()).any(|i| self.grasp[i][j][t]);
+                if held || (self.pos_dlv(j, t) - target).abs().max_element() > REGION_TOLERANCE_M {
+                    break;
+                }
+                done_from = t;
             }
-            done_from = t;
+            for t in 0..=n {
+                for a in 0..3 {
+                    x[v.p_dlv[j][t][a]] = self.pos_dlv(j, t)[a];
+                }
+                x[v.at_target[j][t]] = f64::from(u8::from(t >= done_from));
+            }
         }
         for t in 0..=n {
-            for a in 0..3 {
-                x[v.p_dlv[j][t][a]] = pos_dlv(j, t)[a];
-            }
-            x[v.at_target[j][t]] = f64::from(u8::from(t >= done_from));
+            x[v.complete[t]] = f64::from(u8::from((0..n_dlv).all(|j| x[v.at_target[j][t]] > 0.5)));
         }
     }
-    for t in 0..=n {
-        x[v.complete[t]] = f64::from(u8::from((0..n_dlv).all(|j| x[v.at_target[j][t]] > 0.5)));
-    }
-    // Region flags. A gripper's flag for a face is set only where the delivery it holds is in
-    // the same face's region too (the Hard model's links, Eqs. 31–32, demand it).
-    let held_by = |i: usize, t: usize| -> Option<usize> {
-        let state = &steps[t].end_effectors[i];
-        matches!(
-            state.action,
-            crate::plan::Action::Pick | crate::plan::Action::Carry | crate::plan::Action::Place
-        )
-        .then(|| index_of(&state.delivery))
-        .flatten()
-    };
-    let hard = formulation.options.model != Model::Baseline;
-    let paper = formulation.options.printed_hard;
-    let difference = |kind: PairKind, a: usize, b: usize, t: usize| -> DVec3 {
-        match kind {
-            PairKind::EeObs => pos_ee(a, t) - scene.obstacles[b].center,
-            PairKind::EeDlv => pos_ee(a, t) - pos_dlv(b, t),
-            PairKind::DlvObs => pos_dlv(a, t) - scene.obstacles[b].center,
-            PairKind::DlvDlv => pos_dlv(a, t) - pos_dlv(b, t),
-            PairKind::EeEe => pos_ee(a, t) - pos_ee(b, t),
-        }
-    };
-    // The linked delivery pair a gripper pair feeds: (delivery-pair kind, other object).
-    let linked_pair = |kind: PairKind, j: usize, b: usize| -> Option<&super::PairVars> {
+
+    /// The linked delivery pair a gripper pair feeds: (delivery-pair kind, other object).
+    fn linked_pair(&self, kind: PairKind, j: usize, b: usize) -> Option<&'a super::PairVars> {
         let want = match kind {
             PairKind::EeObs => PairKind::DlvObs,
             PairKind::EeDlv => PairKind::DlvDlv,
             _ => return None,
         };
-        v.pairs
+        self.formulation
+            .vars
+            .pairs
             .iter()
             .find(|p| p.kind == want && p.a == j && p.b == b && !p.binary)
-    };
-    for pair in v.pairs.iter().filter(|p| p.binary) {
-        for t in 0..=n {
-            let d = difference(pair.kind, pair.a, pair.b, t);
-            for (r, region) in pair.regions.regions.iter().enumerate() {
-                let mut on = in_region(region, d);
-                if hard && matches!(pair.kind, PairKind::EeObs | PairKind::EeDlv) {
-                    // θ of the link: carried only (printed), or held (ours).
-                    let state = &steps[t].end_effectors[pair.a];
-                    let linked_now = if paper {
-                        state.action == crate::plan::Action::Carry
-                    } else {
-                        held_by(pair.a, t).is_some()
-                    };
-                    if let (true, Some(j)) = (linked_now, held_by(pair.a, t)) {
-                        if let Some(dp) = linked_pair(pair.kind, j, pair.b) {
-                            let dd = difference(dp.kind, dp.a, dp.b, t);
+    }
+
+    /// Region flags of the pairs with their own binaries. A gripper's flag for a face is set
+    /// only where the delivery it holds is in the same face's region too (the Hard model's
+    /// links, Eqs. 31–32, demand it).
+    fn gripper_region_flags(&self, x: &mut [f64]) {
+        let hard = self.formulation.options.model != Model::Baseline;
+        for pair in self.formulation.vars.pairs.iter().filter(|p| p.binary) {
+            for t in 0..=self.formulation.steps {
+                let d = self.difference(pair.kind, pair.a, pair.b, t);
+                for (r, region) in pair.regions.regions.iter().enumerate() {
+                    let mut on = in_region(region, d);
+                    let feeds_a_link =
+                        hard && matches!(pair.kind, PairKind::EeObs | PairKind::EeDlv);
+                    // `pair.a` is a gripper only for the pairs that feed a link.
+                    let held = (feeds_a_link && self.linked_now(pair.a, t))
+                        .then(|| self.held_by(pair.a, t))
+                        .flatten();
+                    if let Some(j) = held {
+                        if let Some(dp) = self.linked_pair(pair.kind, j, pair.b) {
+                            let dd = self.difference(dp.kind, dp.a, dp.b, t);
                             on &= dp
                                 .regions
                                 .region(region.face)
                                 .is_some_and(|rr| in_region(rr, dd));
                         }
                     }
+                    x[pair.z[r][t]] = f64::from(u8::from(on));
                 }
-                x[pair.z[r][t]] = f64::from(u8::from(on));
             }
         }
     }
-    // Linked (continuous) delivery flags follow from the gripper flags: y = ∨_i (z_i ∧ θ_i).
-    for pair in v.pairs.iter().filter(|p| !p.binary) {
-        let gripper_kind = if pair.kind == PairKind::DlvObs {
-            PairKind::EeObs
-        } else {
-            PairKind::EeDlv
-        };
-        for t in 0..=n {
-            for (r, region) in pair.regions.regions.iter().enumerate() {
-                let mut y = false;
-                for i in 0..n_ee {
-                    let state = &steps[t].end_effectors[i];
-                    let theta = index_of(&state.delivery) == Some(pair.a)
-                        && if paper {
-                            state.action == crate::plan::Action::Carry
-                        } else {
-                            held_by(i, t).is_some()
-                        };
-                    let gp = v
-                        .pairs
-                        .iter()
-                        .find(|p| p.kind == gripper_kind && p.a == i && p.b == pair.b);
-                    let gz = gp.and_then(|p| {
-                        p.regions
-                            .regions
+
+    /// Linked (continuous) delivery flags follow from the gripper flags: y = ∨_i (z_i ∧ θ_i).
+    fn linked_region_flags(&self, x: &mut [f64]) {
+        let pairs = &self.formulation.vars.pairs;
+        for pair in pairs.iter().filter(|p| !p.binary) {
+            let gripper_kind = if pair.kind == PairKind::DlvObs {
+                PairKind::EeObs
+            } else {
+                PairKind::EeDlv
+            };
+            for t in 0..=self.formulation.steps {
+                for (r, region) in pair.regions.regions.iter().enumerate() {
+                    let mut y = false;
+                    for i in 0..self.scene.end_effectors.len() {
+                        let state = &self.steps[t].end_effectors[i];
+                        let theta =
+                            self.index_of(&state.delivery) == Some(pair.a) && self.linked_now(i, t);
+                        let gp = pairs
                             .iter()
-                            .position(|rr| rr.face == region.face)
-                            .map(|rr| x[p.z[rr][t]] > 0.5)
-                    });
-                    y |= theta && gz == Some(true);
+                            .find(|p| p.kind == gripper_kind && p.a == i && p.b == pair.b);
+                        let gz = gp.and_then(|p| {
+                            p.regions
+                                .regions
+                                .iter()
+                                .position(|rr| rr.face == region.face)
+                                .map(|rr| x[p.z[rr][t]] > 0.5)
+                        });
+                        y |= theta && gz == Some(true);
+                    }
+                    x[pair.z[r][t]] = f64::from(u8::from(y));
                 }
-                x[pair.z[r][t]] = f64::from(u8::from(y));
             }
         }
     }
-    // Auxiliaries: path (w ≤ z_t, w ≤ z_{t+1}) and link (w = z ∧ θ) columns, by their rows.
-    fill_auxiliaries(milp, &mut x);
-    let broken = milp.check(&x, START_CHECK_TOLERANCE);
-    broken.is_empty().then_some(x)
 }
 
 /// Sets each auxiliary column (path and link groups) to the largest value its `≤` rows allow

@@ -156,8 +156,8 @@ fn inside(field: &str, what: &str, b: &Aabb, scene: &Scene) -> Result<(), SceneE
             field,
             format!(
                 "{what} spans {:?}..{:?}, outside the workspace {:?}..{:?}",
-                b.min().to_array(),
-                b.max().to_array(),
+                b.min.to_array(),
+                b.max.to_array(),
                 ws.min.to_array(),
                 ws.max.to_array()
             ),
@@ -171,15 +171,29 @@ fn overlaps(a: &Aabb, b: &Aabb) -> bool {
 
 /// Everything checked, in order: the first problem found is reported.
 pub(super) fn validate(scene: &Scene) -> Result<(), SceneError> {
-    use SceneErrorKind as K;
     if scene.format != SCENE_FORMAT {
         return Err(SceneError::new(
-            K::Format,
+            SceneErrorKind::Format,
             "format",
             format!("expected \"{SCENE_FORMAT}\", got \"{}\"", scene.format),
         ));
     }
     // Counts first: they bound all later work.
+    counts(scene)?;
+    planning(&scene.planning)?;
+    workspace(&scene.workspace)?;
+    names(scene)?;
+    grippers(scene)?;
+    deliveries(scene)?;
+    obstacles(scene)?;
+    inside_workspace(scene)?;
+    start_overlaps(scene)?;
+    targets(scene)
+}
+
+/// At least one gripper and one delivery, and no kind of object past its cap.
+fn counts(scene: &Scene) -> Result<(), SceneError> {
+    use SceneErrorKind as K;
     if scene.end_effectors.is_empty() {
         return Err(SceneError::new(
             K::Count,
@@ -211,7 +225,12 @@ pub(super) fn validate(scene: &Scene) -> Result<(), SceneError> {
             ));
         }
     }
-    let p = &scene.planning;
+    Ok(())
+}
+
+/// dt finite and positive, steps within their cap, α finite and not negative.
+fn planning(p: &super::Planning) -> Result<(), SceneError> {
+    use SceneErrorKind as K;
     if !p.dt.is_finite() {
         return Err(SceneError::new(
             K::NonFinite,
@@ -247,21 +266,27 @@ pub(super) fn validate(scene: &Scene) -> Result<(), SceneError> {
             format!("must not be negative, got {}", p.alpha),
         ));
     }
+    Ok(())
+}
 
-    let ws = &scene.workspace;
+/// Finite corners, min below max on every axis.
+fn workspace(ws: &super::Workspace) -> Result<(), SceneError> {
     finite("workspace.min", ws.min)?;
     finite("workspace.max", ws.max)?;
     if (ws.max - ws.min).min_element() <= 0.0 {
         return Err(SceneError::new(
-            K::Workspace,
+            SceneErrorKind::Workspace,
             "workspace",
             "min must be below max on every axis",
         ));
     }
+    Ok(())
+}
 
-    // Names: non-empty and unique within each kind.
-    let mut names = std::collections::HashSet::new();
-    let all_names = scene
+/// Names non-empty and unique among every object.
+fn names(scene: &Scene) -> Result<(), SceneError> {
+    let mut seen = std::collections::HashSet::new();
+    let all = scene
         .end_effectors
         .iter()
         .enumerate()
@@ -280,20 +305,27 @@ pub(super) fn validate(scene: &Scene) -> Result<(), SceneError> {
                 .enumerate()
                 .map(|(k, o)| (format!("obstacles[{k}].name"), &o.name)),
         );
-    for (field, name) in all_names {
+    for (field, name) in all {
         if name.trim().is_empty() {
-            return Err(SceneError::new(K::Name, field, "must not be empty"));
-        }
-        if !names.insert(name.as_str()) {
             return Err(SceneError::new(
-                K::Name,
+                SceneErrorKind::Name,
+                field,
+                "must not be empty",
+            ));
+        }
+        if !seen.insert(name.as_str()) {
+            return Err(SceneError::new(
+                SceneErrorKind::Name,
                 field,
                 format!("\"{name}\" is used by another object"),
             ));
         }
     }
+    Ok(())
+}
 
-    // Numbers of each object.
+/// Each gripper: positive size and speeds, a finite start.
+fn grippers(scene: &Scene) -> Result<(), SceneError> {
     for (i, e) in scene.end_effectors.iter().enumerate() {
         positive(&format!("end_effectors[{i}].size"), e.size, "size")?;
         finite(&format!("end_effectors[{i}].start"), e.start)?;
@@ -303,6 +335,11 @@ pub(super) fn validate(scene: &Scene) -> Result<(), SceneError> {
             "max_speed",
         )?;
     }
+    Ok(())
+}
+
+/// Each delivery: positive size, finite start, target and margin, no negative margin.
+fn deliveries(scene: &Scene) -> Result<(), SceneError> {
     for (j, d) in scene.deliveries.iter().enumerate() {
         positive(&format!("deliveries[{j}].size"), d.size, "size")?;
         finite(&format!("deliveries[{j}].start"), d.start)?;
@@ -310,18 +347,26 @@ pub(super) fn validate(scene: &Scene) -> Result<(), SceneError> {
         finite(&format!("deliveries[{j}].margin"), d.margin)?;
         if d.margin.min_element() < 0.0 {
             return Err(SceneError::new(
-                K::Negative,
+                SceneErrorKind::Negative,
                 format!("deliveries[{j}].margin"),
                 format!("must not be negative, got {:?}", d.margin.to_array()),
             ));
         }
     }
+    Ok(())
+}
+
+/// Each obstacle: a finite centre, a positive size.
+fn obstacles(scene: &Scene) -> Result<(), SceneError> {
     for (k, o) in scene.obstacles.iter().enumerate() {
         finite(&format!("obstacles[{k}].center"), o.center)?;
         positive(&format!("obstacles[{k}].size"), o.size, "size")?;
     }
+    Ok(())
+}
 
-    // Inside the workspace.
+/// Every box inside the workspace: grippers, deliveries (start and target), obstacles.
+fn inside_workspace(scene: &Scene) -> Result<(), SceneError> {
     for (i, e) in scene.end_effectors.iter().enumerate() {
         inside(
             &format!("end_effectors[{i}].start"),
@@ -347,9 +392,12 @@ pub(super) fn validate(scene: &Scene) -> Result<(), SceneError> {
     for (k, o) in scene.obstacles.iter().enumerate() {
         inside(&format!("obstacles[{k}]"), "the obstacle", &o.aabb(), scene)?;
     }
+    Ok(())
+}
 
-    // No overlaps at the start, among every object.
-    let start_boxes: Vec<(String, &str, Aabb)> = scene
+/// No two objects overlap at the start.
+fn start_overlaps(scene: &Scene) -> Result<(), SceneError> {
+    let boxes: Vec<(String, &str, Aabb)> = scene
         .end_effectors
         .iter()
         .enumerate()
@@ -375,11 +423,11 @@ pub(super) fn validate(scene: &Scene) -> Result<(), SceneError> {
                 .map(|(k, o)| (format!("obstacles[{k}]"), o.name.as_str(), o.aabb())),
         )
         .collect();
-    for (a, (_, name_a, box_a)) in start_boxes.iter().enumerate() {
-        for (field_b, name_b, box_b) in &start_boxes[a + 1..] {
+    for (a, (_, name_a, box_a)) in boxes.iter().enumerate() {
+        for (field_b, name_b, box_b) in &boxes[a + 1..] {
             if overlaps(box_a, box_b) {
                 return Err(SceneError::new(
-                    K::Overlap,
+                    SceneErrorKind::Overlap,
                     field_b.clone(),
                     format!(
                         "\"{name_b}\" overlaps \"{name_a}\" at the start by {:.4} m",
@@ -389,14 +437,17 @@ pub(super) fn validate(scene: &Scene) -> Result<(), SceneError> {
             }
         }
     }
+    Ok(())
+}
 
-    // Targets: clear of obstacles and of each other.
+/// Targets clear of obstacles and of each other.
+fn targets(scene: &Scene) -> Result<(), SceneError> {
     for (j, d) in scene.deliveries.iter().enumerate() {
         let target = d.target_box();
         for o in &scene.obstacles {
             if overlaps(&target, &o.aabb()) {
                 return Err(SceneError::new(
-                    K::TargetOverlap,
+                    SceneErrorKind::TargetOverlap,
                     format!("deliveries[{j}].target"),
                     format!(
                         "the target of \"{}\" overlaps the obstacle \"{}\"",
@@ -408,7 +459,7 @@ pub(super) fn validate(scene: &Scene) -> Result<(), SceneError> {
         for other in &scene.deliveries[..j] {
             if overlaps(&target, &other.target_box()) {
                 return Err(SceneError::new(
-                    K::TargetOverlap,
+                    SceneErrorKind::TargetOverlap,
                     format!("deliveries[{j}].target"),
                     format!(
                         "the target of \"{}\" overlaps the target of \"{}\"",

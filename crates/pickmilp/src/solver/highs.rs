@@ -210,28 +210,7 @@ impl MilpSolver for HighsSolver {
         let mut stats = SolveStats::for_model(milp);
         let started = Instant::now();
         let highs = Instance::new();
-        highs.set_bool("output_flag", false);
-        highs.set_int(
-            "threads",
-            i32::try_from(options.threads).unwrap_or(i32::MAX),
-        );
-        highs.set_int(
-            "random_seed",
-            i32::try_from(options.random_seed).unwrap_or(0),
-        );
-        highs.set_double("mip_rel_gap", options.mip_rel_gap);
-        highs.set_bool("mip_allow_restart", options.restarts);
-        if let Some(cutoff) = options.objective_cutoff {
-            highs.set_double("objective_bound", cutoff);
-        }
-        highs.set_bool("mip_heuristic_run_rens", options.sub_mip_heuristics);
-        highs.set_bool("mip_heuristic_run_rins", options.sub_mip_heuristics);
-        if let Some(limit) = options.time_limit_secs {
-            highs.set_double("time_limit", limit);
-        }
-        if let Some(nodes) = options.node_limit {
-            highs.set_int("mip_max_nodes", i32::try_from(nodes).unwrap_or(i32::MAX));
-        }
+        highs.configure(options);
         if let Err(message) = highs.pass(milp) {
             return Ok(MilpSolution::error(stats, message));
         }
@@ -240,16 +219,7 @@ impl MilpSolver for HighsSolver {
             .as_ref()
             .filter(|s| s.len() == milp.columns.len())
         {
-            // SAFETY: one value per column; the row and dual arrays may be null.
-            unsafe {
-                ffi::Highs_setSolution(
-                    highs.0,
-                    start.as_ptr(),
-                    std::ptr::null(),
-                    std::ptr::null(),
-                    std::ptr::null(),
-                )
-            };
+            highs.set_start(start);
         }
         let mut state = CallbackState {
             started,
@@ -259,32 +229,14 @@ impl MilpSolver for HighsSolver {
             last_report: 0.0,
             cancelled: false,
         };
-        // SAFETY: `state` outlives Highs_run; the callback only runs inside it.
-        let run_status = unsafe {
-            ffi::Highs_setCallback(
-                highs.0,
-                Some(callback),
-                &mut state as *mut CallbackState<'_> as *mut c_void,
-            );
-            ffi::Highs_startCallback(highs.0, ffi::kHighsCallbackMipImprovingSolution);
-            ffi::Highs_startCallback(highs.0, ffi::kHighsCallbackMipInterrupt);
-            ffi::Highs_run(highs.0)
-        };
+        let run_status = highs.run(&mut state);
         stats.seconds = started.elapsed().as_secs_f64();
         stats.first_plan_seconds = state.first_plan_seconds;
         if options.report_presolved_size {
             // On a copy, after the timed solve, so that it costs the solve nothing.
             presolved_size(milp, &mut stats);
         }
-        stats.nodes = highs
-            .int64_info("mip_node_count")
-            .and_then(|n| u64::try_from(n).ok());
-        stats.lp_iterations = highs
-            .int_info("simplex_iteration_count")
-            .and_then(|n| u64::try_from(n).ok());
-        stats.mip_gap = highs
-            .double_info("mip_gap")
-            .filter(|g| g.is_finite() && *g < 1e30);
+        highs.read_counts(&mut stats);
         // SAFETY: valid instance.
         let model_status = unsafe { ffi::Highs_getModelStatus(highs.0) };
         let has_solution = highs.int_info("primal_solution_status")
@@ -297,15 +249,93 @@ impl MilpSolver for HighsSolver {
                 return Ok(MilpSolution::error(stats, message));
             }
         };
-        if !status.has_solution() {
-            return Ok(MilpSolution {
-                status,
-                values: None,
-                objective: None,
-                stats,
-                message: None,
-            });
+        let (values, objective) = if status.has_solution() {
+            let (values, objective) = highs.solution(milp);
+            (Some(values), Some(objective))
+        } else {
+            (None, None)
+        };
+        Ok(MilpSolution {
+            status,
+            values,
+            objective,
+            stats,
+            message: None,
+        })
+    }
+}
+
+impl Instance {
+    /// Every option of `options` HiGHS knows.
+    fn configure(&self, options: &SolveOptions) {
+        self.set_bool("output_flag", false);
+        self.set_int(
+            "threads",
+            i32::try_from(options.threads).unwrap_or(i32::MAX),
+        );
+        self.set_int(
+            "random_seed",
+            i32::try_from(options.random_seed).unwrap_or(0),
+        );
+        self.set_double("mip_rel_gap", options.mip_rel_gap);
+        self.set_bool("mip_allow_restart", options.restarts);
+        if let Some(cutoff) = options.objective_cutoff {
+            self.set_double("objective_bound", cutoff);
         }
+        self.set_bool("mip_heuristic_run_rens", options.sub_mip_heuristics);
+        self.set_bool("mip_heuristic_run_rins", options.sub_mip_heuristics);
+        if let Some(limit) = options.time_limit_secs {
+            self.set_double("time_limit", limit);
+        }
+        if let Some(nodes) = options.node_limit {
+            self.set_int("mip_max_nodes", i32::try_from(nodes).unwrap_or(i32::MAX));
+        }
+    }
+
+    /// Hands HiGHS a MIP start (one value per column).
+    fn set_start(&self, start: &[f64]) {
+        // SAFETY: one value per column; the row and dual arrays may be null.
+        unsafe {
+            ffi::Highs_setSolution(
+                self.0,
+                start.as_ptr(),
+                std::ptr::null(),
+                std::ptr::null(),
+                std::ptr::null(),
+            )
+        };
+    }
+
+    /// Runs the solve with the progress and cancel callbacks; returns HiGHS's run status.
+    fn run(&self, state: &mut CallbackState<'_>) -> c_int {
+        // SAFETY: `state` outlives Highs_run; the callback only runs inside it.
+        unsafe {
+            ffi::Highs_setCallback(
+                self.0,
+                Some(callback),
+                state as *mut CallbackState<'_> as *mut c_void,
+            );
+            ffi::Highs_startCallback(self.0, ffi::kHighsCallbackMipImprovingSolution);
+            ffi::Highs_startCallback(self.0, ffi::kHighsCallbackMipInterrupt);
+            ffi::Highs_run(self.0)
+        }
+    }
+
+    /// Nodes, simplex iterations and the final gap, where HiGHS reports them.
+    fn read_counts(&self, stats: &mut SolveStats) {
+        stats.nodes = self
+            .int64_info("mip_node_count")
+            .and_then(|n| u64::try_from(n).ok());
+        stats.lp_iterations = self
+            .int_info("simplex_iteration_count")
+            .and_then(|n| u64::try_from(n).ok());
+        stats.mip_gap = self
+            .double_info("mip_gap")
+            .filter(|g| g.is_finite() && *g < 1e30);
+    }
+
+    /// The column values and HiGHS's own objective of its solution.
+    fn solution(&self, milp: &Milp) -> (Vec<f64>, f64) {
         let n_col = milp.columns.len();
         let mut col_value = vec![0.0; n_col];
         let mut col_dual = vec![0.0; n_col];
@@ -314,7 +344,7 @@ impl MilpSolver for HighsSolver {
         // SAFETY: buffers sized to the model's columns and rows.
         unsafe {
             ffi::Highs_getSolution(
-                highs.0,
+                self.0,
                 col_value.as_mut_ptr(),
                 col_dual.as_mut_ptr(),
                 row_value.as_mut_ptr(),
@@ -322,14 +352,8 @@ impl MilpSolver for HighsSolver {
             )
         };
         // SAFETY: valid instance.
-        let objective = unsafe { ffi::Highs_getObjectiveValue(highs.0) };
-        Ok(MilpSolution {
-            status,
-            values: Some(col_value),
-            objective: Some(objective),
-            stats,
-            message: None,
-        })
+        let objective = unsafe { ffi::Highs_getObjectiveValue(self.0) };
+        (col_value, objective)
     }
 }
 

@@ -53,30 +53,7 @@ impl MilpSolver for MicrolpSolver {
         validate_options(options)?;
         let mut stats = SolveStats::for_model(milp);
         let started = Instant::now();
-        let mut problem = Problem::new(OptimizationDirection::Minimize);
-        let vars: Vec<microlp::Variable> = milp
-            .columns
-            .iter()
-            .zip(&milp.objective)
-            .map(|(col, &cost)| match col.kind {
-                ColumnKind::Binary if col.lower == 0.0 && col.upper == 1.0 => {
-                    problem.add_binary_var(cost)
-                }
-                ColumnKind::Binary => problem
-                    .add_integer_var(cost, (col.lower.round() as i32, col.upper.round() as i32)),
-                ColumnKind::Continuous => problem.add_var(cost, (col.lower, col.upper)),
-            })
-            .collect();
-        for row in &milp.rows {
-            let expr: Vec<(microlp::Variable, f64)> =
-                row.terms.iter().map(|&(c, a)| (vars[c], a)).collect();
-            let op = match row.sense {
-                Sense::Le => ComparisonOp::Le,
-                Sense::Ge => ComparisonOp::Ge,
-                Sense::Eq => ComparisonOp::Eq,
-            };
-            problem.add_constraint(expr, op, row.rhs);
-        }
+        let (problem, vars) = problem(milp);
         let deadline = options
             .time_limit_secs
             .map(|s| started + Duration::from_secs_f64(s));
@@ -101,69 +78,129 @@ impl MilpSolver for MicrolpSolver {
         let status = loop {
             let now = Instant::now();
             let seconds = now.duration_since(started).as_secs_f64();
-            let s = outcome.stats();
             if outcome.solution().is_some() && stats.first_plan_seconds.is_none() {
                 stats.first_plan_seconds = Some(seconds);
             }
-            let incumbent = outcome
-                .solution()
-                .map(|sol| sol.objective() + milp.objective_constant);
-            progress(&Progress {
-                seconds,
-                primal_bound: incumbent,
-                dual_bound: s.best_bound.map(|b| b + milp.objective_constant),
-                nodes: Some(s.nodes_solved),
-            });
-            match outcome.termination_reason() {
-                TerminationReason::ProvenOptimal | TerminationReason::MipGap => {
-                    break SolveStatus::Optimal
-                }
-                // Time and node limits, and any reason a later microlp adds: stop or resume.
-                _ => {
-                    let out_of_time = deadline.is_some_and(|d| now >= d);
-                    let out_of_nodes = options.node_limit.is_some_and(|n| s.nodes_solved >= n);
-                    if options.is_cancelled() || out_of_time || out_of_nodes {
-                        break match (outcome.solution().is_some(), options.is_cancelled()) {
-                            (true, _) => SolveStatus::Feasible,
-                            (false, true) => SolveStatus::Cancelled,
-                            (false, false) if out_of_time => SolveStatus::TimeLimit,
-                            (false, false) => SolveStatus::NodeLimit,
-                        };
-                    }
-                    let mut resume = ResumeOptions::default();
-                    resume.time_limit = remaining(now);
-                    resume.node_limit = Some(slice_nodes(options, s.nodes_solved));
-                    resume.mip_gap = Some(options.mip_rel_gap);
-                    outcome = match outcome.resume_with(resume) {
-                        Ok(o) => o,
-                        Err(e) => return Ok(finish_error(stats, started, e)),
-                    };
-                }
+            report(milp, &outcome, seconds, progress);
+            if let Some(status) = slice_end(&outcome, options, deadline.is_some_and(|d| now >= d)) {
+                break status;
             }
+            let mut resume = ResumeOptions::default();
+            resume.time_limit = remaining(now);
+            resume.node_limit = Some(slice_nodes(options, outcome.stats().nodes_solved));
+            resume.mip_gap = Some(options.mip_rel_gap);
+            outcome = match outcome.resume_with(resume) {
+                Ok(o) => o,
+                Err(e) => return Ok(finish_error(stats, started, e)),
+            };
         };
-        let s = outcome.stats();
-        stats.seconds = started.elapsed().as_secs_f64();
-        stats.nodes = Some(s.nodes_solved);
-        stats.lp_iterations = Some(s.lp_iterations);
-        stats.mip_gap = s.gap;
-        let Some(solution) = outcome.solution() else {
-            return Ok(MilpSolution {
-                status,
-                values: None,
-                objective: None,
-                stats,
-                message: None,
-            });
+        Ok(finish(milp, &vars, &outcome, status, stats, started))
+    }
+}
+
+/// Our MILP as a microlp problem, with one variable per column.
+fn problem(milp: &Milp) -> (Problem, Vec<microlp::Variable>) {
+    let mut problem = Problem::new(OptimizationDirection::Minimize);
+    let vars: Vec<microlp::Variable> =
+        milp.columns
+            .iter()
+            .zip(&milp.objective)
+            .map(|(col, &cost)| match col.kind {
+                ColumnKind::Binary if col.lower == 0.0 && col.upper == 1.0 => {
+                    problem.add_binary_var(cost)
+                }
+                ColumnKind::Binary => problem
+                    .add_integer_var(cost, (col.lower.round() as i32, col.upper.round() as i32)),
+                ColumnKind::Continuous => problem.add_var(cost, (col.lower, col.upper)),
+            })
+            .collect();
+    for row in &milp.rows {
+        let expr: Vec<(microlp::Variable, f64)> =
+            row.terms.iter().map(|&(c, a)| (vars[c], a)).collect();
+        let op = match row.sense {
+            Sense::Le => ComparisonOp::Le,
+            Sense::Ge => ComparisonOp::Ge,
+            Sense::Eq => ComparisonOp::Eq,
         };
-        let values: Vec<f64> = vars.iter().map(|&v| solution.var_value(v)).collect();
-        let objective = solution.objective() + milp.objective_constant;
-        Ok(MilpSolution {
+        problem.add_constraint(expr, op, row.rhs);
+    }
+    (problem, vars)
+}
+
+/// Reports the incumbent, the bound and the nodes between two slices.
+fn report(milp: &Milp, outcome: &SolveOutcome, seconds: f64, progress: &mut dyn FnMut(&Progress)) {
+    let s = outcome.stats();
+    let incumbent = outcome
+        .solution()
+        .map(|sol| sol.objective() + milp.objective_constant);
+    progress(&Progress {
+        seconds,
+        primal_bound: incumbent,
+        dual_bound: s.best_bound.map(|b| b + milp.objective_constant),
+        nodes: Some(s.nodes_solved),
+    });
+}
+
+/// How the search ended after a slice, or `None` to resume it: proven, or stopped by the
+/// caller, the deadline or the node limit. Any termination reason a later microlp adds is
+/// treated as a slice end, and resumed.
+fn slice_end(
+    outcome: &SolveOutcome,
+    options: &SolveOptions,
+    out_of_time: bool,
+) -> Option<SolveStatus> {
+    if matches!(
+        outcome.termination_reason(),
+        TerminationReason::ProvenOptimal | TerminationReason::MipGap
+    ) {
+        return Some(SolveStatus::Optimal);
+    }
+    let out_of_nodes = options
+        .node_limit
+        .is_some_and(|n| outcome.stats().nodes_solved >= n);
+    if !(options.is_cancelled() || out_of_time || out_of_nodes) {
+        return None;
+    }
+    Some(
+        match (outcome.solution().is_some(), options.is_cancelled()) {
+            (true, _) => SolveStatus::Feasible,
+            (false, true) => SolveStatus::Cancelled,
+            (false, false) if out_of_time => SolveStatus::TimeLimit,
+            (false, false) => SolveStatus::NodeLimit,
+        },
+    )
+}
+
+/// The solution and the search's counts.
+fn finish(
+    milp: &Milp,
+    vars: &[microlp::Variable],
+    outcome: &SolveOutcome,
+    status: SolveStatus,
+    mut stats: SolveStats,
+    started: Instant,
+) -> MilpSolution {
+    let s = outcome.stats();
+    stats.seconds = started.elapsed().as_secs_f64();
+    stats.nodes = Some(s.nodes_solved);
+    stats.lp_iterations = Some(s.lp_iterations);
+    stats.mip_gap = s.gap;
+    let Some(solution) = outcome.solution() else {
+        return MilpSolution {
             status,
-            values: Some(values),
-            objective: Some(objective),
+            values: None,
+            objective: None,
             stats,
             message: None,
-        })
+        };
+    };
+    let values: Vec<f64> = vars.iter().map(|&v| solution.var_value(v)).collect();
+    MilpSolution {
+        status,
+        values: Some(values),
+        objective: Some(solution.objective() + milp.objective_constant),
+        stats,
+        message: None,
     }
 }
 

@@ -33,7 +33,7 @@ pub enum SolverKind {
     Microlp,
     /// HiGHS compiled to WebAssembly (npm `highs`), run by the web app's solve worker. The
     /// core cannot run it by itself: the worker passes its own backend to
-    /// [`crate::solve_with`].
+    /// [`crate::pipeline::solve_with`].
     #[serde(rename = "highs-wasm")]
     HighsWasm,
 }
@@ -187,6 +187,26 @@ impl Default for SolveOptions {
 }
 
 impl SolveOptions {
+    /// Checks a time limit as every front end takes it (the CLI's `--time-limit`, the app's
+    /// panel and JS API): a positive, finite number of seconds. `Err` says why, for the caller
+    /// to prefix with its own name of the option.
+    pub fn check_time_limit(secs: f64) -> Result<f64, String> {
+        if secs.is_finite() && secs > 0.0 {
+            Ok(secs)
+        } else {
+            Err(format!("must be a positive number of seconds, got {secs}"))
+        }
+    }
+
+    /// Checks a relative MIP gap: in [0, 1). `Err` says why, as [`Self::check_time_limit`].
+    pub fn check_mip_gap(gap: f64) -> Result<f64, String> {
+        if gap.is_finite() && (0.0..1.0).contains(&gap) {
+            Ok(gap)
+        } else {
+            Err(format!("must be a relative gap in [0, 1), got {gap}"))
+        }
+    }
+
     /// Whether the caller asked to stop.
     pub fn is_cancelled(&self) -> bool {
         self.cancel
@@ -408,12 +428,10 @@ const MIN_RETRY_SECS: f64 = 0.1;
 /// Checks the options every backend shares (also for backends outside this crate).
 pub fn validate_options(options: &SolveOptions) -> Result<(), SolverError> {
     if let Some(limit) = options.time_limit_secs {
-        if !(limit.is_finite() && limit > 0.0) {
-            return Err(SolverError::InvalidOption {
-                option: "time_limit_secs",
-                reason: format!("must be a positive number of seconds, got {limit}"),
-            });
-        }
+        SolveOptions::check_time_limit(limit).map_err(|reason| SolverError::InvalidOption {
+            option: "time_limit_secs",
+            reason,
+        })?;
     }
     if !(options.mip_rel_gap.is_finite() && options.mip_rel_gap >= 0.0) {
         return Err(SolverError::InvalidOption {

@@ -1,0 +1,264 @@
+//! Where the panels go and what each is given: the menu bar on top, the scene list and the
+//! inspector on the left, the solve and formulation tabs on the right, the timeline at the
+//! bottom and the 3D view in the middle.
+//!
+//! The panels themselves (`crate::ui`, `crate::view3d`) own nothing; this is where the app's
+//! state is lent to them and where what they report (Solve pressed, a group hovered, a box
+//! dragged) comes back into the state.
+
+use eframe::egui::{self, Color32, RichText};
+use glam::DVec3;
+use pickmilp::Plan;
+
+use super::{PickApp, RightTab};
+use crate::document::{files, share, Item};
+use crate::ui::formulation_ui::{self, formulation_ui};
+use crate::ui::inspector::{inspector_ui, planning_ui, scene_list_ui};
+use crate::ui::solve_ui::{plan_summary_ui, solve_settings_ui};
+use crate::ui::timeline::{self, timeline_ui};
+use crate::view3d::{view_toolbar_ui, view_ui, Overlay};
+
+/// Widest a side panel gets (points): the 3D view keeps most of the window.
+const MAX_SIDE_PANEL_POINTS: f32 = 460.0;
+
+impl PickApp {
+    /// Lays the panels out and draws them; returns whether a drag in the 3D view is moving a
+    /// box (the edit has not settled).
+    pub(super) fn panels_ui(&mut self, ui: &mut egui::Ui) -> bool {
+        egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui));
+        egui::Panel::left("scene")
+            .resizable(true)
+            .default_size(300.0)
+            .max_size(MAX_SIDE_PANEL_POINTS)
+            .show(ui, |ui| self.left_ui(ui));
+        egui::Panel::right("solve")
+            .resizable(true)
+            .default_size(360.0)
+            .max_size(MAX_SIDE_PANEL_POINTS)
+            .show(ui, |ui| self.right_ui(ui));
+        egui::Panel::bottom("timeline")
+            .resizable(false)
+            .show(ui, |ui| self.bottom_ui(ui));
+        egui::CentralPanel::default_margins()
+            .show(ui, |ui| self.central_ui(ui))
+            .inner
+    }
+
+    fn menu_ui(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal_wrapped(|ui| {
+            ui.heading(RichText::new("PickMILP").strong());
+            ui.menu_button("Scene", |ui| {
+                ui.menu_button("Presets", |ui| {
+                    for (name, json) in pickmilp::scene::presets::PRESETS {
+                        if ui.button(*name).clicked() {
+                            let _ = self.import(json, &format!("preset {name}"));
+                            ui.close();
+                        }
+                    }
+                });
+                if ui.button("Open…").clicked() {
+                    self.rt.files.open();
+                    ui.close();
+                }
+                if ui.button("Save…").clicked() {
+                    let name = format!("{}.json", files::file_stem(&self.scene.name));
+                    self.rt.files.save(&name, self.scene.to_json());
+                    ui.close();
+                }
+                if ui.button("Copy share link").clicked() {
+                    let link = share::share_link(&self.scene.to_json());
+                    ui.ctx().copy_text(link);
+                    self.notify("share link copied to the clipboard".into(), false);
+                    ui.close();
+                }
+            });
+            let can_undo = self.rt.history.can_undo(&self.scene);
+            if ui
+                .add_enabled(can_undo, egui::Button::new("Undo"))
+                .on_hover_text("Ctrl+Z")
+                .clicked()
+            {
+                self.rt.history.undo(&mut self.scene);
+            }
+            let can_redo = self.rt.history.can_redo();
+            if ui
+                .add_enabled(can_redo, egui::Button::new("Redo"))
+                .on_hover_text("Ctrl+Shift+Z")
+                .clicked()
+            {
+                self.rt.history.redo(&mut self.scene);
+            }
+            ui.separator();
+            ui.label(RichText::new(&self.scene.name).strong());
+            if let Some(n) = &self.rt.notice {
+                ui.separator();
+                let color = if n.is_error {
+                    Color32::RED
+                } else {
+                    ui.visuals().text_color()
+                };
+                ui.colored_label(color, &n.text);
+            }
+        });
+    }
+
+    fn left_ui(&mut self, ui: &mut egui::Ui) {
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            if !self.scene.description.is_empty() {
+                ui.label(RichText::new(&self.scene.description).italics());
+                ui.separator();
+            }
+            let problem = self
+                .rt
+                .error
+                .as_ref()
+                .and_then(|e| Item::from_field(&e.field));
+            scene_list_ui(ui, &mut self.scene, &mut self.selection, problem);
+            ui.separator();
+            inspector_ui(ui, &mut self.scene, self.selection, self.rt.error.as_ref());
+            ui.separator();
+            egui::CollapsingHeader::new("Planning and workspace")
+                .default_open(true)
+                .show(ui, |ui| {
+                    planning_ui(ui, &mut self.scene);
+                });
+            if let Some(e) = &self.rt.error {
+                ui.separator();
+                ui.colored_label(
+                    Color32::RED,
+                    format!("Problem: the scene is invalid — {}: {}", e.field, e.message),
+                );
+                ui.label(
+                    RichText::new(
+                        "Solving and the regions use the last valid scene until this is fixed.",
+                    )
+                    .small(),
+                );
+            }
+        });
+    }
+
+    fn right_ui(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            ui.selectable_value(&mut self.right_tab, RightTab::Solve, "Plan");
+            ui.selectable_value(&mut self.right_tab, RightTab::Formulation, "Formulation");
+        });
+        ui.separator();
+        egui::ScrollArea::vertical().show(ui, |ui| match self.right_tab {
+            RightTab::Solve => {
+                let running = self.rt.solve.as_ref().map(|(r, _)| r);
+                let valid = self.rt.error.is_none();
+                let actions = solve_settings_ui(ui, &mut self.settings, running, valid);
+                if actions.solve {
+                    let settings = self.settings.clone();
+                    if let Err(e) = self.start_solve(ui.ctx(), settings) {
+                        self.notify(e, true);
+                    }
+                }
+                if actions.cancel {
+                    self.cancel_solve();
+                }
+                if let Some(shown) = &self.shown {
+                    ui.separator();
+                    plan_summary_ui(ui, &shown.plan, shown.scene != self.scene);
+                }
+            }
+            RightTab::Formulation => {
+                let step = self
+                    .current_plan()
+                    .and_then(|p| timeline::frame_at(p, self.playback.t_secs).map(|f| (p, f.step)));
+                let scene = self.rt.valid.clone().unwrap_or_else(|| self.scene.clone());
+                let f = self.formulation();
+                let response = formulation_ui(ui, &scene, f, step);
+                self.rt.highlight = response.hovered;
+            }
+        });
+    }
+
+    fn bottom_ui(&mut self, ui: &mut egui::Ui) {
+        let Some(plan) = self.current_plan().cloned() else {
+            let text = match &self.shown {
+                Some(s) if s.plan.verified => {
+                    "The plan belongs to an earlier version of the scene: press Solve again."
+                }
+                Some(_) => "No verified plan to play.",
+                None => "Press Solve to plan; the timeline of the plan appears here.",
+            };
+            ui.label(RichText::new(text).weak());
+            return;
+        };
+        timeline_ui(ui, &plan, &self.scene, &mut self.playback);
+    }
+
+    /// The 3D view with its toolbar, and everything it shows besides the scene.
+    fn central_ui(&mut self, ui: &mut egui::Ui) -> bool {
+        view_toolbar_ui(ui, &mut self.view, &self.scene);
+        let plan = self.current_plan();
+        let frame = plan.and_then(|p| timeline::frame_at(p, self.playback.t_secs));
+        let paths = plan
+            .map(|p| gripper_paths(p, self.scene.end_effectors.len()))
+            .unwrap_or_default();
+        let (highlight_items, highlight_pairs) = match self.rt.highlight {
+            Some(g) => formulation_ui::highlight(g, &self.scene),
+            None => (vec![], vec![]),
+        };
+        let overlay = Overlay {
+            problem: self.problem(),
+            reason_items: self.reason_items(),
+            formulation: self
+                .rt
+                .formulation
+                .as_ref()
+                .and_then(|(_, _, f)| f.as_ref().ok()),
+            frame,
+            paths,
+            highlight_items,
+            highlight_pairs,
+            wgpu: self.rt.wgpu,
+        };
+        let response = view_ui(
+            ui,
+            &mut self.view,
+            &mut self.rt.view,
+            &mut self.scene,
+            &mut self.selection,
+            &overlay,
+        );
+        self.rt.view_rect = response.rect;
+        response.dragging
+    }
+
+    /// The box the validator complains about, and its message.
+    fn problem(&self) -> Option<(Item, String)> {
+        self.rt.error.as_ref().and_then(|e| {
+            Item::from_field(&e.field).map(|i| (i, format!("{}: {}", e.field, e.message)))
+        })
+    }
+
+    /// The boxes the shown plan's "why no plan" reasons name, if it belongs to this scene.
+    fn reason_items(&self) -> Vec<Item> {
+        self.shown
+            .as_ref()
+            .filter(|s| s.scene == self.scene)
+            .map(|s| {
+                s.plan
+                    .reasons
+                    .iter()
+                    .flat_map(|r| r.objects.iter().copied().map(Item::from_object))
+                    .collect()
+            })
+            .unwrap_or_default()
+    }
+}
+
+/// Each of the `grippers`' positions through the plan's steps.
+fn gripper_paths(plan: &Plan, grippers: usize) -> Vec<Vec<DVec3>> {
+    (0..grippers)
+        .map(|i| {
+            plan.steps
+                .iter()
+                .filter_map(|s| s.end_effectors.get(i).map(|e| e.position))
+                .collect()
+        })
+        .collect()
+}

@@ -1,0 +1,228 @@
+//! The app: its state, what is saved between sessions, and how one frame goes.
+//!
+//! State that describes the user's work (the scene, the view, the solve settings, the plan and
+//! the playhead) derives serde and is saved by eframe every second and on exit, so a reload or
+//! a restart restores it. Everything that only lives while the app runs (the undo history,
+//! the running solve, the cached model) sits in [`Runtime`].
+//!
+//! [`PickApp`] is the one place that owns state; the layers below it (the document, the
+//! solve, the 3D view, the panels) get what they need as arguments. Its parts, each an
+//! `impl PickApp`: `layout` (where the panels go and what they are given), `solve_flow` (a
+//! solve from Solve to its plan), `import` (scenes coming in, and the default one), `derived`
+//! (validation and the cached model), `shortcuts` (the keyboard).
+
+use eframe::egui;
+use pickmilp::formulation::Formulation;
+use pickmilp::milp::Group;
+use pickmilp::{ModelOptions, Plan, Scene, SceneError};
+use serde::{Deserialize, Serialize};
+
+mod derived;
+mod import;
+mod layout;
+mod shortcuts;
+mod solve_flow;
+
+pub use import::default_scene;
+
+use crate::document::files::Files;
+use crate::document::{History, Item};
+use crate::solve::job::{self, SolveSettings};
+use crate::solve::runner::{RunningSolve, WorkerPool};
+use crate::ui::timeline::{self, Playback};
+use crate::view3d::camera::ViewPreset;
+use crate::view3d::render::SceneRenderer;
+use crate::view3d::{ViewOptions, ViewRuntime};
+
+/// How often the work is saved (s): a crash loses at most this much.
+const AUTOSAVE_INTERVAL_SECS: u64 = 1;
+/// Longest frame time the playhead advances by (s), so that a stall does not jump the plan.
+const MAX_FRAME_DT_SECS: f64 = 0.1;
+/// Repaint interval while a solve runs (s), for the elapsed time.
+const SOLVE_REPAINT_SECS: f64 = 0.1;
+
+/// The tabs of the right panel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum RightTab {
+    /// Solve settings and results.
+    Solve,
+    /// The teaching panel.
+    Formulation,
+}
+
+/// A plan and the scene it was solved for (to tell when it is stale).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ShownPlan {
+    /// The plan, as the core returned it.
+    pub plan: Plan,
+    /// The scene it belongs to.
+    pub scene: Scene,
+}
+
+/// A message in the status line.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Notice {
+    /// The text.
+    pub text: String,
+    /// Whether it reports a problem.
+    pub is_error: bool,
+}
+
+/// What a finished solve reports to whoever asked for it (the button or the JS API).
+pub type SolveResult = Result<Plan, String>;
+
+/// The state that lives only while the app runs.
+#[derive(Default)]
+pub struct Runtime {
+    /// Undo / redo.
+    pub history: History,
+    /// The last valid version of the working scene.
+    pub valid: Option<Scene>,
+    /// Why the working scene is invalid, if it is.
+    pub error: Option<SceneError>,
+    /// The working scene as last validated.
+    validated: Option<Scene>,
+    /// The model of `valid` for the current settings.
+    formulation: Option<(Scene, ModelOptions, Result<Formulation, SceneError>)>,
+    /// The solve in progress and the scene it solves.
+    pub solve: Option<(RunningSolve, Scene)>,
+    workers: WorkerPool,
+    files: Files,
+    view: ViewRuntime,
+    /// The status line.
+    pub notice: Option<Notice>,
+    highlight: Option<Group>,
+    /// Whether the 3D view can draw with wgpu.
+    pub wgpu: bool,
+    /// Frames painted so far.
+    pub frames: u64,
+    /// Results of finished solves not yet collected by their requester.
+    pub finished: Vec<SolveResult>,
+    /// Where the 3D view was drawn last frame (points).
+    pub view_rect: Option<egui::Rect>,
+}
+
+/// The PickMILP app.
+#[derive(Serialize, Deserialize)]
+#[serde(default)]
+pub struct PickApp {
+    /// The working scene (possibly invalid while being edited).
+    pub scene: Scene,
+    /// What the 3D view shows.
+    pub view: ViewOptions,
+    /// The solve panel's settings.
+    pub settings: SolveSettings,
+    /// The selected box.
+    pub selection: Option<Item>,
+    /// The playhead.
+    pub playback: Playback,
+    /// The right panel's tab.
+    pub right_tab: RightTab,
+    /// The plan on screen.
+    pub shown: Option<ShownPlan>,
+    /// Runtime-only state.
+    #[serde(skip)]
+    pub rt: Runtime,
+}
+
+impl Default for PickApp {
+    fn default() -> Self {
+        let scene = default_scene();
+        let mut view = ViewOptions::default();
+        view.camera.fit(
+            ViewPreset::Isometric,
+            scene.workspace.min.as_vec3(),
+            scene.workspace.max.as_vec3(),
+        );
+        Self {
+            scene,
+            view,
+            settings: SolveSettings::default(),
+            selection: None,
+            playback: Playback::default(),
+            right_tab: RightTab::Solve,
+            shown: None,
+            rt: Runtime::default(),
+        }
+    }
+}
+
+impl PickApp {
+    /// Creates the app, restoring the last session when there is one.
+    pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
+        let mut app: PickApp = cc
+            .storage
+            .and_then(|s| eframe::get_value(s, eframe::APP_KEY))
+            .unwrap_or_default();
+        if let Some(render_state) = &cc.wgpu_render_state {
+            SceneRenderer::install(render_state);
+            app.rt.wgpu = true;
+        }
+        if !job::solver_available(app.settings.solver) {
+            app.settings.solver = job::default_solver();
+        }
+        app.rt.workers.warm_up(&cc.egui_ctx);
+        cc.egui_ctx.set_theme(egui::Theme::Light);
+        app
+    }
+
+    /// A fresh app on the default scene (tests, and the first start).
+    pub fn fresh(wgpu: bool) -> Self {
+        let mut app = PickApp::default();
+        app.rt.wgpu = wgpu;
+        app
+    }
+
+    /// Puts `text` in the status line, red if `is_error`.
+    pub fn notify(&mut self, text: String, is_error: bool) {
+        self.rt.notice = Some(Notice { text, is_error });
+    }
+
+    /// One frame of the whole app, outside eframe (tests call this through the harness):
+    /// news from the solve and the files, the keyboard, the panels, then what follows from
+    /// the edits (validation, undo history, the model) and the playhead.
+    pub fn frame_ui(&mut self, ui: &mut egui::Ui) {
+        self.rt.frames += 1;
+        let ctx = ui.ctx().clone();
+        self.poll_solve();
+        self.file_events(&ctx);
+        self.shortcuts(&ctx);
+        if let Some(s) = self.selection {
+            if !s.exists(&self.scene) {
+                self.selection = None;
+            }
+        }
+        let dragging = self.panels_ui(ui);
+        self.revalidate();
+        let pointer_down = ctx.input(|i| i.pointer.any_down());
+        self.rt
+            .history
+            .observe(&self.scene, !dragging && !pointer_down);
+        self.refresh_formulation(dragging);
+
+        let dt = f64::from(ctx.input(|i| i.stable_dt)).min(MAX_FRAME_DT_SECS);
+        if let Some(duration) = self.current_plan().map(timeline::duration_secs) {
+            self.playback.advance(dt, duration);
+            if self.playback.playing {
+                ctx.request_repaint();
+            }
+        }
+        if self.rt.solve.is_some() {
+            ctx.request_repaint_after(std::time::Duration::from_secs_f64(SOLVE_REPAINT_SECS));
+        }
+    }
+}
+
+impl eframe::App for PickApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        self.frame_ui(ui);
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, eframe::APP_KEY, self);
+    }
+
+    fn auto_save_interval(&self) -> std::time::Duration {
+        std::time::Duration::from_secs(AUTOSAVE_INTERVAL_SECS)
+    }
+}

@@ -1,0 +1,124 @@
+//! Scenes in links: the scene's JSON, base64url-encoded, in the URL fragment
+//! (`#scene=…`), so that a link opens the layout it was made from and nothing is sent to a
+//! server.
+
+/// Where the native app's share links point: the address `cargo xtask serve` serves.
+pub const LOCAL_SERVE_URL: &str = "http://127.0.0.1:8080/";
+
+/// The fragment's key.
+pub const FRAGMENT_KEY: &str = "scene=";
+
+/// Longest fragment accepted (characters): a link cannot make the app allocate without bound.
+pub const MAX_FRAGMENT_CHARS: usize = 256 * 1024;
+
+const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_";
+
+/// Base64url without padding.
+pub fn encode(bytes: &[u8]) -> String {
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let n = chunk
+            .iter()
+            .enumerate()
+            .fold(0u32, |acc, (i, b)| acc | u32::from(*b) << (16 - 8 * i));
+        for i in 0..=chunk.len() {
+            out.push(ALPHABET[(n >> (18 - 6 * i) & 63) as usize] as char);
+        }
+    }
+    out
+}
+
+/// Decodes [`encode`]; `None` for anything that is not base64url.
+pub fn decode(text: &str) -> Option<Vec<u8>> {
+    let mut out = Vec::with_capacity(text.len() * 3 / 4);
+    let mut acc = 0u32;
+    let mut bits = 0;
+    for c in text.bytes() {
+        let v = ALPHABET.iter().position(|a| *a == c)? as u32;
+        acc = acc << 6 | v;
+        bits += 6;
+        if bits >= 8 {
+            bits -= 8;
+            out.push((acc >> bits & 0xff) as u8);
+        }
+    }
+    Some(out)
+}
+
+/// The fragment (without `#`) that carries `scene_json`.
+pub fn fragment(scene_json: &str) -> String {
+    format!("{FRAGMENT_KEY}{}", encode(scene_json.as_bytes()))
+}
+
+/// The scene JSON a fragment carries: `Ok(None)` when the fragment has no scene, an error
+/// naming the problem when it has a broken one.
+pub fn scene_from_fragment(fragment: &str) -> Result<Option<String>, String> {
+    let fragment = fragment.trim_start_matches('#');
+    let Some(data) = fragment.strip_prefix(FRAGMENT_KEY) else {
+        return Ok(None);
+    };
+    if data.len() > MAX_FRAGMENT_CHARS {
+        return Err(format!(
+            "the link's scene is {} characters long; at most {MAX_FRAGMENT_CHARS} are accepted",
+            data.len()
+        ));
+    }
+    let bytes = decode(data).ok_or("the link's scene is not valid base64url")?;
+    String::from_utf8(bytes)
+        .map(Some)
+        .map_err(|_| "the link's scene is not UTF-8 text".to_owned())
+}
+
+/// A link that opens `scene_json` in the web app.
+pub fn share_link(scene_json: &str) -> String {
+    format!("{}#{}", page_url(), fragment(scene_json))
+}
+
+/// The web app's address: natively the local server's, in the browser the page's own.
+#[cfg(not(target_arch = "wasm32"))]
+fn page_url() -> String {
+    LOCAL_SERVE_URL.to_owned()
+}
+
+/// The web app's address: natively the local server's, in the browser the page's own.
+#[cfg(target_arch = "wasm32")]
+fn page_url() -> String {
+    web_sys::window()
+        .and_then(|w| {
+            let l = w.location();
+            Some(format!("{}{}", l.origin().ok()?, l.pathname().ok()?))
+        })
+        .unwrap_or_else(|| LOCAL_SERVE_URL.to_owned())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trips_every_length() {
+        for n in 0..20 {
+            let bytes: Vec<u8> = (0..n).map(|i| (i * 37 + 11) as u8).collect();
+            assert_eq!(
+                decode(&encode(&bytes)).as_deref(),
+                Some(&bytes[..]),
+                "length {n}"
+            );
+        }
+        assert_eq!(encode(b"Man"), "TWFu");
+        assert_eq!(encode(b"Ma"), "TWE");
+    }
+
+    #[test]
+    fn fragments_carry_scenes_and_reject_garbage() {
+        let json = r#"{"format":"pickmilp-scene/1"}"#;
+        assert_eq!(
+            scene_from_fragment(&format!("#{}", fragment(json))),
+            Ok(Some(json.to_owned()))
+        );
+        assert_eq!(scene_from_fragment("#other"), Ok(None));
+        assert!(scene_from_fragment("#scene=***").is_err());
+        let huge = format!("scene={}", "A".repeat(MAX_FRAGMENT_CHARS + 1));
+        assert!(scene_from_fragment(&huge).is_err());
+    }
+}

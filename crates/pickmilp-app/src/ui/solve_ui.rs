@@ -1,0 +1,262 @@
+//! The solve panel: model, solver and limits; Solve and Cancel; live progress; the stats and
+//! the verifier's verdict of the last solve; and why there is no plan, when there is none.
+
+use eframe::egui::{self, Color32, RichText};
+use pickmilp::{Model, Plan, SolveStatus, SolverKind};
+
+use crate::solve::job::{self, SolveSettings, MAX_TIME_LIMIT_SECS};
+use crate::solve::runner::RunningSolve;
+
+/// What the user asked for in the panel this frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SolveActions {
+    /// Solve was pressed.
+    pub solve: bool,
+    /// Cancel was pressed.
+    pub cancel: bool,
+}
+
+/// Backends this build offers.
+pub fn available_solvers() -> Vec<SolverKind> {
+    [
+        SolverKind::Highs,
+        SolverKind::HighsWasm,
+        SolverKind::Microlp,
+    ]
+    .into_iter()
+    .filter(|s| job::solver_available(*s))
+    .collect()
+}
+
+/// The model choices: the paper's three in this project's reading, and the Hard models with
+/// their own equations as printed (the Baseline has none of its own that we read differently).
+const MODELS: [(Model, bool, &str); 5] = [
+    (Model::Baseline, false, "Baseline"),
+    (Model::Hard, false, "Hard"),
+    (Model::HardSoft, false, "Hard+Soft"),
+    (Model::Hard, true, "Hard, Eqs. (31)–(32) as printed"),
+    (
+        Model::HardSoft,
+        true,
+        "Hard+Soft, Eqs. (31)–(33) as printed",
+    ),
+];
+
+fn model_label(settings: &SolveSettings) -> &'static str {
+    MODELS
+        .iter()
+        .find(|(m, p, _)| *m == settings.model && *p == settings.printed_hard)
+        .map_or("?", |(_, _, l)| l)
+}
+
+/// The settings and the Solve / Cancel buttons.
+pub fn solve_settings_ui(
+    ui: &mut egui::Ui,
+    settings: &mut SolveSettings,
+    running: Option<&RunningSolve>,
+    scene_valid: bool,
+) -> SolveActions {
+    model_and_solver_ui(ui, settings);
+    limits_ui(ui, settings);
+    let actions = buttons_ui(ui, running.is_none(), scene_valid);
+    if let Some(run) = running {
+        progress_ui(ui, run);
+    }
+    actions
+}
+
+/// The model and the backend.
+fn model_and_solver_ui(ui: &mut egui::Ui, settings: &mut SolveSettings) {
+    egui::ComboBox::from_label("Model")
+        .selected_text(model_label(settings))
+        .show_ui(ui, |ui| {
+            for (model, printed_hard, label) in MODELS {
+                let selected = settings.model == model && settings.printed_hard == printed_hard;
+                if ui.selectable_label(selected, label).clicked() {
+                    settings.model = model;
+                    settings.printed_hard = printed_hard;
+                }
+            }
+        });
+    egui::ComboBox::from_label("Solver")
+        .selected_text(settings.solver.name())
+        .show_ui(ui, |ui| {
+            for s in available_solvers() {
+                ui.selectable_value(&mut settings.solver, s, s.name());
+            }
+        });
+}
+
+/// The time limit and the fast exact mode.
+fn limits_ui(ui: &mut egui::Ui, settings: &mut SolveSettings) {
+    ui.horizontal(|ui| {
+        let l = ui.label("Time limit");
+        ui.add(
+            egui::DragValue::new(&mut settings.time_limit_secs)
+                .range(0.5..=MAX_TIME_LIMIT_SECS)
+                .speed(0.5)
+                .suffix(" s"),
+        )
+        .labelled_by(l.id);
+    });
+    ui.add_enabled_ui(!settings.printed_hard, |ui| {
+        ui.checkbox(&mut settings.fast, "Fast exact mode")
+            .on_hover_text(
+                "Tightened bounds, a constructive plan as MIP start and the horizon cut to its \
+                 completion; the optimum is the same as without. The printed Hard models always solve plain.",
+            );
+    });
+}
+
+/// Solve (when no solve runs and the scene is valid) and Cancel (while one runs).
+fn buttons_ui(ui: &mut egui::Ui, idle: bool, scene_valid: bool) -> SolveActions {
+    let mut actions = SolveActions::default();
+    ui.horizontal(|ui| {
+        if ui
+            .add_enabled(
+                idle && scene_valid,
+                egui::Button::new(RichText::new("Solve").strong()),
+            )
+            .on_disabled_hover_text(if scene_valid {
+                "A solve is running"
+            } else {
+                "Fix the scene first"
+            })
+            .clicked()
+        {
+            actions.solve = true;
+        }
+        if ui.add_enabled(!idle, egui::Button::new("Cancel")).clicked() {
+            actions.cancel = true;
+        }
+    });
+    actions
+}
+
+/// The running solve: its solver and time, and the backend's latest bounds and node count.
+fn progress_ui(ui: &mut egui::Ui, run: &RunningSolve) {
+    ui.horizontal(|ui| {
+        ui.spinner();
+        ui.label(format!(
+            "{}solving with {}: {:.1} s",
+            if run.cancel_requested {
+                "cancelling, "
+            } else {
+                ""
+            },
+            run.request.settings.solver.name(),
+            run.elapsed_secs()
+        ));
+    });
+    if let Some(p) = run.progress {
+        let fmt = |v: Option<f64>| v.map_or("–".to_owned(), |v| format!("{v:.4}"));
+        ui.label(format!(
+            "incumbent {} · bound {}",
+            fmt(p.primal_bound),
+            fmt(p.dual_bound)
+        ));
+        if let (Some(pb), Some(db)) = (p.primal_bound, p.dual_bound) {
+            let gap = (pb - db).abs() / pb.abs().max(1e-9);
+            ui.label(format!("gap {:.1} %", gap * 100.0));
+        }
+        if let Some(n) = p.nodes {
+            ui.label(format!("{n} nodes"));
+        }
+    }
+}
+
+/// The outcome of the last solve.
+pub fn plan_summary_ui(ui: &mut egui::Ui, plan: &Plan, stale: bool) {
+    verdict_ui(ui, plan, stale);
+    stats_ui(ui, plan);
+    for v in plan.violations.iter().take(8) {
+        ui.colored_label(Color32::RED, format!("- {v}"));
+    }
+    if !plan.reasons.is_empty() {
+        ui.strong("Why there is no plan");
+        for r in &plan.reasons {
+            ui.colored_label(Color32::from_rgb(180, 30, 30), format!("• {}", r.message));
+        }
+    }
+    if let Some(m) = &plan.message {
+        ui.label(format!("backend: {m}"));
+    }
+}
+
+/// The verdict in colour, what solved which model, and the objective of a verified plan.
+fn verdict_ui(ui: &mut egui::Ui, plan: &Plan, stale: bool) {
+    let (text, color) = match (plan.status, plan.verified) {
+        (_, true) if stale => (
+            "plan of an earlier version of the scene (stale)",
+            Color32::from_rgb(200, 120, 0),
+        ),
+        (SolveStatus::Optimal, true) => ("optimal plan, verified", Color32::from_rgb(0, 140, 60)),
+        (_, true) => (
+            "feasible plan, verified (not proven optimal)",
+            Color32::from_rgb(0, 120, 160),
+        ),
+        (s, false) if s.has_solution() => ("the solver's answer FAILED verification", Color32::RED),
+        (SolveStatus::Infeasible, false) => ("no plan exists for this scene", Color32::RED),
+        (_, false) => ("no plan", Color32::RED),
+    };
+    ui.colored_label(color, RichText::new(text).strong());
+    ui.label(format!(
+        "status {} · {} · {}{}",
+        plan.status.name(),
+        plan.solver.name(),
+        plan.model.name(),
+        if plan.printed_hard {
+            " (as printed)"
+        } else {
+            ""
+        }
+    ));
+    if plan.verified {
+        if let (Some(done), Some(jt), Some(jd)) = (plan.completion_secs(), plan.j_time, plan.j_dist)
+        {
+            ui.label(format!(
+                "all placed at {done:.2} s · J_time {jt:.4} · J_dist {jd:.4}"
+            ));
+        }
+    }
+}
+
+/// The model's size and the solve's statistics.
+fn stats_ui(ui: &mut egui::Ui, plan: &Plan) {
+    let s = &plan.stats;
+    let opt = |v: Option<u64>| v.map_or("–".to_owned(), |v| v.to_string());
+    egui::Grid::new("solve stats")
+        .num_columns(2)
+        .show(ui, |ui| {
+            for (k, v) in [
+                (
+                    "binaries",
+                    format!(
+                        "{}{}",
+                        s.binaries,
+                        s.binaries_presolved
+                            .map_or(String::new(), |b| format!(" ({b} after presolve)"))
+                    ),
+                ),
+                ("continuous", s.continuous.to_string()),
+                ("rows", s.constraints.to_string()),
+                ("nodes", opt(s.nodes)),
+                ("LP iterations", opt(s.lp_iterations)),
+                ("seconds", format!("{:.2}", s.seconds)),
+                (
+                    "first plan after",
+                    s.first_plan_seconds
+                        .map_or("–".to_owned(), |t| format!("{t:.2} s")),
+                ),
+                (
+                    "MIP gap",
+                    s.mip_gap
+                        .map_or("–".to_owned(), |g| format!("{:.2} %", g * 100.0)),
+                ),
+            ] {
+                ui.label(k);
+                ui.label(v);
+                ui.end_row();
+            }
+        });
+}

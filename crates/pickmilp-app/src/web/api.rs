@@ -1,0 +1,273 @@
+//! The JS API on `window.pickmilp`: `version`, `loadScene(json)`, `scene()`, `solve(opts)`
+//! (a promise of the plan's JSON), `plan()` and `frameCount()`.
+//!
+//! The API's functions run outside the app's frame, so they only queue commands and read what
+//! the app last published, in state shared through a thread local; the app takes the commands
+//! at its next frame ([`before_frame`]) and publishes after it ([`after_frame`]).
+
+use std::cell::RefCell;
+use std::collections::VecDeque;
+
+use eframe::egui;
+use pickmilp::solver::SolveOptions;
+use pickmilp::{Model, Plan, Scene, SolverKind};
+use wasm_bindgen::prelude::*;
+
+use crate::app::PickApp;
+use crate::document::files::MAX_SCENE_FILE_BYTES;
+use crate::solve::job::{self, SolveSettings, MAX_TIME_LIMIT_SECS};
+
+/// What the JS API asked for, done by the app at its next frame.
+enum Command {
+    Load(String),
+    Solve {
+        settings: SolveSettings,
+        resolve: js_sys::Function,
+        reject: js_sys::Function,
+    },
+}
+
+/// State shared between the app and the JS API's functions.
+#[derive(Default)]
+struct Shared {
+    installed: bool,
+    scene: Option<Scene>,
+    scene_json: String,
+    plan: Option<Plan>,
+    plan_json: Option<String>,
+    settings: SolveSettings,
+    frames: u64,
+    commands: Vec<Command>,
+    waiting: VecDeque<(js_sys::Function, js_sys::Function)>,
+}
+
+thread_local! {
+    static SHARED: RefCell<Shared> = RefCell::new(Shared::default());
+}
+
+/// A JavaScript `Error` with `message`.
+fn js_error(message: &str) -> JsValue {
+    js_sys::Error::new(message).into()
+}
+
+/// Before the app's frame: install the API once and do what the API asked for.
+pub(super) fn before_frame(app: &mut PickApp, ctx: &egui::Context) {
+    let first = SHARED.with(|s| !s.borrow().installed);
+    if first {
+        if let Err(e) = install(ctx) {
+            web_sys::console::error_1(&e);
+        }
+        SHARED.with(|s| s.borrow_mut().installed = true);
+    }
+    let commands = SHARED.with(|s| std::mem::take(&mut s.borrow_mut().commands));
+    for command in commands {
+        match command {
+            Command::Load(json) => {
+                let _ = app.import(&json, "the scene from JavaScript");
+            }
+            Command::Solve {
+                settings,
+                resolve,
+                reject,
+            } => match app.start_solve(ctx, settings) {
+                Ok(()) => SHARED.with(|s| s.borrow_mut().waiting.push_back((resolve, reject))),
+                Err(e) => {
+                    let _ = reject.call1(&JsValue::NULL, &js_error(&e));
+                }
+            },
+        }
+    }
+}
+
+/// After the app's frame: publish the scene, the plan and the frame count, and settle the
+/// promises of finished solves.
+pub(super) fn after_frame(app: &mut PickApp) {
+    let finished: Vec<Result<Plan, String>> = std::mem::take(&mut app.rt.finished);
+    SHARED.with(|s| {
+        let mut s = s.borrow_mut();
+        if s.scene.as_ref() != Some(&app.scene) {
+            s.scene_json = app.scene.to_json();
+            s.scene = Some(app.scene.clone());
+        }
+        let shown = app.shown.as_ref().map(|p| &p.plan).filter(|p| p.verified);
+        if s.plan.as_ref() != shown {
+            // Serialised only when it changes, not every frame.
+            s.plan_json = shown.map(Plan::to_json);
+            s.plan = shown.cloned();
+        }
+        s.settings = app.settings.clone();
+        s.frames = app.rt.frames;
+        for result in finished {
+            let Some((resolve, reject)) = s.waiting.pop_front() else {
+                continue;
+            };
+            let _ = match result {
+                Ok(plan) => resolve.call1(&JsValue::NULL, &JsValue::from_str(&plan.to_json())),
+                Err(e) => reject.call1(&JsValue::NULL, &js_error(&e)),
+            };
+        }
+    });
+}
+
+/// The settings `solve(opts)` asks for: `base` (the panel's) with what `opts` sets of
+/// `model`, `solver`, `timeLimitSecs`, `printedHard` and `fast`; an error names a bad option.
+fn settings_from(opts: &JsValue, base: &SolveSettings) -> Result<SolveSettings, String> {
+    let mut settings = base.clone();
+    if opts.is_undefined() || opts.is_null() {
+        return Ok(settings);
+    }
+    if !opts.is_object() {
+        return Err("solve(opts): opts must be an object".into());
+    }
+    let get = |key: &str| {
+        js_sys::Reflect::get(opts, &JsValue::from_str(key)).unwrap_or(JsValue::UNDEFINED)
+    };
+    let model = get("model");
+    if !model.is_undefined() {
+        let name = model
+            .as_string()
+            .ok_or("solve(opts): opts.model must be a string")?;
+        settings.model = Model::from_name(&name).ok_or_else(|| {
+            format!("solve(opts): opts.model: unknown model '{name}' (baseline, hard, hard-soft)")
+        })?;
+    }
+    let solver = get("solver");
+    if !solver.is_undefined() {
+        let name = solver
+            .as_string()
+            .ok_or("solve(opts): opts.solver must be a string")?;
+        let kind = SolverKind::from_name(&name)
+            .ok_or_else(|| format!("solve(opts): opts.solver: unknown solver '{name}'"))?;
+        if !job::solver_available(kind) {
+            return Err(format!(
+                "solve(opts): opts.solver: {name} is not available in the browser"
+            ));
+        }
+        settings.solver = kind;
+    }
+    let limit = get("timeLimitSecs");
+    if !limit.is_undefined() {
+        let secs = limit
+            .as_f64()
+            .ok_or("solve(opts): opts.timeLimitSecs must be a number")?;
+        SolveOptions::check_time_limit(secs)
+            .map_err(|why| format!("solve(opts): opts.timeLimitSecs {why}"))?;
+        if secs > MAX_TIME_LIMIT_SECS {
+            return Err(format!(
+                "solve(opts): opts.timeLimitSecs must be at most {MAX_TIME_LIMIT_SECS} s, got {secs}"
+            ));
+        }
+        settings.time_limit_secs = secs;
+    }
+    for (key, field) in [
+        ("printedHard", &mut settings.printed_hard),
+        ("fast", &mut settings.fast),
+    ] {
+        let v = get(key);
+        if !v.is_undefined() {
+            *field = v
+                .as_bool()
+                .ok_or_else(|| format!("solve(opts): opts.{key} must be a boolean"))?;
+        }
+    }
+    Ok(settings)
+}
+
+/// Sets `window.pickmilp` to the API object. Its functions live as long as the page (the
+/// closures are handed to JavaScript's garbage collector).
+fn install(ctx: &egui::Context) -> Result<(), JsValue> {
+    let window = web_sys::window().ok_or_else(|| js_error("no window"))?;
+    let api = js_sys::Object::new();
+    let set =
+        |name: &str, value: &JsValue| js_sys::Reflect::set(&api, &JsValue::from_str(name), value);
+    set("version", &JsValue::from_str(env!("CARGO_PKG_VERSION")))?;
+    set("loadScene", &load_scene_fn(ctx))?;
+    set("scene", &scene_fn())?;
+    set("solve", &solve_fn(ctx))?;
+    set("plan", &plan_fn())?;
+    set("frameCount", &frame_count_fn())?;
+    js_sys::Reflect::set(&window, &JsValue::from_str("pickmilp"), &api)?;
+    Ok(())
+}
+
+/// `loadScene(json)`: validates the scene at the call (a bad one throws) and queues it for the
+/// app's next frame.
+fn load_scene_fn(ctx: &egui::Context) -> JsValue {
+    let repaint = ctx.clone();
+    Closure::<dyn Fn(JsValue) -> Result<(), JsValue>>::new(move |json: JsValue| {
+        let text = json
+            .as_string()
+            .ok_or_else(|| js_error("loadScene(json): json must be a string"))?;
+        let limit = MAX_SCENE_FILE_BYTES as usize;
+        if text.len() > limit {
+            return Err(js_error(&format!(
+                "loadScene: the scene is {} bytes; scenes are at most {limit}",
+                text.len()
+            )));
+        }
+        // Validated here, so that a bad scene throws at the call; the app takes it at its
+        // next frame, and only then does scene() return it (it returns the app's scene).
+        Scene::from_json(&text).map_err(|e| js_error(&format!("loadScene: {e}")))?;
+        SHARED.with(|s| {
+            let mut s = s.borrow_mut();
+            // Only the last scene loaded before the next frame counts: a loop of calls
+            // cannot queue without bound.
+            s.commands.retain(|c| !matches!(c, Command::Load(_)));
+            s.commands.push(Command::Load(text));
+        });
+        repaint.request_repaint();
+        Ok(())
+    })
+    .into_js_value()
+}
+
+/// `scene()`: the app's scene as JSON.
+fn scene_fn() -> JsValue {
+    Closure::<dyn Fn() -> String>::new(|| SHARED.with(|s| s.borrow().scene_json.clone()))
+        .into_js_value()
+}
+
+/// `solve(opts)`: a promise, queued for the app's next frame, that settles when the solve
+/// ends; options it cannot read reject at once.
+fn solve_fn(ctx: &egui::Context) -> JsValue {
+    let repaint = ctx.clone();
+    Closure::<dyn Fn(JsValue) -> js_sys::Promise>::new(move |opts: JsValue| {
+        let base = SHARED.with(|s| s.borrow().settings.clone());
+        let parsed = settings_from(&opts, &base);
+        let repaint = repaint.clone();
+        js_sys::Promise::new(&mut move |resolve, reject| match &parsed {
+            Ok(settings) => {
+                SHARED.with(|s| {
+                    s.borrow_mut().commands.push(Command::Solve {
+                        settings: settings.clone(),
+                        resolve,
+                        reject,
+                    })
+                });
+                repaint.request_repaint();
+            }
+            Err(e) => {
+                let _ = reject.call1(&JsValue::NULL, &js_error(e));
+            }
+        })
+    })
+    .into_js_value()
+}
+
+/// `plan()`: the verified plan on screen as JSON, or null.
+fn plan_fn() -> JsValue {
+    Closure::<dyn Fn() -> JsValue>::new(|| {
+        SHARED.with(|s| {
+            s.borrow()
+                .plan_json
+                .clone()
+                .map_or(JsValue::NULL, |p| JsValue::from_str(&p))
+        })
+    })
+    .into_js_value()
+}
+
+/// `frameCount()`: frames the app has painted.
+fn frame_count_fn() -> JsValue {
+    Closure::<dyn Fn() -> f64>::new(|| SHARED.with(|s| s.borrow().frames as f64)).into_js_value()
+}

@@ -1,0 +1,234 @@
+//! Is there any collision-free way at all? A check that can prove a scene infeasible before
+//! any solve: "the gap is too narrow for the gripper with its load".
+//!
+//! The moving body (a gripper, or a delivery with its gripper on top) is reduced to its
+//! reference point; the point's reachable range is cut into grid cells, and a cell is *blocked*
+//! only when every point of it puts a part of the body inside one obstacle. Every other cell
+//! may contain a free position, so the free cells over-approximate the free space: any
+//! continuous collision-free motion passes through a chain of free cells that touch (faces,
+//! edges or corners: 26 neighbours). When no such chain joins the start and the goal, no
+//! motion exists, for any horizon and any model. The converse does not hold (a chain may
+//! exist where no straight-segment plan does), so this check says "impossible" or nothing.
+//! Deliveries other than the carried one are ignored: they can move, and ignoring them only
+//! adds free space.
+
+use std::collections::VecDeque;
+
+use glam::DVec3;
+
+use crate::scene::Scene;
+
+/// Grid cell edge (m): fine enough to see the gaps the presets have.
+const CELL_M: f64 = 0.01;
+/// Most cells one check builds; a larger range gets coarser cells (still sound).
+const MAX_CELLS: usize = 1_000_000;
+/// A cell counts as inside an obstacle only when it is this far inside (m): the proof slack,
+/// so that a position a solver's rounding or the verifier's tolerance accepts stays free.
+const INSIDE_MARGIN_M: f64 = crate::geometry::PROOF_SLACK_M;
+
+/// One box of a moving body: its centre's offset from the body's reference point and its
+/// half size (m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyPart {
+    /// Offset of the part's centre from the reference point.
+    pub offset: DVec3,
+    /// Half size.
+    pub half: DVec3,
+}
+
+/// Why no motion exists.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Blocked {
+    /// Obstacles that bound the region the body can reach from its start.
+    pub obstacles: Vec<usize>,
+}
+
+/// Whether a body made of `parts` can move from reference point `from` to `to` without
+/// entering an obstacle and without leaving the workspace. `Err` proves it cannot.
+pub fn passage(scene: &Scene, parts: &[BodyPart], from: DVec3, to: DVec3) -> Result<(), Blocked> {
+    // Reference points that keep every part inside the workspace.
+    let (mut lo, mut hi) = (DVec3::splat(f64::NEG_INFINITY), DVec3::splat(f64::INFINITY));
+    for p in parts {
+        lo = lo.max(scene.workspace.min + p.half - p.offset);
+        hi = hi.min(scene.workspace.max - p.half - p.offset);
+    }
+    // Widened by the slack: a body that fits up to a solver's rounding fits.
+    let (lo, hi) = (
+        lo - DVec3::splat(INSIDE_MARGIN_M),
+        hi + DVec3::splat(INSIDE_MARGIN_M),
+    );
+    if lo.cmpgt(hi).any() {
+        return Err(Blocked { obstacles: vec![] });
+    }
+    let grid = Grid::new(lo, hi);
+    grid.search(scene, parts, grid.cell_of(from), grid.cell_of(to))
+}
+
+/// Cells of `cell` metres over the reference points `lo..hi`.
+struct Grid {
+    lo: DVec3,
+    hi: DVec3,
+    cell: f64,
+    dims: [usize; 3],
+}
+
+impl Grid {
+    /// Cells of [`CELL_M`], coarser where there would be more than [`MAX_CELLS`] (still sound).
+    fn new(lo: DVec3, hi: DVec3) -> Self {
+        let extent = hi - lo;
+        let dims = |cell: f64| {
+            let d = (extent / cell).ceil().max(DVec3::ONE);
+            [d.x as usize, d.y as usize, d.z as usize]
+        };
+        let mut cell = CELL_M;
+        while dims(cell).iter().product::<usize>() > MAX_CELLS {
+            cell *= 1.5;
+        }
+        Self {
+            lo,
+            hi,
+            cell,
+            dims: dims(cell),
+        }
+    }
+
+    fn index(&self, [i, j, k]: [usize; 3]) -> usize {
+        (k * self.dims[1] + j) * self.dims[0] + i
+    }
+
+    fn cell_of(&self, p: DVec3) -> [usize; 3] {
+        let c = ((p - self.lo) / self.cell).floor();
+        [0, 1, 2].map(|a| (c[a].max(0.0) as usize).min(self.dims[a] - 1))
+    }
+
+    /// The obstacle (if any) that contains the whole cell for some part.
+    fn blocker(&self, scene: &Scene, parts: &[BodyPart], [i, j, k]: [usize; 3]) -> Option<usize> {
+        let cmin = self.lo + DVec3::new(i as f64, j as f64, k as f64) * self.cell;
+        let cmax = (cmin + DVec3::splat(self.cell)).min(self.hi);
+        parts.iter().find_map(|p| {
+            scene.obstacles.iter().position(|o| {
+                let omin = o.center - o.size * 0.5 - p.half - p.offset + INSIDE_MARGIN_M;
+                let omax = o.center + o.size * 0.5 + p.half - p.offset - INSIDE_MARGIN_M;
+                cmin.cmpgt(omin).all() && cmax.cmplt(omax).all()
+            })
+        })
+    }
+
+    /// The (up to 26) cells that touch `c`.
+    fn neighbours(&self, c: [usize; 3]) -> impl Iterator<Item = [usize; 3]> + '_ {
+        (0..27).filter(|&n| n != 13).filter_map(move |n| {
+            let d = [n % 3, (n / 3) % 3, n / 9];
+            let mut out = [0usize; 3];
+            for a in 0..3 {
+                let v = (c[a] + d[a]).checked_sub(1)?;
+                if v >= self.dims[a] {
+                    return None;
+                }
+                out[a] = v;
+            }
+            Some(out)
+        })
+    }
+
+    /// Breadth-first from `start` through cells no obstacle blocks; `Err` with the obstacles
+    /// met when `goal` is out of reach.
+    fn search(
+        &self,
+        scene: &Scene,
+        parts: &[BodyPart],
+        start: [usize; 3],
+        goal: [usize; 3],
+    ) -> Result<(), Blocked> {
+        let mut seen = vec![false; self.dims.iter().product()];
+        let mut walls: Vec<usize> = Vec::new();
+        let mut queue = VecDeque::from([start]);
+        seen[self.index(start)] = true;
+        while let Some(c) = queue.pop_front() {
+            if c == goal {
+                return Ok(());
+            }
+            for n in self.neighbours(c) {
+                let at = self.index(n);
+                if seen[at] {
+                    continue;
+                }
+                seen[at] = true;
+                match self.blocker(scene, parts, n) {
+                    Some(o) if n != goal => {
+                        if !walls.contains(&o) {
+                            walls.push(o);
+                        }
+                    }
+                    _ => queue.push_back(n),
+                }
+            }
+        }
+        walls.sort_unstable();
+        Err(Blocked { obstacles: walls })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene(wall_height: f64) -> Scene {
+        let json = format!(
+            r#"{{"format": "pickmilp-scene/1", "name": "wall",
+            "workspace": {{"min": [0, -0.3, 0], "max": [0.8, 0.3, 0.4]}},
+            "end_effectors": [{{"name": "g", "size": [0.04, 0.04, 0.04], "start": [0.2, 0, 0.35], "max_speed": [0.4, 0.2, 0.2]}}],
+            "deliveries": [{{"name": "A", "size": [0.05, 0.05, 0.05], "start": [0.2, 0, 0.025], "target": [0.6, 0, 0.025]}}],
+            "obstacles": [{{"name": "wall", "center": [0.4, 0, {}], "size": [0.05, 0.6, {wall_height}]}}],
+            "planning": {{"dt": 0.5, "steps": 20}}}}"#,
+            wall_height / 2.0
+        );
+        Scene::from_json(&json).expect("valid")
+    }
+
+    fn carried(s: &Scene) -> [BodyPart; 2] {
+        let (d, e) = (&s.deliveries[0], &s.end_effectors[0]);
+        [
+            BodyPart {
+                offset: DVec3::ZERO,
+                half: d.size * 0.5,
+            },
+            BodyPart {
+                offset: crate::scene::grasp_offset_on(e, d),
+                half: e.size * 0.5,
+            },
+        ]
+    }
+
+    #[test]
+    fn a_wall_across_the_table_blocks_a_load_that_cannot_pass_over_it() {
+        // Over a 0.33 m wall the box with the gripper on top needs 0.42 m: the workspace has 0.4.
+        let s = scene(0.33);
+        let d = &s.deliveries[0];
+        let blocked = passage(&s, &carried(&s), d.start, d.target).expect_err("no way over");
+        assert_eq!(blocked.obstacles, vec![0]);
+        // The gripper alone fits over it (0.37 m).
+        let e = &s.end_effectors[0];
+        let alone = [BodyPart {
+            offset: DVec3::ZERO,
+            half: e.size * 0.5,
+        }];
+        let above_target = d.target + crate::scene::grasp_offset_off(e, d);
+        assert!(passage(&s, &alone, e.start, above_target).is_ok());
+    }
+
+    #[test]
+    fn every_preset_has_its_passages_and_no_reason_against_it() {
+        for (name, json) in crate::scene::presets::PRESETS {
+            let s = Scene::from_json(json).expect("valid preset");
+            let reasons = crate::why::explain::explain(&s);
+            assert!(reasons.is_empty(), "{name}: {reasons:?}");
+        }
+    }
+
+    #[test]
+    fn a_lower_wall_leaves_room_above() {
+        let s = scene(0.25);
+        let d = &s.deliveries[0];
+        assert!(passage(&s, &carried(&s), d.start, d.target).is_ok());
+    }
+}

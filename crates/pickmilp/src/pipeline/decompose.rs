@@ -1,0 +1,389 @@
+//! The model solved one schedule at a time: for each way the grippers' grasps can follow each
+//! other within the horizon, the model restricted to that schedule's grasp windows.
+//!
+//! Why: at a horizon where every schedule's legs are at their bounds (the fast mode's horizon
+//! is cut to a start that completes at the completion bound), a schedule pins every pick, carry
+//! and place step, and the restricted model closes at its root in a few hundredths of a second.
+//! The model whole allows every schedule at once; its LP relaxation mixes them, its J_dist
+//! bound stays near zero, and branch and bound takes seconds to tens of seconds (one gripper,
+//! four to six deliveries; `docs/speed.md`).
+//!
+//! Exact: every plan that completes by the horizon follows exactly one schedule (each delivery
+//! that must move is grasped once and by one gripper, each gripper's grasps follow each other;
+//! `analysis::schedule`, `StepBounds::grasp_windows`), and its grasps lie inside that schedule's windows; so
+//! the least optimum over the schedules is the model's. Each subproblem after the first gets the
+//! incumbent's objective as its cutoff: one that finds nothing below it has no better plan.
+
+use web_time::Instant;
+
+use crate::analysis::bounds::StepBounds;
+use crate::analysis::schedule::{GraspWindow, Schedule};
+use crate::formulation::{restricted, Formulation};
+use crate::scene::Scene;
+use crate::solver::{
+    self, MilpSolution, MilpSolver, Progress, SolveOptions, SolveStats, SolveStatus,
+};
+
+/// The most schedules solved one by one; past it the model is solved whole.
+pub const MAX_SCHEDULES: usize = 5040;
+
+/// The most steps of slack a schedule's gripper may have for the decomposition: with more,
+/// the windows are wide and a subproblem is nearly as hard as the whole.
+pub const MAX_SLACK_STEPS: usize = 1;
+
+/// The schedules of `bounds` at the horizon of `formulation`, when decomposing pays: few
+/// enough, and every one pinned or nearly (each subproblem then closes at or near its root).
+pub fn worth_it(bounds: &StepBounds, formulation: &Formulation) -> Option<Vec<Schedule>> {
+    let (schedules, slack) = bounds.schedules_that_fit(formulation.steps, MAX_SCHEDULES)?;
+    (slack <= MAX_SLACK_STEPS && schedules.len() > 1).then_some(schedules)
+}
+
+/// What a decomposition solves: the model cut at its horizon, its bounds, the schedules that
+/// fit, and the start (its schedule and column values), if any.
+pub struct Problem<'a> {
+    /// The scene.
+    pub scene: &'a Scene,
+    /// The model, cut at the horizon.
+    pub formulation: &'a Formulation,
+    /// The scene's step bounds.
+    pub bounds: &'a StepBounds,
+    /// Every schedule that fits the horizon ([`worth_it`]).
+    pub schedules: &'a [Schedule],
+    /// The start: its schedule and its column values.
+    pub start: Option<(&'a Schedule, &'a [f64])>,
+}
+
+/// The best solution so far and what the subproblems have told.
+struct Progressed {
+    best: Option<(f64, Vec<f64>)>,
+    /// Every subproblem ended proven (optimal, infeasible or cut off).
+    complete: bool,
+    /// The largest gap of a subproblem that improved the incumbent.
+    gap: f64,
+    nodes: Option<u64>,
+    iterations: Option<u64>,
+    first_plan_seconds: Option<f64>,
+    message: Option<String>,
+}
+
+/// Solves the problem one group of schedules at a time, the start's first, and returns the best
+/// solution over all of them: `Optimal` when every group was solved, cut off or pruned by its
+/// bound, with the totals of every subproblem in its stats.
+pub fn solve(
+    problem: &Problem<'_>,
+    backend: &dyn MilpSolver,
+    options: &SolveOptions,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<MilpSolution, solver::SolverError> {
+    let started = Instant::now();
+    let f = problem.formulation;
+    let mut state = Progressed {
+        best: problem
+            .start
+            .map(|(_, x)| (f.milp.objective_value(x), x.to_vec())),
+        complete: true,
+        gap: 0.0,
+        nodes: Some(0),
+        iterations: Some(0),
+        first_plan_seconds: problem.start.map(|_| 0.0),
+        message: None,
+    };
+    for group in ordered_groups(problem) {
+        // Exact within the gap: every plan of the group costs at least `group.lower`.
+        let beaten = state
+            .best
+            .as_ref()
+            .is_some_and(|(b, _)| group.lower >= b - options.mip_rel_gap * b.abs());
+        if beaten {
+            continue;
+        }
+        let remaining = options
+            .time_limit_secs
+            .map(|limit| limit - started.elapsed().as_secs_f64());
+        if options.is_cancelled() || remaining.is_some_and(|r| r <= 0.0) {
+            state.complete = false;
+            break;
+        }
+        let offset = started.elapsed().as_secs_f64();
+        solve_group(
+            problem,
+            &group,
+            backend,
+            options,
+            (remaining, offset),
+            &mut state,
+            progress,
+        )?;
+    }
+    Ok(finish(f, state, started, options))
+}
+
+/// Solves one group's restricted model with the incumbent as cutoff, and takes what it finds.
+fn solve_group(
+    problem: &Problem<'_>,
+    group: &Group<'_>,
+    backend: &dyn MilpSolver,
+    options: &SolveOptions,
+    (remaining, offset): (Option<f64>, f64),
+    state: &mut Progressed,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<(), solver::SolverError> {
+    let f = problem.formulation;
+    let Some(windows) = group_windows(problem.bounds, &group.members, f.steps) else {
+        state.complete = false;
+        return Ok(());
+    };
+    let milp = restricted(f, &windows);
+    let own_start = problem
+        .start
+        .filter(|_| group.has_start)
+        .map(|(_, x)| x.to_vec());
+    let sub_options = SolveOptions {
+        time_limit_secs: remaining,
+        objective_cutoff: state
+            .best
+            .as_ref()
+            .filter(|_| own_start.is_none())
+            .map(|(objective, _)| *objective),
+        mip_start: own_start,
+        ..options.clone()
+    };
+    let incumbent = state.best.as_ref().map(|(o, _)| *o);
+    let solution = solver::solve_checked(backend, &milp, &sub_options, &mut |p| {
+        progress(&Progress {
+            seconds: offset + p.seconds,
+            primal_bound: match (p.primal_bound, incumbent) {
+                (Some(a), Some(b)) => Some(a.min(b)),
+                (a, b) => a.or(b),
+            },
+            dual_bound: None,
+            nodes: p.nodes,
+        })
+    })?;
+    state.nodes = state.nodes.zip(solution.stats.nodes).map(|(a, b)| a + b);
+    state.iterations = state
+        .iterations
+        .zip(solution.stats.lp_iterations)
+        .map(|(a, b)| a + b);
+    state.message = solution.message.clone().or(state.message.take());
+    // With a cutoff, a backend may still return a plan at or above it: that only says there is
+    // none better below it, as "infeasible" does.
+    let cut_off = sub_options
+        .objective_cutoff
+        .zip(solution.objective)
+        .is_some_and(|(cutoff, objective)| objective >= cutoff);
+    match solution.status {
+        SolveStatus::Optimal if cut_off => return Ok(()),
+        SolveStatus::Optimal => {
+            state.gap = state
+                .gap
+                .max(solution.stats.mip_gap.unwrap_or(options.mip_rel_gap));
+        }
+        // No plan in these schedules, or none better than the cutoff.
+        SolveStatus::Infeasible => return Ok(()),
+        _ => state.complete = false,
+    }
+    if cut_off {
+        return Ok(());
+    }
+    if let (Some(objective), Some(values)) = (solution.objective, solution.values) {
+        if state.best.as_ref().is_none_or(|(b, _)| objective < *b) {
+            state.first_plan_seconds = state
+                .first_plan_seconds
+                .or(Some(offset + solution.stats.seconds));
+            state.best = Some((objective, values));
+        }
+    }
+    Ok(())
+}
+
+/// The solution the decomposition found, with its totals.
+fn finish(
+    f: &Formulation,
+    state: Progressed,
+    started: Instant,
+    options: &SolveOptions,
+) -> MilpSolution {
+    let status = match (&state.best, state.complete) {
+        (Some(_), true) => SolveStatus::Optimal,
+        (Some(_), false) => SolveStatus::Feasible,
+        (None, true) => SolveStatus::Infeasible,
+        (None, false) if options.is_cancelled() => SolveStatus::Cancelled,
+        (None, false) => SolveStatus::TimeLimit,
+    };
+    let mut stats = SolveStats::for_model(&f.milp);
+    stats.seconds = started.elapsed().as_secs_f64();
+    stats.first_plan_seconds = state.first_plan_seconds;
+    stats.nodes = state.nodes;
+    stats.lp_iterations = state.iterations;
+    // Each subproblem closed within its own gap, so the whole within the largest of them.
+    stats.mip_gap = (status == SolveStatus::Optimal).then_some(state.gap);
+    let (objective, values) = state.best.map_or((None, None), |(o, x)| (Some(o), Some(x)));
+    MilpSolution {
+        status,
+        values,
+        objective,
+        stats,
+        message: state.message,
+    }
+}
+
+/// The groups of schedules, each with its bound: J_time of every plan that completes at the
+/// horizon plus the least pinned bound on J_dist of its members; the start's group first,
+/// then the most promising, so that the cutoff bites early.
+fn ordered_groups<'a>(problem: &Problem<'a>) -> Vec<Group<'a>> {
+    let f = problem.formulation;
+    let j_time = f.steps as f64 / (problem.scene.steps() + 1) as f64;
+    let mut out: Vec<Group<'a>> = groups(problem.schedules)
+        .into_iter()
+        .map(|members| {
+            let lower = members
+                .iter()
+                .map(|s| {
+                    problem
+                        .bounds
+                        .pinned_distance_bound(problem.scene, s, f.steps)
+                        .map_or(f64::NEG_INFINITY, |d| j_time + d)
+                })
+                .fold(f64::INFINITY, f64::min);
+            let has_start = problem
+                .start
+                .is_some_and(|(first, _)| members.contains(&first));
+            Group {
+                members,
+                lower,
+                has_start,
+            }
+        })
+        .collect();
+    out.sort_by(|a, b| {
+        b.has_start
+            .cmp(&a.has_start)
+            .then(a.lower.total_cmp(&b.lower))
+    });
+    out
+}
+
+/// The most subproblems one decomposition solves: past it, schedules that share their first
+/// deliveries are solved together (their windows joined).
+pub const MAX_SUBPROBLEMS: usize = 120;
+
+/// Schedules solved as one subproblem, with a lower bound on the objective of their plans.
+struct Group<'a> {
+    members: Vec<&'a Schedule>,
+    lower: f64,
+    has_start: bool,
+}
+
+/// The schedules in at most [`MAX_SUBPROBLEMS`] groups: each alone when they are few, else
+/// grouped by each gripper's first k deliveries, for the least k that is few enough.
+fn groups(schedules: &[Schedule]) -> Vec<Vec<&Schedule>> {
+    let longest = schedules
+        .iter()
+        .flat_map(|s| s.iter().map(Vec::len))
+        .max()
+        .unwrap_or(0);
+    for k in (1..=longest).rev() {
+        let mut keys: Vec<Vec<&[usize]>> = Vec::new();
+        let mut out: Vec<Vec<&Schedule>> = Vec::new();
+        for s in schedules {
+            let key: Vec<&[usize]> = s.iter().map(|o| &o[..k.min(o.len())]).collect();
+            match keys.iter().position(|x| *x == key) {
+                Some(g) => out[g].push(s),
+                None => {
+                    keys.push(key);
+                    out.push(vec![s]);
+                }
+            }
+        }
+        if out.len() <= MAX_SUBPROBLEMS {
+            return out;
+        }
+    }
+    vec![schedules.iter().collect()]
+}
+
+/// The union of the members' windows.
+fn group_windows(
+    bounds: &StepBounds,
+    members: &[&Schedule],
+    horizon: usize,
+) -> Option<Vec<Vec<GraspWindow>>> {
+    let mut joined: Option<Vec<Vec<GraspWindow>>> = None;
+    for s in members {
+        let w = bounds.schedule_windows(s, horizon)?;
+        joined = Some(match joined {
+            None => w,
+            Some(mut j) => {
+                for (a, b) in j.iter_mut().flatten().zip(w.iter().flatten()) {
+                    for (x, y) in [
+                        (&mut a.pick, &b.pick),
+                        (&mut a.hold, &b.hold),
+                        (&mut a.place, &b.place),
+                    ] {
+                        x.iter_mut().zip(y).for_each(|(x, y)| *x |= *y);
+                    }
+                }
+                j
+            }
+        });
+    }
+    joined
+}
+
+#[cfg(all(test, feature = "highs"))]
+mod tests {
+    use super::*;
+    use crate::formulation::{build, ModelOptions};
+    use crate::solver::HighsSolver;
+
+    #[test]
+    fn one_schedule_at_a_time_gives_the_whole_models_optimum() {
+        // Three deliveries over the wall at the completion bound: several orders fit, each
+        // pinned. The least optimum over them must be the model's.
+        let scene = crate::test_support::scene("three-deliveries");
+        let bounds = crate::analysis::bounds::step_bounds(&scene, true);
+        let cut = build(
+            &scene,
+            ModelOptions {
+                tightened: true,
+                horizon: Some(bounds.completion),
+                ..ModelOptions::default()
+            },
+        )
+        .expect("builds");
+        let schedules = worth_it(&bounds, &cut).expect("several pinned schedules");
+        assert!(schedules.len() > 1);
+        let options = SolveOptions::default();
+        let whole =
+            solver::solve_checked(&HighsSolver, &cut.milp, &options, &mut |_| {}).expect("solves");
+        let problem = Problem {
+            scene: &scene,
+            formulation: &cut,
+            bounds: &bounds,
+            schedules: &schedules,
+            start: None,
+        };
+        let parts = solve(&problem, &HighsSolver, &options, &mut |_| {}).expect("solves");
+        assert_eq!(
+            (whole.status, parts.status),
+            (SolveStatus::Optimal, SolveStatus::Optimal)
+        );
+        let (a, b) = (
+            whole.objective.unwrap_or(f64::NAN),
+            parts.objective.unwrap_or(f64::NAN),
+        );
+        assert!(
+            (a - b).abs() <= 2e-4 * a.abs(),
+            "whole {a} vs one at a time {b}"
+        );
+        let values = parts.values.expect("values");
+        assert!(cut
+            .milp
+            .check(&values, crate::start::MILP_CHECK_TOLERANCE)
+            .is_empty());
+        // Grouped schedules (the way many are solved) give it too.
+        let grouped = groups(&schedules);
+        assert!(grouped.iter().map(Vec::len).sum::<usize>() == schedules.len());
+    }
+}

@@ -1,0 +1,307 @@
+//! The one place that runs the stages in order: the checks before the solve ([`crate::why`]),
+//! the model ([`crate::formulation`]), the constructive start ([`crate::start`]), the solve
+//! (whole, one schedule at a time, or lexicographically), the answer checked against our own
+//! rows and by the verifier, and why there is no plan.
+
+pub mod decompose;
+pub mod differential;
+pub mod lexicographic;
+
+use crate::analysis::bounds::{self, StepBounds};
+use crate::formulation::{self, Formulation, Model, ModelOptions};
+use crate::plan::Plan;
+use crate::scene::{Scene, SceneError};
+use crate::solver::{self, MilpSolution, SolveOptions, SolveStatus, SolverKind};
+use crate::start::{self, MILP_CHECK_TOLERANCE};
+use crate::verify::verify;
+use crate::why::{diagnose, explain};
+
+/// Why [`solve`] could not run (as opposed to a solve that ran and found no plan, which is a
+/// [`Plan`] with a [`SolveStatus`]).
+#[derive(Debug, thiserror::Error)]
+pub enum PlanError {
+    /// The scene is invalid.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// The backend could not run.
+    #[error(transparent)]
+    Solver(#[from] solver::SolverError),
+}
+
+/// What to solve with.
+#[derive(Clone, Debug)]
+pub struct SolveRequest {
+    /// Model and its variant.
+    pub model: ModelOptions,
+    /// Backend.
+    pub solver: SolverKind,
+    /// Backend settings.
+    pub options: SolveOptions,
+    /// Build a constructive plan first ([`crate::start`]): when the model can represent it, its
+    /// completion step becomes the horizon and the plan the MIP start. Exact: the optimum is
+    /// the one of the full horizon.
+    pub constructive_start: bool,
+    /// Solve in two phases ([`lexicographic`]): the earliest completion step first, then the
+    /// distance with the horizon fixed there. Exact.
+    pub lexicographic: bool,
+    /// Say why there is no plan: the cheap checks of [`explain`] before the solve (when one
+    /// proves the scene infeasible, no solver runs) and [`diagnose`] after a solver's proof of
+    /// infeasibility. Off for the differential harness's reference side; the checks never run
+    /// for the printed Hard models (they are proofs about the corrected ones).
+    pub explain: bool,
+}
+
+impl SolveRequest {
+    /// The default of `pickmilp solve` and the app: the fast exact mode (bounds, constructive
+    /// start, horizon cut) on `model`, with the checks before the solve.
+    pub fn fast(model: Model) -> Self {
+        Self {
+            model: ModelOptions {
+                model,
+                tightened: true,
+                ..ModelOptions::default()
+            },
+            constructive_start: true,
+            ..Self::default()
+        }
+    }
+
+    /// `model` solved as built over the scene's whole horizon (`--plain`).
+    pub fn plain(model: Model) -> Self {
+        Self {
+            model: ModelOptions {
+                model,
+                ..ModelOptions::default()
+            },
+            ..Self::default()
+        }
+    }
+}
+
+impl Default for SolveRequest {
+    fn default() -> Self {
+        Self {
+            model: ModelOptions::default(),
+            solver: SolverKind::default_for_build(),
+            options: SolveOptions::default(),
+            constructive_start: false,
+            lexicographic: false,
+            explain: true,
+        }
+    }
+}
+
+/// Relative tolerance of the check that a solver's objective is that of its values.
+pub const OBJECTIVE_CHECK_TOLERANCE: f64 = 1e-6;
+
+/// Builds the model, solves it and verifies the plan. The returned plan's `verified` says
+/// whether [`verify()`] accepted it; when it did not, `violations` says why, and such a plan
+/// must not be shown or written as valid.
+///
+/// Unless the model is a printed Hard one (which reproduces the paper, flaws included), the
+/// cheap checks of [`explain`] run first: when one proves the scene infeasible, the plan comes
+/// back `infeasible` with its reasons and no solver runs.
+pub fn solve(
+    scene: &Scene,
+    request: &SolveRequest,
+    progress: &mut dyn FnMut(&solver::Progress),
+) -> Result<Plan, PlanError> {
+    let backend = request.solver.backend()?;
+    solve_with(scene, request, backend.as_ref(), progress)
+}
+
+/// [`solve`] with a backend given by the caller (the web app's HiGHS-in-WebAssembly);
+/// `request.solver` names it in the plan. Everything else is the same: the checks before, the
+/// row-by-row check of the answer and the verifier after.
+pub fn solve_with(
+    scene: &Scene,
+    request: &SolveRequest,
+    backend: &dyn solver::MilpSolver,
+    progress: &mut dyn FnMut(&solver::Progress),
+) -> Result<Plan, PlanError> {
+    solve_observed(scene, request, backend, progress, &mut |_| {})
+}
+
+/// [`solve_with`], also handing `incumbent` the constructive start's plan (verified) before
+/// the backend starts, so that an app can show a plan at once.
+pub fn solve_observed(
+    scene: &Scene,
+    request: &SolveRequest,
+    backend: &dyn solver::MilpSolver,
+    progress: &mut dyn FnMut(&solver::Progress),
+    incumbent: &mut dyn FnMut(Plan),
+) -> Result<Plan, PlanError> {
+    let formulation = formulation::build(scene, request.model)?;
+    if let Some(plan) = checks_before(scene, request, &formulation) {
+        return Ok(plan);
+    }
+    let step_bounds = bounds::step_bounds(scene, request.model.ties_held_deliveries());
+    let start = if request.constructive_start {
+        start::constructive_start(scene, &formulation, &step_bounds)?
+    } else {
+        None
+    };
+    let verified_start = start.as_ref().and_then(|s| s.plan(scene, request.solver));
+    if let Some(plan) = &verified_start {
+        incumbent(plan.clone());
+    }
+    let (formulation, solution) = run_solver(
+        scene,
+        request,
+        backend,
+        (formulation, start, &step_bounds),
+        progress,
+    )?;
+    if let Some(plan) = keep_verified_start(&solution, verified_start) {
+        return Ok(plan);
+    }
+    let mut plan = formulation::extract(scene, &formulation, &solution, request.solver);
+    check_answer(scene, &formulation, &solution, &mut plan);
+    if solution.status == SolveStatus::Infeasible
+        && request.explain
+        && plan.reasons.is_empty()
+        && !request.model.is_printed_hard()
+    {
+        plan.reasons.push(diagnose::diagnose(
+            scene,
+            &formulation.milp,
+            formulation.steps,
+            backend,
+            &request.options,
+        ));
+    }
+    Ok(plan)
+}
+
+/// The plan `infeasible` with its reasons when a check before the solve proves there is none
+/// (never for the printed Hard models: the checks are proofs about the corrected ones).
+fn checks_before(scene: &Scene, request: &SolveRequest, formulation: &Formulation) -> Option<Plan> {
+    if !request.explain || request.model.is_printed_hard() {
+        return None;
+    }
+    let reasons = explain::explain(scene);
+    if reasons.is_empty() {
+        return None;
+    }
+    let solution = MilpSolution {
+        status: SolveStatus::Infeasible,
+        values: None,
+        objective: None,
+        stats: solver::SolveStats::for_model(&formulation.milp),
+        message: None,
+    };
+    let mut plan = formulation::extract(scene, formulation, &solution, request.solver);
+    plan.reasons = reasons;
+    Some(plan)
+}
+
+/// Solves: lexicographically, one schedule at a time (where the start completes at the bound
+/// and that pays, [`decompose::worth_it`]), or the model whole; from the start where there is
+/// one, on the model it starts. Returns the model solved (the start's, cut at its completion
+/// where that is exact) and the solution.
+fn run_solver(
+    scene: &Scene,
+    request: &SolveRequest,
+    backend: &dyn solver::MilpSolver,
+    (full, start, step_bounds): (Formulation, Option<start::Start>, &StepBounds),
+    progress: &mut dyn FnMut(&solver::Progress),
+) -> Result<(Formulation, MilpSolution), PlanError> {
+    let mut options = request.options.clone();
+    let (formulation, known_feasible) = match start {
+        Some(s) => {
+            // At the proven earliest completion the start is at or near the optimum: the
+            // sub-MIP searches for better plans, and restarts of the search, only cost time.
+            let at_bound = s.completion <= step_bounds.completion;
+            options.sub_mip_heuristics = !at_bound;
+            options.restarts = !at_bound;
+            options.mip_start = Some(s.values);
+            (s.formulation, Some((s.completion, s.steps)))
+        }
+        None => (full, None),
+    };
+    if request.lexicographic {
+        let (f, solution, _) = lexicographic::solve(
+            scene,
+            request.model,
+            backend,
+            &request.options,
+            step_bounds.completion,
+            known_feasible,
+            progress,
+        )?;
+        return Ok((f, solution));
+    }
+    let schedules = request
+        .constructive_start
+        .then(|| decompose::worth_it(step_bounds, &formulation))
+        .flatten();
+    let solution = match schedules {
+        Some(schedules) => {
+            let start_schedule = known_feasible
+                .as_ref()
+                .map(|(_, steps)| crate::analysis::schedule::schedule_of(scene, steps));
+            let start = start_schedule.as_ref().zip(options.mip_start.as_deref());
+            let problem = decompose::Problem {
+                scene,
+                formulation: &formulation,
+                bounds: step_bounds,
+                schedules: &schedules,
+                start,
+            };
+            decompose::solve(&problem, backend, &options, progress)?
+        }
+        None => solver::solve_checked(backend, &formulation.milp, &options, progress)?,
+    };
+    Ok((formulation, solution))
+}
+
+/// A verified plan is never thrown away: when the solver stopped (a time or node limit,
+/// cancel, a failure) before a plan of its own, the verified start is the result.
+fn keep_verified_start(solution: &MilpSolution, verified_start: Option<Plan>) -> Option<Plan> {
+    if solution.status.has_solution() || solution.status == SolveStatus::Infeasible {
+        return None;
+    }
+    let mut plan = verified_start?;
+    plan.stats = solution.stats.clone();
+    plan.message = Some(format!(
+        "the solver stopped ({}) before a plan of its own; this is the verified constructive plan, not proven optimal",
+        solution.status.name()
+    ));
+    Some(plan)
+}
+
+/// Don't trust the solver: its answer must satisfy our own rows before a plan is read from
+/// it, its objective must be that of its values, and the plan must pass the verifier.
+fn check_answer(
+    scene: &Scene,
+    formulation: &Formulation,
+    solution: &MilpSolution,
+    plan: &mut Plan,
+) {
+    let Some(values) = solution
+        .values
+        .as_ref()
+        .filter(|_| solution.status.has_solution())
+    else {
+        return;
+    };
+    let broken = formulation.milp.check(values, MILP_CHECK_TOLERANCE);
+    plan.violations.extend(
+        broken
+            .iter()
+            .take(10)
+            .map(|v| format!("solver answer breaks {} by {:.2e}", v.name, v.amount)),
+    );
+    if let Some(reported) = solution.objective {
+        let actual = formulation.milp.objective_value(values);
+        if (reported - actual).abs() > OBJECTIVE_CHECK_TOLERANCE * (1.0 + actual.abs()) {
+            plan.violations.push(format!(
+                "the solver reports objective {reported:.9} for values whose objective is {actual:.9}"
+            ));
+        }
+    }
+    let verdict = verify(scene, plan);
+    plan.violations
+        .extend(verdict.violations.iter().map(ToString::to_string));
+    plan.verified = plan.violations.is_empty();
+}

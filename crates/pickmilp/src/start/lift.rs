@@ -1,0 +1,187 @@
+//! A constructive plan: the first gripper takes the deliveries one by one, in the order that
+//! needs the fewest steps, lifting each above everything in its way, travelling straight and
+//! setting it down. It is what a person would program by hand, and it is often far from
+//! optimal, but it is a real, verified plan: as a MIP start it hands branch and bound an
+//! incumbent from the first node, and its completion step bounds the optimal one, so the
+//! model's horizon can be cut to it.
+//!
+//! It gives up (returns `None`) where lifting over everything is impossible (a wall too tall,
+//! a shelf overhead): the solver then starts from nothing, as it would anyway.
+
+use glam::DVec3;
+
+use crate::analysis::bounds::chebyshev_steps;
+use crate::plan::{Action, EndEffectorState, PlanStep};
+use crate::scene::{grasp_offset_off, grasp_offset_on, Scene};
+
+/// Gap kept above the highest box when travelling over it (m).
+const TRAVEL_CLEARANCE_M: f64 = 0.005;
+
+/// The most deliveries whose orders are all tried (5! = 120).
+const MAX_ORDERED_DELIVERIES: usize = 5;
+
+/// Builds the state sequence as the gripper moves.
+struct Tape<'a> {
+    scene: &'a Scene,
+    steps: Vec<PlanStep>,
+}
+
+impl Tape<'_> {
+    fn last(&self) -> &PlanStep {
+        &self.steps[self.steps.len() - 1]
+    }
+
+    /// Moves gripper 0 in a straight line to `to` at top speed, in whole steps; the last
+    /// state gets `final_action`, the others `action`. A held delivery follows at `offset`.
+    fn travel(
+        &mut self,
+        to: DVec3,
+        action: Action,
+        final_action: Action,
+        held: Option<(usize, DVec3, DVec3)>,
+    ) {
+        let ee = &self.scene.end_effectors[0];
+        let from = self.last().end_effectors[0].position;
+        let k = chebyshev_steps(from, to, ee.max_speed, self.scene.planning.dt);
+        for s in 1..=k {
+            let p = if s == k {
+                to
+            } else {
+                from + (to - from) * (s as f64 / k as f64)
+            };
+            let mut next = self.last().clone();
+            next.t += 1;
+            let act = if s == k { final_action } else { action };
+            next.end_effectors[0] = EndEffectorState {
+                position: p,
+                action: act,
+                delivery: held.map(|(j, _, _)| self.scene.deliveries[j].name.clone()),
+            };
+            if let Some((j, on, off)) = held {
+                next.deliveries[j] = match act {
+                    Action::Carry => p - on,
+                    Action::Place => p - off,
+                    Action::Pick | Action::Move => next.deliveries[j],
+                };
+            }
+            if act == Action::Move {
+                next.end_effectors[0].delivery = None;
+            }
+            self.steps.push(next);
+        }
+    }
+}
+
+/// The highest top of every obstacle and every resting delivery but `skip` (m).
+fn highest_top(scene: &Scene, deliveries: &[DVec3], skip: Option<usize>) -> f64 {
+    let obstacles = scene.obstacles.iter().map(|o| o.center.z + 0.5 * o.size.z);
+    let resting = deliveries
+        .iter()
+        .enumerate()
+        .filter(|(j, _)| Some(*j) != skip)
+        .map(|(j, p)| p.z + scene.deliveries[j].half_size().z);
+    obstacles.chain(resting).fold(0.0, f64::max)
+}
+
+/// The plan for one order, or `None` where it cannot lift high enough.
+fn lift_in_order(scene: &Scene, order: &[usize]) -> Option<Vec<PlanStep>> {
+    let ee = &scene.end_effectors[0];
+    let ceiling = scene.workspace.max.z - ee.half_size().z;
+    let first = PlanStep::start(scene);
+    let mut tape = Tape {
+        scene,
+        steps: vec![first],
+    };
+    for &j in order {
+        let d = &scene.deliveries[j];
+        let (on, off) = (grasp_offset_on(ee, d), grasp_offset_off(ee, d));
+        let pick = d.start + off;
+        let place = d.target + off;
+        let resting = tape.last().deliveries.clone();
+        // Travelling empty: the gripper's bottom clears every top.
+        let free_z = highest_top(scene, &resting, None) + TRAVEL_CLEARANCE_M + ee.half_size().z;
+        // Carrying: the delivery's bottom clears every other top.
+        let carry_z =
+            highest_top(scene, &resting, Some(j)) + TRAVEL_CLEARANCE_M + on.z + d.half_size().z;
+        if free_z > ceiling || carry_z > ceiling || pick.z > ceiling || place.z > ceiling {
+            return None;
+        }
+        let here = tape.last().end_effectors[0].position;
+        let up = free_z.max(here.z);
+        tape.travel(
+            DVec3::new(here.x, here.y, up),
+            Action::Move,
+            Action::Move,
+            None,
+        );
+        tape.travel(
+            DVec3::new(pick.x, pick.y, up),
+            Action::Move,
+            Action::Move,
+            None,
+        );
+        if tape.last().end_effectors[0].position == pick {
+            // Already there: this state becomes the pick step.
+            let last = tape.steps.len() - 1;
+            tape.steps[last].end_effectors[0] = EndEffectorState {
+                position: pick,
+                action: Action::Pick,
+                delivery: Some(d.name.clone()),
+            };
+        } else {
+            tape.travel(pick, Action::Move, Action::Pick, None);
+            let last = tape.steps.len() - 1;
+            tape.steps[last].end_effectors[0].delivery = Some(d.name.clone());
+        }
+        let lift = carry_z.max(pick.z);
+        let held = Some((j, on, off));
+        tape.travel(
+            DVec3::new(pick.x, pick.y, lift),
+            Action::Carry,
+            Action::Carry,
+            held,
+        );
+        tape.travel(
+            DVec3::new(place.x, place.y, lift),
+            Action::Carry,
+            Action::Carry,
+            held,
+        );
+        if tape.last().end_effectors[0].position == place {
+            return None; // a grasp must end with a place step one move later
+        }
+        tape.travel(place, Action::Carry, Action::Place, held);
+    }
+    Some(tape.steps)
+}
+
+/// Every order of `items` (all permutations), or just `items` past the enumeration cap.
+pub(crate) fn orders(items: &[usize]) -> Vec<Vec<usize>> {
+    if items.len() > MAX_ORDERED_DELIVERIES {
+        return vec![items.to_vec()];
+    }
+    let mut out = Vec::new();
+    crate::analysis::schedule::permutations(&mut items.to_vec(), 0, &mut |o| out.push(o.to_vec()));
+    out
+}
+
+/// The shortest constructive plan over every order, with its completion step, padded (the
+/// gripper waits) to `steps + 1` states; `None` if none fits in `steps` or none exists.
+pub fn constructive_plan(scene: &Scene, steps: usize) -> Option<(Vec<PlanStep>, usize)> {
+    let to_move = scene.deliveries_to_move();
+    let mut best: Option<Vec<PlanStep>> = None;
+    for order in orders(&to_move) {
+        if let Some(p) = lift_in_order(scene, &order) {
+            if best.as_ref().is_none_or(|b| p.len() < b.len()) {
+                best = Some(p);
+            }
+        }
+    }
+    let mut plan = best?;
+    let completion = plan.len() - 1;
+    if completion > steps {
+        return None;
+    }
+    crate::plan::pad_to(&mut plan, steps);
+    Some((plan, completion))
+}
