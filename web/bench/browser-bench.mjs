@@ -26,6 +26,14 @@ const server = await serve(dist);
 const { context, page } = await launch();
 await openApp(page, server.url);
 await page.setViewportSize({ width: 320, height: 240 });
+// The page's own longest frame gap while idle, over 3 s: what a solve's gaps compare with.
+const idleGapMs = await page.evaluate(() => new Promise((resolve) => {
+  let gap = 0;
+  let last = performance.now();
+  const end = last + 3000;
+  const tick = (now) => { gap = Math.max(gap, now - last); last = now; if (now < end) requestAnimationFrame(tick); else resolve(gap); };
+  requestAnimationFrame(tick);
+}));
 
 const median = (xs) => {
   const s = [...xs].sort((a, b) => a - b);
@@ -76,6 +84,7 @@ for (const file of scenes) {
 await writeFile(out, rows.join('\n') + '\n');
 const browser = context.browser()?.version() ?? 'chromium';
 console.log(`\nChromium ${browser}, ${cpus().length} logical cores (${cpus()[0]?.model}), time limit ${timeLimitSecs} s, ${scenes.length} scenes`);
+console.log(`the idle page's longest frame gap over 3 s, before any solve: ${idleGapMs.toFixed(0)} ms`);
 console.log('| solver | optimal | verified plans | wall median s | first plan median s | longest frame gap, median (max) ms |');
 console.log('|---|---|---|---|---|---|');
 for (const solver of Object.keys(results)) {

@@ -1,6 +1,8 @@
-//! The verifier accepts good plans and rejects hand-made bad ones: a corner cut through an
-//! obstacle, a speed violation, a delivery that moves while nobody holds it, and a delivery
-//! set down onto another.
+//! The verifier accepts good plans and rejects hand-made bad ones, one test per property it
+//! checks: the start, the workspace, speeds, grasp geometry and action sequences, rest (a
+//! delivery that moves while nobody holds it), pair separation (a corner cut through an
+//! obstacle, a delivery set down onto another), the targets, and the claimed completion and
+//! J_time.
 
 use glam::DVec3;
 use pickmilp::plan::{Action, EndEffectorState, Plan, PlanStep, PLAN_FORMAT};
@@ -236,4 +238,68 @@ fn rejects_plans_of_the_wrong_shape() {
     p.j_time = Some(0.0);
     let m = messages(&s, &p);
     assert!(m.iter().any(|m| m.contains("J_time")), "{m:?}");
+}
+
+#[test]
+fn rejects_a_plan_that_does_not_start_where_the_scene_does() {
+    let (s, mut p) = simple();
+    p.steps[0].end_effectors[0].position.x += 0.01;
+    p.steps[0].deliveries[0].y += 0.01;
+    let m = messages(&s, &p);
+    assert!(
+        m.iter()
+            .any(|m| m.contains("g does not start at its start position")),
+        "{m:?}"
+    );
+    assert!(
+        m.iter()
+            .any(|m| m.contains("A does not start at its start position")),
+        "{m:?}"
+    );
+}
+
+#[test]
+fn rejects_a_gripper_outside_the_workspace() {
+    let (s, mut p) = simple();
+    // Up to the ceiling and through it, within the speed limit (0.1 m per step in z).
+    p.steps[5].end_effectors[0].position.z = 0.39;
+    let m = messages(&s, &p);
+    assert!(
+        m.iter().any(|m| m.contains("g leaves the workspace")),
+        "{m:?}"
+    );
+}
+
+#[test]
+fn rejects_a_delivery_left_off_its_target() {
+    let (s, mut p) = simple();
+    // Placed 1 cm short of the target, the gripper above it as for a true place.
+    for t in 3..=5 {
+        p.steps[t].end_effectors[0].position.x -= 0.01;
+        p.steps[t].deliveries[0].x -= 0.01;
+    }
+    let m = messages(&s, &p);
+    assert!(
+        m.iter().any(|m| m.contains("A does not end on its target")),
+        "{m:?}"
+    );
+}
+
+#[test]
+fn rejects_a_claimed_completion_or_j_time_that_is_not_the_plans() {
+    let (s, mut p) = simple();
+    assert_eq!(p.completion_step, Some(4));
+    p.completion_step = Some(3);
+    p.j_time = Some(3.0 / 6.0);
+    let m = messages(&s, &p);
+    assert!(
+        m.iter()
+            .any(|m| m.contains("completion step is 4, the plan says Some(3)")),
+        "{m:?}"
+    );
+    assert!(
+        m.iter()
+            .any(|m| m.contains("J_time is 0.666667, the plan says Some(0.5)")),
+        "{m:?}"
+    );
 }
