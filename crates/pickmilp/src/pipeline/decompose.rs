@@ -27,15 +27,21 @@ use crate::solver::{
 /// The most schedules solved one by one; past it the model is solved whole.
 pub const MAX_SCHEDULES: usize = 5040;
 
-/// The most steps of slack a schedule's gripper may have for the decomposition: with more,
-/// the windows are wide and a subproblem is nearly as hard as the whole.
+/// The most steps of slack a schedule may have for the decomposition with one gripper: with
+/// more, the windows are wide and a subproblem is nearly as hard as the whole.
 pub const MAX_SLACK_STEPS: usize = 1;
 
 /// The schedules of `bounds` at the horizon of `formulation`, when decomposing pays: few
-/// enough, and every one pinned or nearly (each subproblem then closes at or near its root).
+/// enough, and with one gripper every one pinned or nearly (each subproblem then closes at or
+/// near its root). With several grippers, at any slack: the gripper with less work always has
+/// slack, but a subproblem still fixes who does what in which order, which the whole model's LP
+/// mixes (two grippers, three deliveries: 5/5 optimal in 8–40 s where the whole model proved
+/// 2/5 in 60 s; `docs/speed.md`). Exact at any slack: see the module's doc.
 pub fn worth_it(bounds: &StepBounds, formulation: &Formulation) -> Option<Vec<Schedule>> {
     let (schedules, slack) = bounds.schedules_that_fit(formulation.steps, MAX_SCHEDULES)?;
-    (slack <= MAX_SLACK_STEPS && schedules.len() > 1).then_some(schedules)
+    let several_grippers = bounds.earliest_grasp.len() > 1;
+    let pinned_enough = several_grippers || slack <= MAX_SLACK_STEPS;
+    (pinned_enough && schedules.len() > 1).then_some(schedules)
 }
 
 /// What a decomposition solves: the model cut at its horizon, its bounds, the schedules that
@@ -385,5 +391,60 @@ mod tests {
         // Grouped schedules (the way many are solved) give it too.
         let grouped = groups(&schedules);
         assert!(grouped.iter().map(Vec::len).sum::<usize>() == schedules.len());
+    }
+
+    #[test]
+    fn two_grippers_decompose_at_any_slack_and_keep_the_optimum() {
+        // The bench's two-gripper instance g2-d2-i006, at the horizon its constructive start
+        // completes at (two steps past the bound): there the schedules have slack, so one
+        // gripper's rule (slack ≤ 1) would not decompose; with two it does, and the least
+        // optimum over the schedules is the model's.
+        use crate::scene::instances::{generate, instance_seed, with_grippers, PAPER_RANGES};
+        let scene = with_grippers(
+            generate(2, instance_seed(1, 2, 6), Some(20), &PAPER_RANGES),
+            2,
+        );
+        let bounds = crate::analysis::bounds::step_bounds(&scene, true);
+        let horizon = bounds.completion + 2;
+        let cut = build(
+            &scene,
+            ModelOptions {
+                tightened: true,
+                horizon: Some(horizon),
+                ..ModelOptions::default()
+            },
+        )
+        .expect("builds");
+        let (_, slack) = bounds
+            .schedules_that_fit(cut.steps, MAX_SCHEDULES)
+            .expect("schedules");
+        assert!(
+            slack > MAX_SLACK_STEPS,
+            "slack {slack} at horizon {horizon}"
+        );
+        let schedules = worth_it(&bounds, &cut).expect("decomposes with two grippers");
+        let options = SolveOptions::default();
+        let whole =
+            solver::solve_checked(&HighsSolver, &cut.milp, &options, &mut |_| {}).expect("solves");
+        let problem = Problem {
+            scene: &scene,
+            formulation: &cut,
+            bounds: &bounds,
+            schedules: &schedules,
+            start: None,
+        };
+        let parts = solve(&problem, &HighsSolver, &options, &mut |_| {}).expect("solves");
+        assert_eq!(
+            (whole.status, parts.status),
+            (SolveStatus::Optimal, SolveStatus::Optimal)
+        );
+        let (a, b) = (
+            whole.objective.unwrap_or(f64::NAN),
+            parts.objective.unwrap_or(f64::NAN),
+        );
+        assert!(
+            (a - b).abs() <= 2e-4 * a.abs(),
+            "whole {a} vs one at a time {b}"
+        );
     }
 }
