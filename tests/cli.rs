@@ -62,6 +62,47 @@ fn solve_writes_a_verified_plan_and_check_accepts_it() {
 }
 
 #[test]
+fn solve_writes_the_trajectory_as_csv_matching_the_plan() {
+    let (plan, csv) = (temp("csv-plan.json"), temp("trajectory.csv"));
+    let scene = repo("assets/scenes/one-delivery.json");
+    let out = pickmilp(&[
+        "solve",
+        &scene,
+        "--out",
+        plan.to_str().unwrap_or_default(),
+        "--csv",
+        csv.to_str().unwrap_or_default(),
+    ]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&plan).expect("plan written")).expect("JSON");
+    let text = std::fs::read_to_string(&csv).expect("csv written");
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "time_s,step,gripper,x_m,y_m,z_m,action,delivery");
+    let steps = json["steps"].as_array().expect("steps");
+    assert_eq!(lines.len(), 1 + steps.len(), "one gripper: a row per step");
+    // Every row is the plan's own step: time, position and action.
+    let dt = json["dt"].as_f64().expect("dt");
+    for (line, step) in lines[1..].iter().zip(steps) {
+        let cells: Vec<&str> = line.split(',').collect();
+        let t = step["t"].as_u64().expect("t");
+        assert_eq!(cells[1], t.to_string());
+        assert!((cells[0].parse::<f64>().expect("time") - t as f64 * dt).abs() < 1e-9);
+        let ee = &step["end_effectors"][0];
+        for (axis, cell) in cells[3..6].iter().enumerate() {
+            let want = ee["position"][axis].as_f64().expect("position");
+            assert!(
+                (cell.parse::<f64>().expect("number") - want).abs() < 1e-6,
+                "{line}"
+            );
+        }
+        assert_eq!(cells[6], ee["action"].as_str().expect("action"));
+        assert_eq!(cells[7], ee["delivery"].as_str().unwrap_or(""));
+    }
+    assert!(lines.iter().any(|l| l.ends_with(",pick,A")), "{text}");
+}
+
+#[test]
 fn microlp_solves_the_one_delivery_scene() {
     let out = pickmilp(&["solve", "--preset", "one-delivery", "--solver", "microlp"]);
     assert_eq!(code(&out), 0, "{}", stderr(&out));

@@ -42,6 +42,10 @@ pub(crate) struct SolveArgs {
     /// Write the plan here instead of standard output.
     #[arg(long)]
     pub(crate) out: Option<PathBuf>,
+    /// Also write the verified trajectory here as CSV: one row per step and gripper
+    /// (time_s, step, gripper, x_m, y_m, z_m, action, delivery).
+    #[arg(long)]
+    pub(crate) csv: Option<PathBuf>,
 }
 
 /// Solves and writes the plan when it is verified; every other outcome is a [`Failure`] with
@@ -57,6 +61,7 @@ pub(crate) fn run(args: SolveArgs) -> Result<(), Failure> {
         threads,
         mip_gap,
         out,
+        csv,
     } = args;
     let scene = scene_or_default(scene.as_deref(), preset.as_deref())?;
     check_printed(model.model, model.printed_hard)?;
@@ -95,14 +100,21 @@ pub(crate) fn run(args: SolveArgs) -> Result<(), Failure> {
         PlanError::Solver(e) => Failure::invalid(e),
     })?;
     summary(&scene, &plan);
-    outcome(&scene, plan, out.as_deref(), time_limit, node_limit)
+    outcome(
+        &scene,
+        plan,
+        (out.as_deref(), csv.as_deref()),
+        time_limit,
+        node_limit,
+    )
 }
 
-/// The exit of a solve: the plan written when verified, else the failure that says why.
+/// The exit of a solve: the plan (and the CSV trajectory, when asked) written when verified,
+/// else the failure that says why.
 fn outcome(
     scene: &Scene,
     plan: Plan,
-    out: Option<&Path>,
+    (out, csv): (Option<&Path>, Option<&Path>),
     time_limit: Option<f64>,
     node_limit: Option<u64>,
 ) -> Result<(), Failure> {
@@ -112,9 +124,16 @@ fn outcome(
                 code: EXIT_FAILURE,
                 message: format!("{e:#}"),
             })?;
+            if let Some(path) = csv {
+                std::fs::write(path, plan.trajectory_csv(scene)).map_err(|e| Failure {
+                    code: EXIT_FAILURE,
+                    message: format!("cannot write {}: {e}", path.display()),
+                })?;
+            }
             eprintln!(
-                "plan verified{}",
-                out.map_or(String::new(), |p| format!(", written to {}", p.display()))
+                "plan verified{}{}",
+                out.map_or(String::new(), |p| format!(", written to {}", p.display())),
+                csv.map_or(String::new(), |p| format!(", trajectory in {}", p.display()))
             );
             Ok(())
         }

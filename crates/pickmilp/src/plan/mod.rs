@@ -4,8 +4,10 @@
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
+mod csv;
 mod reason;
 
+pub use csv::TRAJECTORY_CSV_HEADER;
 pub use reason::{ObjectRef, Reason, ReasonKind};
 
 use crate::milp::Model;
