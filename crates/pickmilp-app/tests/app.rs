@@ -198,6 +198,33 @@ fn solve_on_the_default_scene_gives_a_verified_plan_and_its_timeline() {
         .query_all_by_label("optimal plan, verified")
         .next()
         .is_some());
+
+    // Take the trajectory out as CSV, through the Plan menu and the save dialog.
+    let path = std::env::temp_dir().join(format!(
+        "pickmilp-app-{}-trajectory.csv",
+        std::process::id()
+    ));
+    h.get_by_label("Export").click();
+    h.run_steps(2);
+    h.get_by_label("Save trajectory (CSV)…").click();
+    // A new window is measured in its first frame and shown in the next.
+    h.run_steps(4);
+    assert!(
+        h.query_by_label("File name").is_some(),
+        "the save dialog is open"
+    );
+    // The proposed name replaced by an absolute path (the dialog joins it to its folder).
+    h.get_by_label("File name")
+        .set_text_value_accesskit(&path.to_string_lossy());
+    h.run_steps(2);
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    let written = std::fs::read_to_string(&path).expect("the trajectory was written");
+    let app = h.state();
+    let plan = app.current_plan().expect("still the current plan");
+    assert_eq!(written, plan.trajectory_csv(&app.scene));
+    assert_eq!(written.lines().count(), 1 + plan.steps.len());
+    let _ = std::fs::remove_file(&path);
 }
 
 /// The summary line the formulation panel must show for `scene`, from a build of the core's.
@@ -320,4 +347,13 @@ fn cancel_stops_a_long_solve_and_the_ui_stays_live() {
         shown.plan.verified || shown.plan.steps.is_empty(),
         "a cancelled solve shows its best verified plan or none"
     );
+}
+
+#[test]
+fn export_waits_for_a_verified_plan_of_the_scene_on_screen() {
+    let mut h = harness();
+    h.get_by_label("Export").click();
+    h.run_steps(2);
+    assert!(!h.get_by_label("Save trajectory (CSV)…").is_enabled_state());
+    assert!(!h.get_by_label("Save plan (JSON)…").is_enabled_state());
 }

@@ -44,6 +44,40 @@ impl PickApp {
             .inner
     }
 
+    /// Taking the plan out: as the plan file, or its trajectory as CSV. Only the verified plan
+    /// of the scene on screen (`current_plan`); with none, the items are greyed out.
+    fn plan_menu_ui(&mut self, ui: &mut egui::Ui) {
+        let stem = files::file_stem(&self.scene.name);
+        let has_plan = self.current_plan().is_some();
+        ui.menu_button("Export", |ui| {
+            if ui
+                .add_enabled(has_plan, egui::Button::new("Save plan (JSON)…"))
+                .clicked()
+            {
+                if let Some(json) = self.current_plan().map(Plan::to_json) {
+                    self.rt
+                        .files
+                        .save("Save plan", &format!("{stem}-plan.json"), json);
+                }
+                ui.close();
+            }
+            if ui
+                .add_enabled(has_plan, egui::Button::new("Save trajectory (CSV)…"))
+                .clicked()
+            {
+                let csv = self
+                    .current_plan()
+                    .map(|plan| plan.trajectory_csv(&self.scene));
+                if let Some(csv) = csv {
+                    self.rt
+                        .files
+                        .save("Save trajectory", &format!("{stem}-trajectory.csv"), csv);
+                }
+                ui.close();
+            }
+        });
+    }
+
     fn menu_ui(&mut self, ui: &mut egui::Ui) {
         ui.horizontal_wrapped(|ui| {
             ui.heading(RichText::new("PickMILP").strong());
@@ -62,7 +96,9 @@ impl PickApp {
                 }
                 if ui.button("Save…").clicked() {
                     let name = format!("{}.json", files::file_stem(&self.scene.name));
-                    self.rt.files.save(&name, self.scene.to_json());
+                    self.rt
+                        .files
+                        .save("Save scene", &name, self.scene.to_json());
                     ui.close();
                 }
                 if ui.button("Copy share link").clicked() {
@@ -72,6 +108,7 @@ impl PickApp {
                     ui.close();
                 }
             });
+            self.plan_menu_ui(ui);
             let can_undo = self.rt.history.can_undo(&self.scene);
             if ui
                 .add_enabled(can_undo, egui::Button::new("Undo"))

@@ -58,7 +58,8 @@ mod imp {
     #[derive(Clone, Copy, Debug, PartialEq, Eq)]
     enum Mode {
         Open,
-        Save,
+        /// Saving, with the dialog's title.
+        Save(&'static str),
     }
 
     /// The native file dialog.
@@ -75,10 +76,10 @@ mod imp {
             self.dialog = Some((Mode::Open, start_dir(), String::new()));
         }
 
-        /// Shows the save dialog for `text`, proposing `file_name`.
-        pub fn save(&mut self, file_name: &str, text: String) {
+        /// Shows the save dialog titled `title` for `text`, proposing `file_name`.
+        pub fn save(&mut self, title: &'static str, file_name: &str, text: String) {
             self.pending_save = Some(text);
-            self.dialog = Some((Mode::Save, start_dir(), file_name.to_owned()));
+            self.dialog = Some((Mode::Save(title), start_dir(), file_name.to_owned()));
         }
 
         /// Draws the dialog if open; returns what happened.
@@ -103,7 +104,7 @@ mod imp {
         fn finish(&mut self, mode: Mode, path: &Path) -> FileEvent {
             match mode {
                 Mode::Open => read(path),
-                Mode::Save => {
+                Mode::Save(_) => {
                     let text = self.pending_save.take().unwrap_or_default();
                     match std::fs::write(path, text) {
                         Ok(()) => FileEvent::Saved(path.display().to_string()),
@@ -130,7 +131,7 @@ mod imp {
     fn dialog_ui(ctx: &egui::Context, mode: Mode, dir: &mut PathBuf, name: &mut String) -> Choice {
         let title = match mode {
             Mode::Open => "Open scene",
-            Mode::Save => "Save scene",
+            Mode::Save(title) => title,
         };
         let mut choice = Choice::Nothing;
         egui::Window::new(title)
@@ -147,7 +148,7 @@ mod imp {
                 });
                 egui::ScrollArea::vertical()
                     .max_height(260.0)
-                    .show(ui, |ui| entries_ui(ui, dir, name));
+                    .show(ui, |ui| entries_ui(ui, mode, dir, name));
                 ui.horizontal(|ui| {
                     let label = ui.label("File name");
                     ui.text_edit_singleline(name).labelled_by(label.id);
@@ -158,8 +159,15 @@ mod imp {
     }
 
     /// The folder's entries: a click on a folder opens it, on a file picks its name.
-    fn entries_ui(ui: &mut egui::Ui, dir: &mut PathBuf, name: &mut String) {
-        match list(dir) {
+    fn entries_ui(ui: &mut egui::Ui, mode: Mode, dir: &mut PathBuf, name: &mut String) {
+        // Scenes to open; to save, files of the kind being saved.
+        let ext = match mode {
+            Mode::Open => "json".to_owned(),
+            Mode::Save(_) => Path::new(name.as_str())
+                .extension()
+                .map_or("json".to_owned(), |e| e.to_string_lossy().into_owned()),
+        };
+        match list(dir, &ext) {
             Ok(entries) => {
                 for (path, is_dir) in entries {
                     let label = path
@@ -191,7 +199,7 @@ mod imp {
         ui.horizontal(|ui| {
             let action = match mode {
                 Mode::Open => "Open",
-                Mode::Save => "Save",
+                Mode::Save(_) => "Save",
             };
             let chosen = ui
                 .add_enabled(!name.is_empty(), egui::Button::new(action))
@@ -212,8 +220,8 @@ mod imp {
         std::env::current_dir().unwrap_or_else(|_| PathBuf::from("/"))
     }
 
-    /// Directories first, then `.json` files, each sorted by name.
-    fn list(dir: &Path) -> Result<Vec<(PathBuf, bool)>, String> {
+    /// Directories first, then the files ending in `.ext`, each sorted by name.
+    fn list(dir: &Path, ext: &str) -> Result<Vec<(PathBuf, bool)>, String> {
         let mut entries: Vec<(PathBuf, bool)> = std::fs::read_dir(dir)
             .map_err(|e| format!("cannot list {}: {e}", dir.display()))?
             .filter_map(Result::ok)
@@ -221,7 +229,7 @@ mod imp {
                 let is_dir = e.file_type().is_ok_and(|t| t.is_dir());
                 (e.path(), is_dir)
             })
-            .filter(|(p, is_dir)| *is_dir || p.extension().is_some_and(|x| x == "json"))
+            .filter(|(p, is_dir)| *is_dir || p.extension().is_some_and(|x| x == ext))
             .filter(|(p, _)| {
                 !p.file_name()
                     .is_some_and(|n| n.to_string_lossy().starts_with('.'))
@@ -318,8 +326,9 @@ mod imp {
             Ok(())
         }
 
-        /// Downloads `text` as `file_name`.
-        pub fn save(&mut self, file_name: &str, text: String) {
+        /// Downloads `text` as `file_name` (the browser has its own dialog, so `title` is
+        /// not shown).
+        pub fn save(&mut self, _title: &'static str, file_name: &str, text: String) {
             let event = match download(file_name, &text) {
                 Ok(()) => FileEvent::Saved(file_name.to_owned()),
                 Err(e) => FileEvent::Failed(e),
@@ -344,7 +353,11 @@ mod imp {
             .ok_or("no document")?;
         let parts = js_sys::Array::of1(&JsValue::from_str(text));
         let options = web_sys::BlobPropertyBag::new();
-        options.set_type("application/json");
+        options.set_type(if file_name.ends_with(".csv") {
+            "text/csv"
+        } else {
+            "application/json"
+        });
         let blob =
             web_sys::Blob::new_with_str_sequence_and_options(&parts, &options).map_err(err)?;
         let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(err)?;
