@@ -225,6 +225,30 @@ fn solve_on_the_default_scene_gives_a_verified_plan_and_its_timeline() {
     assert_eq!(written, plan.trajectory_csv(&app.scene));
     assert_eq!(written.lines().count(), 1 + plan.steps.len());
     let _ = std::fs::remove_file(&path);
+
+    // And the view as a picture for slides: its boxes, and the plan's path of each gripper.
+    let picture = path.with_extension("svg");
+    h.get_by_label("Export").click();
+    h.run_steps(2);
+    h.get_by_label("Save picture of the view (SVG)…").click();
+    h.run_steps(4);
+    h.get_by_label("File name")
+        .set_text_value_accesskit(&picture.to_string_lossy());
+    h.run_steps(2);
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    let svg = std::fs::read_to_string(&picture).expect("the picture was written");
+    assert!(svg.starts_with("<svg"), "{}", &svg[..svg.len().min(200)]);
+    assert!(
+        svg.matches("<polygon").count() > 6 * 4,
+        "boxes drawn as faces"
+    );
+    assert_eq!(
+        svg.matches("<polyline").count(),
+        h.state().scene.end_effectors.len(),
+        "one path per gripper"
+    );
+    let _ = std::fs::remove_file(&picture);
 }
 
 /// The summary line the formulation panel must show for `scene`, from a build of the core's.

@@ -16,10 +16,14 @@ use crate::ui::formulation_ui::{self, formulation_ui};
 use crate::ui::inspector::{inspector_ui, planning_ui, scene_list_ui};
 use crate::ui::solve_ui::{plan_summary_ui, solve_settings_ui};
 use crate::ui::timeline::{self, timeline_ui};
+use crate::view3d::svg::view_svg;
 use crate::view3d::{view_toolbar_ui, view_ui, Overlay};
 
 /// Widest a side panel gets (points): the 3D view keeps most of the window.
 const MAX_SIDE_PANEL_POINTS: f32 = 460.0;
+
+/// The picture's size (points) before the view has been drawn once.
+const DEFAULT_PICTURE_SIZE: glam::Vec2 = glam::Vec2::new(1200.0, 800.0);
 
 impl PickApp {
     /// Lays the panels out and draws them; returns whether a drag in the 3D view is moving a
@@ -59,6 +63,13 @@ impl PickApp {
                         .files
                         .save("Save plan", &format!("{stem}-plan.json"), json);
                 }
+                ui.close();
+            }
+            if ui.button("Save picture of the view (SVG)…").clicked() {
+                let svg = self.view_picture();
+                self.rt
+                    .files
+                    .save("Save picture", &format!("{stem}-view.svg"), svg);
                 ui.close();
             }
             if ui
@@ -230,29 +241,12 @@ impl PickApp {
     /// The 3D view with its toolbar, and everything it shows besides the scene.
     fn central_ui(&mut self, ui: &mut egui::Ui) -> bool {
         view_toolbar_ui(ui, &mut self.view, &self.scene);
-        let plan = self.current_plan();
-        let frame = plan.and_then(|p| timeline::frame_at(p, self.playback.t_secs));
-        let paths = plan
-            .map(|p| gripper_paths(p, self.scene.end_effectors.len()))
-            .unwrap_or_default();
-        let (highlight_items, highlight_pairs) = match self.rt.highlight {
-            Some(g) => formulation_ui::highlight(g, &self.scene),
-            None => (vec![], vec![]),
-        };
-        let overlay = Overlay {
-            problem: self.problem(),
-            reason_items: self.reason_items(),
-            formulation: self
-                .rt
-                .formulation
-                .as_ref()
-                .and_then(|(_, _, f)| f.as_ref().ok()),
-            frame,
-            paths,
-            highlight_items,
-            highlight_pairs,
-            wgpu: self.rt.wgpu,
-        };
+        let mut overlay = self.overlay_parts();
+        overlay.formulation = self
+            .rt
+            .formulation
+            .as_ref()
+            .and_then(|(_, _, f)| f.as_ref().ok());
         let response = view_ui(
             ui,
             &mut self.view,
@@ -263,6 +257,45 @@ impl PickApp {
         );
         self.rt.view_rect = response.rect;
         response.dragging
+    }
+
+    /// What the 3D view shows besides the scene, but for the formulation's regions (the caller
+    /// adds them, borrowing only that field): the problem, the reasons, the plan under the
+    /// playhead and its paths, the formulation panel's highlights.
+    fn overlay_parts(&self) -> Overlay<'static> {
+        let plan = self.current_plan();
+        let frame = plan.and_then(|p| timeline::frame_at(p, self.playback.t_secs));
+        let paths = plan
+            .map(|p| gripper_paths(p, self.scene.end_effectors.len()))
+            .unwrap_or_default();
+        let (highlight_items, highlight_pairs) = match self.rt.highlight {
+            Some(g) => formulation_ui::highlight(g, &self.scene),
+            None => (vec![], vec![]),
+        };
+        Overlay {
+            problem: self.problem(),
+            reason_items: self.reason_items(),
+            formulation: None,
+            frame,
+            paths,
+            highlight_items,
+            highlight_pairs,
+            wgpu: self.rt.wgpu,
+        }
+    }
+
+    /// The 3D view as it is on screen, as an SVG picture.
+    fn view_picture(&self) -> String {
+        let mut overlay = self.overlay_parts();
+        overlay.formulation = self
+            .rt
+            .formulation
+            .as_ref()
+            .and_then(|(_, _, f)| f.as_ref().ok());
+        let size = self.rt.view_rect.map_or(DEFAULT_PICTURE_SIZE, |r| {
+            glam::Vec2::new(r.width(), r.height())
+        });
+        view_svg(&self.scene, &self.view, &overlay, size)
     }
 
     /// The box the validator complains about, and its message.

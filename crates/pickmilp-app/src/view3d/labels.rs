@@ -15,7 +15,7 @@ use crate::document::Item;
 
 /// Each gripper's path through the plan's steps, a dot at each step.
 pub(super) fn draw_paths(painter: &egui::Painter, projection: &Projection, overlay: &Overlay<'_>) {
-    let color = Color32::from_rgb(30, 70, 200);
+    let color = PATH_COLOR;
     for path in &overlay.paths {
         let points: Vec<egui::Pos2> = path
             .iter()
@@ -32,15 +32,11 @@ pub(super) fn draw_paths(painter: &egui::Painter, projection: &Projection, overl
     }
 }
 
-/// The name above each box (a target as its delivery's name with a prime), where the playhead
-/// puts the box.
-pub(super) fn draw_labels(
-    painter: &egui::Painter,
-    projection: &Projection,
-    scene: &Scene,
-    overlay: &Overlay<'_>,
-) {
+/// The name of each box (a target as its delivery's name with a prime) and the world point
+/// above it where the label goes, where the playhead puts the box.
+pub(super) fn label_anchors(scene: &Scene, overlay: &Overlay<'_>) -> Vec<(String, DVec3)> {
     let frame = overlay.frame.as_ref();
+    let mut out = Vec::new();
     for item in Item::all(scene) {
         let Some((mut center, size)) = item.bounds(scene) else {
             continue;
@@ -58,23 +54,42 @@ pub(super) fn draw_labels(
             }
             _ => {}
         }
-        let top = (center + DVec3::new(0.0, 0.0, size.z * 0.5 + 0.01)).as_vec3();
-        let Some((s, _)) = projection.to_screen(top) else {
-            continue;
-        };
+        let top = center + DVec3::new(0.0, 0.0, size.z * 0.5 + 0.01);
         let text = match item {
             Item::Target(j) => format!("{}'", scene.deliveries[j].name),
             _ => item.name(scene),
+        };
+        out.push((text, top));
+    }
+    out
+}
+
+/// The name above each box ([`label_anchors`]).
+pub(super) fn draw_labels(
+    painter: &egui::Painter,
+    projection: &Projection,
+    scene: &Scene,
+    overlay: &Overlay<'_>,
+) {
+    for (text, top) in label_anchors(scene, overlay) {
+        let Some((s, _)) = projection.to_screen(top.as_vec3()) else {
+            continue;
         };
         painter.text(
             egui::pos2(s.x, s.y),
             egui::Align2::CENTER_BOTTOM,
             text,
             egui::FontId::proportional(13.0),
-            Color32::from_rgb(20, 20, 30),
+            LABEL_COLOR,
         );
     }
 }
+
+/// The labels' colour.
+pub(super) const LABEL_COLOR: Color32 = Color32::from_rgb(20, 20, 30);
+
+/// The paths' colour.
+pub(super) const PATH_COLOR: Color32 = Color32::from_rgb(30, 70, 200);
 
 /// The validator's message in a red bubble beside the top of the box it is about.
 pub(super) fn draw_problem(

@@ -24,6 +24,7 @@ mod input;
 mod labels;
 pub mod render;
 pub mod scene_geometry;
+pub mod svg;
 
 use camera::{OrbitCamera, Projection, ViewPreset};
 pub use input::Drag;
