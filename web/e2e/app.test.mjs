@@ -57,6 +57,8 @@ page.on('pageerror', (e) => consoleErrors.push(`uncaught: ${e.message}`));
 try {
   await openApp(page, url);
   check(typeof (await page.evaluate(() => window.pickmilp.version)) === 'string', 'window.pickmilp is set with a version');
+  const declarations = await page.evaluate(async () => (await fetch('pickmilp.d.ts')).text());
+  check(declarations.includes('interface PickmilpApi') && declarations.includes('cancel(): void'), 'the web build ships the TypeScript declarations of the JS API');
   await page.waitForTimeout(1500);
   const first = await page.screenshot({ path: join(out, 'loaded.png') });
   const loaded = analyse(first);
@@ -83,6 +85,19 @@ try {
   check(run.steps.length > 0, 'the plan has its steps');
   check(current !== null && JSON.parse(current).objective === run.objective, 'plan() returns the plan the app shows');
 
+  // solve() options are validated like scenes: a misspelt key is an error, not ignored.
+  const misspelt = await page.evaluate(async () => {
+    try { await window.pickmilp.solve({ solvr: 'microlp' }); return null; } catch (e) { return e.message; }
+  });
+  check(misspelt !== null && misspelt.includes("unknown option 'solvr'"), `solve() refuses an unknown option (${misspelt})`);
+  // plan() is the plan of the scene on screen only: after an edit, null.
+  const moved = JSON.parse(oneDelivery);
+  moved.deliveries[0].start[1] += 0.02;
+  moved.name = 'one delivery, moved';
+  await page.evaluate((json) => window.pickmilp.loadScene(json), JSON.stringify(moved));
+  check(await appTakes(moved.name), 'the edited scene is loaded');
+  check((await page.evaluate(() => window.pickmilp.plan())) === null, 'plan() gives no stale plan after an edit');
+
   // The page stays live while a solve runs in the worker: three deliveries as built, which
   // microlp cannot prove in 3 s, so the solve lasts until its limit whatever the machine; the
   // page's animation frames and the app's frames must go on meanwhile.
@@ -104,6 +119,20 @@ try {
   });
   if (fullSize) await page.setViewportSize(fullSize);
   check(live.status !== 'optimal', `the long solve ran to its limit (status ${live.status})`);
+  // cancel() stops a solve that would run for a minute: as built, microlp has no plan after a
+  // second, so the promise rejects saying it was cancelled (with a plan it resolves with
+  // status cancelled); without cancel() it would end at its limit, status time_limit.
+  const cancelled = await page.evaluate(async () => {
+    const pending = window.pickmilp.solve({ solver: 'microlp', timeLimitSecs: 60, fast: false });
+    await new Promise((r) => setTimeout(r, 1000));
+    window.pickmilp.cancel();
+    try {
+      return JSON.parse(await pending).status;
+    } catch (e) {
+      return e.message;
+    }
+  });
+  check(cancelled === 'cancelled' || cancelled.startsWith('cancelled'), `cancel() stops the solve (${cancelled})`);
   check(live.ticks >= 20 && live.frames >= 3, `the page animates while the solve runs (${live.ticks} animation frames, ${live.frames} app frames in 3 s)`);
   await page.waitForTimeout(1200);
   await page.screenshot({ path: join(out, 'solved.png') });

@@ -1,5 +1,6 @@
 //! The JS API on `window.pickmilp`: `version`, `loadScene(json)`, `scene()`, `solve(opts)`
-//! (a promise of the plan's JSON), `plan()` and `frameCount()`.
+//! (a promise of the plan's JSON), `cancel()`, `plan()` and `frameCount()`; documented for
+//! course pages in `docs/js-api.md`, typed in `web/pickmilp.d.ts`.
 //!
 //! The API's functions run outside the app's frame, so they only queue commands and read what
 //! the app last published, in state shared through a thread local; the app takes the commands
@@ -20,6 +21,7 @@ use crate::solve::job::{self, SolveSettings, MAX_TIME_LIMIT_SECS};
 /// What the JS API asked for, done by the app at its next frame.
 enum Command {
     Load(String),
+    Cancel,
     Solve {
         settings: SolveSettings,
         resolve: js_sys::Function,
@@ -35,7 +37,6 @@ struct Shared {
     scene_json: String,
     plan: Option<Plan>,
     plan_json: Option<String>,
-    settings: SolveSettings,
     frames: u64,
     commands: Vec<Command>,
     waiting: VecDeque<(js_sys::Function, js_sys::Function)>,
@@ -65,6 +66,7 @@ pub(super) fn before_frame(app: &mut PickApp, ctx: &egui::Context) {
             Command::Load(json) => {
                 let _ = app.import(&json, "the scene from JavaScript");
             }
+            Command::Cancel => app.cancel_solve(),
             Command::Solve {
                 settings,
                 resolve,
@@ -89,13 +91,13 @@ pub(super) fn after_frame(app: &mut PickApp) {
             s.scene_json = app.scene.to_json();
             s.scene = Some(app.scene.clone());
         }
-        let shown = app.shown.as_ref().map(|p| &p.plan).filter(|p| p.verified);
+        // The verified plan of the scene on screen only: after an edit, none.
+        let shown = app.current_plan();
         if s.plan.as_ref() != shown {
             // Serialised only when it changes, not every frame.
             s.plan_json = shown.map(Plan::to_json);
             s.plan = shown.cloned();
         }
-        s.settings = app.settings.clone();
         s.frames = app.rt.frames;
         for result in finished {
             let Some((resolve, reject)) = s.waiting.pop_front() else {
@@ -109,7 +111,10 @@ pub(super) fn after_frame(app: &mut PickApp) {
     });
 }
 
-/// The settings `solve(opts)` asks for: `base` (the panel's) with what `opts` sets of
+/// The options `solve(opts)` reads; any other key is an error.
+const SOLVE_OPTIONS: &[&str] = &["model", "solver", "timeLimitSecs", "printedHard", "fast"];
+
+/// The settings `solve(opts)` asks for: `base` (the defaults) with what `opts` sets of
 /// `model`, `solver`, `timeLimitSecs`, `printedHard` and `fast`; an error names a bad option.
 fn settings_from(opts: &JsValue, base: &SolveSettings) -> Result<SolveSettings, String> {
     let mut settings = base.clone();
@@ -118,6 +123,16 @@ fn settings_from(opts: &JsValue, base: &SolveSettings) -> Result<SolveSettings, 
     }
     if !opts.is_object() {
         return Err("solve(opts): opts must be an object".into());
+    }
+    // Unknown keys are errors, as in scenes: a misspelt option must not be ignored.
+    for key in js_sys::Object::keys(&js_sys::Object::from(opts.clone())).iter() {
+        let key = key.as_string().unwrap_or_default();
+        if !SOLVE_OPTIONS.contains(&key.as_str()) {
+            return Err(format!(
+                "solve(opts): unknown option '{key}' (the options are {})",
+                SOLVE_OPTIONS.join(", ")
+            ));
+        }
     }
     let get = |key: &str| {
         js_sys::Reflect::get(opts, &JsValue::from_str(key)).unwrap_or(JsValue::UNDEFINED)
@@ -184,6 +199,7 @@ fn install(ctx: &egui::Context) -> Result<(), JsValue> {
     set("loadScene", &load_scene_fn(ctx))?;
     set("scene", &scene_fn())?;
     set("solve", &solve_fn(ctx))?;
+    set("cancel", &cancel_fn(ctx))?;
     set("plan", &plan_fn())?;
     set("frameCount", &frame_count_fn())?;
     js_sys::Reflect::set(&window, &JsValue::from_str("pickmilp"), &api)?;
@@ -232,8 +248,8 @@ fn scene_fn() -> JsValue {
 fn solve_fn(ctx: &egui::Context) -> JsValue {
     let repaint = ctx.clone();
     Closure::<dyn Fn(JsValue) -> js_sys::Promise>::new(move |opts: JsValue| {
-        let base = SHARED.with(|s| s.borrow().settings.clone());
-        let parsed = settings_from(&opts, &base);
+        // The documented defaults (`docs/js-api.md`), not whatever the panel shows.
+        let parsed = settings_from(&opts, &SolveSettings::default());
         let repaint = repaint.clone();
         js_sys::Promise::new(&mut move |resolve, reject| match &parsed {
             Ok(settings) => {
@@ -254,7 +270,19 @@ fn solve_fn(ctx: &egui::Context) -> JsValue {
     .into_js_value()
 }
 
-/// `plan()`: the verified plan on screen as JSON, or null.
+/// `cancel()`: stops the running solve, if any, at the app's next frame; its `solve()`
+/// promise then resolves with the best verified plan found so far (status `cancelled`).
+fn cancel_fn(ctx: &egui::Context) -> JsValue {
+    let repaint = ctx.clone();
+    Closure::<dyn Fn()>::new(move || {
+        SHARED.with(|s| s.borrow_mut().commands.push(Command::Cancel));
+        repaint.request_repaint();
+    })
+    .into_js_value()
+}
+
+/// `plan()`: the verified plan of the scene on screen as JSON, or null (none yet, or the scene
+/// was edited since).
 fn plan_fn() -> JsValue {
     Closure::<dyn Fn() -> JsValue>::new(|| {
         SHARED.with(|s| {

@@ -1,0 +1,89 @@
+// TypeScript declarations of PickMILP's JS API, `window.pickmilp` (see docs/js-api.md).
+// Shipped with the web build next to index.html.
+
+/** A scene, `pickmilp-scene/1` (see ARCHITECTURE.md, "Formats"). */
+export interface PickmilpScene {
+  format: 'pickmilp-scene/1';
+  name: string;
+  description?: string;
+  workspace: { min: [number, number, number]; max: [number, number, number] };
+  end_effectors: { name: string; size: [number, number, number]; start: [number, number, number]; max_speed: [number, number, number] }[];
+  deliveries: { name: string; size: [number, number, number]; start: [number, number, number]; target: [number, number, number]; margin?: [number, number, number] }[];
+  obstacles: { name: string; center: [number, number, number]; size: [number, number, number] }[];
+  planning: { dt: number; steps: number; alpha?: number };
+}
+
+/** How a solve ended. */
+export type PickmilpStatus = 'optimal' | 'feasible' | 'infeasible' | 'time_limit' | 'node_limit' | 'cancelled' | 'error';
+
+/** One step of a plan: each gripper's centre and action, each delivery's centre. */
+export interface PickmilpStep {
+  t: number;
+  end_effectors: { position: [number, number, number]; action: 'move' | 'pick' | 'carry' | 'place'; delivery: string | null }[];
+  deliveries: [number, number, number][];
+}
+
+/** A plan, `pickmilp-plan/1`. Only plans with `verified: true` have steps. */
+export interface PickmilpPlan {
+  format: 'pickmilp-plan/1';
+  status: PickmilpStatus;
+  model: 'baseline' | 'hard' | 'hard-soft';
+  printed_hard: boolean;
+  solver: 'highs' | 'microlp' | 'highs-wasm';
+  dt: number;
+  objective: number | null;
+  j_time: number | null;
+  j_dist: number | null;
+  j_route: number | null;
+  completion_step: number | null;
+  stats: {
+    binaries: number; continuous: number; constraints: number; seconds: number;
+    first_plan_seconds: number | null; nodes: number | null; lp_iterations: number | null; mip_gap: number | null;
+    [more: string]: number | null | undefined;
+  };
+  verified: boolean;
+  /** Why the verifier refused the solver's plan (left out when empty). */
+  violations?: string[];
+  /** Why there is no plan (left out when empty). */
+  reasons?: { message: string; objects: unknown[]; [more: string]: unknown }[];
+  /** The backend's message, if any. */
+  message?: string;
+  steps: PickmilpStep[];
+}
+
+/** The options of `solve()`; any other key is an error. Defaults in brackets. */
+export interface PickmilpSolveOptions {
+  /** ['hard'] */
+  model?: 'baseline' | 'hard' | 'hard-soft';
+  /** ['highs-wasm'] */
+  solver?: 'highs-wasm' | 'microlp';
+  /** [30] seconds, in (0, 3600] */
+  timeLimitSecs?: number;
+  /** [false] the Hard models' Eqs. (31)–(33) as printed (solved without the fast mode) */
+  printedHard?: boolean;
+  /** [true] the fast exact mode */
+  fast?: boolean;
+}
+
+export interface PickmilpApi {
+  /** The app's version. */
+  readonly version: string;
+  /** Validates `json` (throws an Error naming the field) and makes it the app's scene at its next frame. */
+  loadScene(json: string): void;
+  /** The app's scene as JSON. */
+  scene(): string;
+  /** Solves the app's scene; resolves with the outcome as plan JSON (any status); rejects on bad options, a running solve, an invalid scene, a backend that could not run, or a cancel before any plan. */
+  solve(options?: PickmilpSolveOptions): Promise<string>;
+  /** Stops the running solve: its promise resolves with status 'cancelled' and the best verified plan, or rejects when it had none. */
+  cancel(): void;
+  /** The verified plan of the scene on screen as JSON, or null (none yet, or the scene was edited since). */
+  plan(): string | null;
+  /** Frames the app has painted. */
+  frameCount(): number;
+}
+
+declare global {
+  interface Window {
+    pickmilp: PickmilpApi;
+  }
+}
