@@ -6,8 +6,8 @@
 // scene and solves it to a verified plan (microlp, and HiGHS in WebAssembly on the default
 // scene), the page keeps animating while a long solve runs in the worker, a malformed scene
 // throws without killing the page,
-// a reload restores the work and share links open their scene. Screenshots go to OUT for a
-// human to look at.
+// a reload restores the work and share links open their scene, and examples/embed.html drives
+// the app from a page of its own. Screenshots go to OUT for a human to look at.
 //
 // usage: node web/e2e/app.test.mjs DIST OUT [SCENE...]
 
@@ -220,6 +220,21 @@ try {
   const kept2 = JSON.parse(await page.evaluate(() => window.pickmilp.scene()));
   check(kept2.name === shared.name, 'a broken link keeps the current scene');
   await page.screenshot({ path: join(out, 'broken-link.png') });
+
+  // examples/embed.html: a course page with its own scene and buttons drives the app in an
+  // iframe through window.pickmilp, as a teacher's page would.
+  await page.goto(`${url}examples/embed.html`);
+  await page.waitForFunction(() => document.getElementById('result').textContent.includes('is ready'), null, { timeout: 180_000 });
+  await page.click('#load');
+  await page.waitForFunction(() => {
+    const app = document.getElementById('app').contentWindow.pickmilp;
+    return JSON.parse(app.scene()).name === 'course: one box over a wall';
+  }, null, { timeout: 10_000 });
+  await page.click('#solve');
+  await page.waitForFunction(() => !document.getElementById('result').textContent.startsWith('Solving'), null, { timeout: 120_000 });
+  const embedded = await page.evaluate(() => document.getElementById('result').textContent);
+  check(embedded.startsWith('Plan optimal, verified'), `the embed example loads its scene and solves it (${embedded})`);
+  await page.screenshot({ path: join(out, 'embed.png') });
 } catch (e) {
   check(false, `the test ran to its end: ${e.message}`);
   await page.screenshot({ path: join(out, 'failure.png') }).catch(() => {});
