@@ -71,9 +71,7 @@ mod tests {
     use super::*;
 
     fn scene() -> Scene {
-        pickmilp::scene::presets::preset(pickmilp::scene::presets::DEFAULT_PRESET)
-            .expect("bundled")
-            .expect("valid")
+        pickmilp::scene::presets::default_scene()
     }
 
     #[test]

@@ -85,19 +85,7 @@ impl StepBounds {
                 Splits::new(&subsets, &rest, full + 1)
             })
             .collect();
-        let mut windows: Vec<Vec<GraspWindow>> = (0..n_ee)
-            .map(|_| {
-                (0..n_dlv)
-                    .map(|j| {
-                        if to_move.contains(&j) {
-                            GraspWindow::closed(steps)
-                        } else {
-                            GraspWindow::open(steps)
-                        }
-                    })
-                    .collect()
-            })
-            .collect();
+        let mut windows = closed_windows(n_ee, n_dlv, to_move, steps);
         let mut any = false;
         for i in 0..n_ee {
             for mask in 0..=full {
@@ -220,19 +208,7 @@ impl StepBounds {
         let to_move = &legs.first()?.to_move;
         let steps = horizon + 1;
         let n_dlv = self.earliest_done.len();
-        let mut windows: Vec<Vec<GraspWindow>> = (0..legs.len())
-            .map(|_| {
-                (0..n_dlv)
-                    .map(|j| {
-                        if to_move.contains(&j) {
-                            GraspWindow::closed(steps)
-                        } else {
-                            GraspWindow::open(steps)
-                        }
-                    })
-                    .collect()
-            })
-            .collect();
+        let mut windows = closed_windows(legs.len(), n_dlv, to_move, steps);
         for (i, order) in schedule.iter().enumerate() {
             if !order.is_empty() {
                 fill_windows(legs.get(i)?, order, horizon, &mut windows[i]);
@@ -337,6 +313,30 @@ pub fn schedule_of(scene: &Scene, steps: &[PlanStep]) -> Schedule {
 }
 
 /// Marks in `windows` the steps of one order's earliest and latest schedules, when it fits.
+/// Windows `[gripper][delivery]` that allow nothing for the deliveries to move (to be opened
+/// where a schedule allows) and everything for the others (no plan needs to grasp them, and
+/// no column of theirs is fixed).
+fn closed_windows(
+    grippers: usize,
+    deliveries: usize,
+    to_move: &[usize],
+    steps: usize,
+) -> Vec<Vec<GraspWindow>> {
+    (0..grippers)
+        .map(|_| {
+            (0..deliveries)
+                .map(|j| {
+                    if to_move.contains(&j) {
+                        GraspWindow::closed(steps)
+                    } else {
+                        GraspWindow::open(steps)
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
 fn fill_windows(legs: &Legs, o: &[usize], horizon: usize, windows: &mut [GraspWindow]) {
     let n = o.len();
     let (mut pick, mut place) = (vec![0; n], vec![0; n]);

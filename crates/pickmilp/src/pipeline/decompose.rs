@@ -343,6 +343,40 @@ mod tests {
     use crate::formulation::{build, ModelOptions};
     use crate::solver::HighsSolver;
 
+    /// Solves `cut` whole and one group of `schedules` at a time: both optimal, the same
+    /// objective within the gap. Returns the decomposition's solution.
+    fn parts_match_whole(
+        scene: &Scene,
+        bounds: &StepBounds,
+        cut: &Formulation,
+        schedules: &[Schedule],
+    ) -> MilpSolution {
+        let options = SolveOptions::default();
+        let whole =
+            solver::solve_checked(&HighsSolver, &cut.milp, &options, &mut |_| {}).expect("solves");
+        let problem = Problem {
+            scene,
+            formulation: cut,
+            bounds,
+            schedules,
+            start: None,
+        };
+        let parts = solve(&problem, &HighsSolver, &options, &mut |_| {}).expect("solves");
+        assert_eq!(
+            (whole.status, parts.status),
+            (SolveStatus::Optimal, SolveStatus::Optimal)
+        );
+        let (a, b) = (
+            whole.objective.unwrap_or(f64::NAN),
+            parts.objective.unwrap_or(f64::NAN),
+        );
+        assert!(
+            (a - b).abs() <= 2e-4 * a.abs(),
+            "whole {a} vs one at a time {b}"
+        );
+        parts
+    }
+
     #[test]
     fn one_schedule_at_a_time_gives_the_whole_models_optimum() {
         // Three deliveries over the wall at the completion bound: several orders fit, each
@@ -360,29 +394,7 @@ mod tests {
         .expect("builds");
         let schedules = worth_it(&bounds, &cut).expect("several pinned schedules");
         assert!(schedules.len() > 1);
-        let options = SolveOptions::default();
-        let whole =
-            solver::solve_checked(&HighsSolver, &cut.milp, &options, &mut |_| {}).expect("solves");
-        let problem = Problem {
-            scene: &scene,
-            formulation: &cut,
-            bounds: &bounds,
-            schedules: &schedules,
-            start: None,
-        };
-        let parts = solve(&problem, &HighsSolver, &options, &mut |_| {}).expect("solves");
-        assert_eq!(
-            (whole.status, parts.status),
-            (SolveStatus::Optimal, SolveStatus::Optimal)
-        );
-        let (a, b) = (
-            whole.objective.unwrap_or(f64::NAN),
-            parts.objective.unwrap_or(f64::NAN),
-        );
-        assert!(
-            (a - b).abs() <= 2e-4 * a.abs(),
-            "whole {a} vs one at a time {b}"
-        );
+        let parts = parts_match_whole(&scene, &bounds, &cut, &schedules);
         let values = parts.values.expect("values");
         assert!(cut
             .milp
@@ -423,28 +435,6 @@ mod tests {
             "slack {slack} at horizon {horizon}"
         );
         let schedules = worth_it(&bounds, &cut).expect("decomposes with two grippers");
-        let options = SolveOptions::default();
-        let whole =
-            solver::solve_checked(&HighsSolver, &cut.milp, &options, &mut |_| {}).expect("solves");
-        let problem = Problem {
-            scene: &scene,
-            formulation: &cut,
-            bounds: &bounds,
-            schedules: &schedules,
-            start: None,
-        };
-        let parts = solve(&problem, &HighsSolver, &options, &mut |_| {}).expect("solves");
-        assert_eq!(
-            (whole.status, parts.status),
-            (SolveStatus::Optimal, SolveStatus::Optimal)
-        );
-        let (a, b) = (
-            whole.objective.unwrap_or(f64::NAN),
-            parts.objective.unwrap_or(f64::NAN),
-        );
-        assert!(
-            (a - b).abs() <= 2e-4 * a.abs(),
-            "whole {a} vs one at a time {b}"
-        );
+        parts_match_whole(&scene, &bounds, &cut, &schedules);
     }
 }
