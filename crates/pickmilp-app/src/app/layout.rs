@@ -8,9 +8,10 @@
 
 use eframe::egui::{self, Color32, RichText};
 use glam::DVec3;
+use pickmilp::formulation::Formulation;
 use pickmilp::Plan;
 
-use super::{PickApp, RightTab};
+use super::{CachedFormulation, PickApp, RightTab};
 use crate::document::{files, share, Item};
 use crate::ui::formulation_ui::{self, formulation_ui};
 use crate::ui::inspector::{inspector_ui, planning_ui, scene_list_ui};
@@ -242,11 +243,7 @@ impl PickApp {
     fn central_ui(&mut self, ui: &mut egui::Ui) -> bool {
         view_toolbar_ui(ui, &mut self.view, &self.scene);
         let mut overlay = self.overlay_parts();
-        overlay.formulation = self
-            .rt
-            .formulation
-            .as_ref()
-            .and_then(|(_, _, f)| f.as_ref().ok());
+        overlay.formulation = built(&self.rt.formulation);
         let response = view_ui(
             ui,
             &mut self.view,
@@ -287,11 +284,7 @@ impl PickApp {
     /// The 3D view as it is on screen, as an SVG picture.
     fn view_picture(&self) -> String {
         let mut overlay = self.overlay_parts();
-        overlay.formulation = self
-            .rt
-            .formulation
-            .as_ref()
-            .and_then(|(_, _, f)| f.as_ref().ok());
+        overlay.formulation = built(&self.rt.formulation);
         let size = self.rt.view_rect.map_or(DEFAULT_PICTURE_SIZE, |r| {
             glam::Vec2::new(r.width(), r.height())
         });
@@ -331,4 +324,10 @@ fn gripper_paths(plan: &Plan, grippers: usize) -> Vec<Vec<DVec3>> {
                 .collect()
         })
         .collect()
+}
+
+/// The formulation of the last valid scene, if it built. It takes the one field, so that the
+/// view can borrow the rest of the app mutably beside it.
+fn built(formulation: &Option<CachedFormulation>) -> Option<&Formulation> {
+    formulation.as_ref().and_then(|(_, _, f)| f.as_ref().ok())
 }

@@ -71,6 +71,10 @@ pub struct Notice {
 /// What a finished solve reports to whoever asked for it (the button or the JS API).
 pub type SolveResult = Result<Plan, String>;
 
+/// A formulation built for the counts and the regions, with the scene and options it was built
+/// for (it is rebuilt only when they change).
+pub(crate) type CachedFormulation = (Scene, ModelOptions, Result<Formulation, SceneError>);
+
 /// The state that lives only while the app runs.
 #[derive(Default)]
 pub struct Runtime {
@@ -83,7 +87,7 @@ pub struct Runtime {
     /// The working scene as last validated.
     validated: Option<Scene>,
     /// The model of `valid` for the current settings.
-    formulation: Option<(Scene, ModelOptions, Result<Formulation, SceneError>)>,
+    formulation: Option<CachedFormulation>,
     /// The solve in progress and the scene it solves.
     pub solve: Option<(RunningSolve, Scene)>,
     workers: WorkerPool,
