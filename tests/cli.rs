@@ -160,7 +160,7 @@ fn invalid_input_exits_2_naming_the_field() {
 
 #[test]
 fn infeasible_exits_3_and_time_limit_exits_4() {
-    let out = pickmilp(&["solve", &repo("tests/scenes/swap.json")]);
+    let out = pickmilp(&["solve", &repo("tests/scenes/swap-without-buffer.json")]);
     assert_eq!(code(&out), 3, "{}", stderr(&out));
     assert!(
         stderr(&out).contains("the targets form a cycle (A → B)"),

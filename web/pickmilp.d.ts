@@ -19,7 +19,7 @@ export type PickmilpStatus = 'optimal' | 'feasible' | 'infeasible' | 'time_limit
 /** One step of a plan: each gripper's centre and action, each delivery's centre. */
 export interface PickmilpStep {
   t: number;
-  end_effectors: { position: [number, number, number]; action: 'move' | 'pick' | 'carry' | 'place'; delivery: string | null }[];
+  end_effectors: { position: [number, number, number]; action: 'move' | 'pick' | 'carry' | 'place' | 'set_down'; delivery: string | null }[];
   deliveries: [number, number, number][];
 }
 

@@ -154,6 +154,31 @@ try {
   await page.waitForTimeout(1500);
   await page.screenshot({ path: join(out, 'solved-highs-wasm.png') });
 
+  // A swap through a buffer zone: infeasible without the zone, planned, verified and played
+  // with it (the second pick and the set-down are in the plan the page hands out).
+  const swap = await readFile(join(root, 'assets/scenes/swap.json'), 'utf8');
+  await page.evaluate((json) => window.pickmilp.loadScene(json), swap);
+  check(await appTakes(JSON.parse(swap).name), 'loadScene takes a scene with a buffer zone');
+  const swapped = await page.evaluate(async () => JSON.parse(await window.pickmilp.solve({ solver: 'highs-wasm', timeLimitSecs: 120 })));
+  const swapActions = (swapped.steps || []).map((s) => s.end_effectors[0].action);
+  check(swapped.verified === true && swapped.status === 'optimal' && swapActions.includes('set_down')
+    && swapActions.filter((a) => a === 'pick').length === 3,
+    `the swap plans through the buffer zone in the browser (status ${swapped.status}, ${swapActions.filter((a) => a === 'set_down').length} set-down)`);
+  const noZone = JSON.parse(swap);
+  noZone.buffers = [];
+  await page.evaluate((json) => window.pickmilp.loadScene(json), JSON.stringify(noZone));
+  const refused = await page.evaluate(async () => JSON.parse(await window.pickmilp.solve({ solver: 'highs-wasm', timeLimitSecs: 60 })));
+  check(refused.status === 'infeasible' && (refused.reasons || []).some((r) => r.message.includes('add a buffer zone')),
+    `without the zone the swap is infeasible and the reason suggests one (status ${refused.status})`);
+  await page.evaluate((json) => window.pickmilp.loadScene(json), swap);
+  await appTakes(JSON.parse(swap).name);
+  await page.evaluate(async () => window.pickmilp.solve({ solver: 'highs-wasm', timeLimitSecs: 120 }));
+  await page.waitForTimeout(2500);
+  await page.screenshot({ path: join(out, 'swap-buffer.png') });
+  // Back to the default scene, which the checks below take as the last one loaded.
+  await page.evaluate((json) => window.pickmilp.loadScene(json), wall);
+  await appTakes(JSON.parse(wall).name);
+
   const malformed = await page.evaluate(() => {
     try { window.pickmilp.loadScene('{"format": "pickmilp-scene/1", "workspace": '); return null; } catch (e) { return String(e.message); }
   });

@@ -381,3 +381,33 @@ fn export_waits_for_a_verified_plan_of_the_scene_on_screen() {
     assert!(!h.get_by_label("Save trajectory (CSV)…").is_enabled_state());
     assert!(!h.get_by_label("Save plan (JSON)…").is_enabled_state());
 }
+
+#[test]
+fn a_buffer_zone_added_by_its_button_turns_a_swap_into_a_plan_with_a_set_down() {
+    let mut h = harness();
+    let swap = include_str!("../../../tests/scenes/swap-without-buffer.json")
+        .replace("\"steps\": 12", "\"steps\": 20");
+    h.state_mut().import(&swap, "swap").expect("valid scene");
+    h.state_mut().settings.solver = SolverKind::Highs;
+    h.run_steps(2);
+    h.get_by_label("+ Buffer").click();
+    h.run_steps(2);
+    assert_eq!(h.state().scene.buffers.len(), 1, "the button adds a zone");
+    assert_eq!(h.state().selection, Some(Item::Buffer(0)));
+    assert_eq!(
+        h.state().scene.validate(),
+        Ok(()),
+        "placed where it is valid"
+    );
+    h.get_by_label("Solve").click();
+    h.run_steps(1);
+    wait_for_solve(&mut h, 300, "the swap solves within its limit");
+    h.state_mut().playback.playing = false;
+    h.run_steps(2);
+    let plan = h.state().current_plan().expect("a current, verified plan");
+    assert!(plan.verified);
+    let lane: Vec<Action> = timeline::lane(plan, 0).iter().map(|s| s.action).collect();
+    assert!(lane.contains(&Action::SetDown), "{lane:?}");
+    let picks = lane.iter().filter(|a| **a == Action::Pick).count();
+    assert_eq!(picks, 3, "one delivery is picked again: {lane:?}");
+}

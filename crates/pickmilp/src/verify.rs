@@ -72,6 +72,7 @@ pub fn verify(scene: &Scene, plan: &Plan) -> Verification {
     check_workspace(scene, &plan.steps, &mut out);
     check_speeds(scene, &plan.steps, &mut out);
     check_grasps(scene, &plan.steps, &mut out);
+    check_releases(scene, &plan.steps, &mut out);
     check_rest(scene, &plan.steps, &mut out);
     check_targets_and_j_time(scene, plan, &mut out);
     for v in collisions(scene, &plan.steps) {
@@ -256,7 +257,7 @@ fn check_grasps(scene: &Scene, steps: &[PlanStep], out: &mut Verification) {
                         format!("{} carries {} without having picked it", ee.name, dlv.name)
                     }),
                 ),
-                Action::Place => (
+                Action::Place | Action::SetDown => (
                     grasp_offset_off(ee, dlv),
                     (!same_as_prev)
                         .then(|| format!("{} places {} without holding it", ee.name, dlv.name)),
@@ -283,6 +284,48 @@ fn check_grasps(scene: &Scene, steps: &[PlanStep], out: &mut Verification) {
             }
         }
     }
+}
+
+/// Where a grasp ends: a `place` puts the delivery on its target, a `set_down` inside a buffer
+/// zone that fits it, resting on the zone's floor. Nothing is released anywhere else.
+fn check_releases(scene: &Scene, steps: &[PlanStep], out: &mut Verification) {
+    for step in steps {
+        for (ee, state) in scene.end_effectors.iter().zip(&step.end_effectors) {
+            let Some(j) = delivery_index(scene, &state.delivery) else {
+                continue;
+            };
+            let (d, at) = (&scene.deliveries[j], step.deliveries[j]);
+            match state.action {
+                Action::Place if !close(at, d.target) => out.push(
+                    Some(step.t),
+                    format!(
+                        "{} places {} off its target (a set-down elsewhere must be in a buffer zone)",
+                        ee.name, d.name
+                    ),
+                ),
+                Action::SetDown if !in_some_buffer(scene, j, at) => out.push(
+                    Some(step.t),
+                    format!(
+                        "{} sets {} down outside every buffer zone that fits it (or not on the zone's floor)",
+                        ee.name, d.name
+                    ),
+                ),
+                _ => {}
+            }
+        }
+    }
+}
+
+/// Whether centre `at` of delivery `j` rests inside a buffer zone that fits it.
+fn in_some_buffer(scene: &Scene, j: usize, at: DVec3) -> bool {
+    let d = &scene.deliveries[j];
+    scene.buffers.iter().any(|zone| {
+        zone.set_down_range(d, &scene.workspace)
+            .is_some_and(|(lo, hi)| {
+                (lo - at).max_element() <= POSITION_TOLERANCE_M
+                    && (at - hi).max_element() <= POSITION_TOLERANCE_M
+            })
+    })
 }
 
 /// A delivery is held by at most one gripper, and moves only over a segment it is held at.

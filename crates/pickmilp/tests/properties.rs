@@ -79,11 +79,13 @@ fn scene_strategy(max_deliveries: usize) -> impl Strategy<Value = Scene> {
                     size: v(0.04, 0.04, *h),
                 })
                 .collect(),
+            buffers: Vec::new(),
             planning: Planning {
                 dt: 0.5,
                 // About what the moves need, so that most cases are feasible and some not.
                 steps: STEPS_PER_DELIVERY * deliveries.len() as u64 + extra_steps,
                 alpha: 1.0,
+                max_grasps: pickmilp::scene::DEFAULT_MAX_GRASPS,
             },
         })
         .prop_filter("a valid scene", |s| s.validate().is_ok())

@@ -153,7 +153,7 @@ fn printed_hard_hard_lifts_through_a_neighbour_and_the_verifier_catches_it() {
 
 #[test]
 fn a_swap_is_proven_infeasible_and_the_paper_model_overlaps() {
-    let scene = load("swap");
+    let scene = load("swap-without-buffer");
     for model in [Model::Baseline, Model::Hard, Model::HardSoft] {
         let plan = run(&scene, model, false, SolverKind::Highs, 1e-4);
         assert_eq!(plan.status, SolveStatus::Infeasible, "{model:?}");
@@ -292,7 +292,13 @@ impl pickmilp::solver::MilpSolver for NoPlanBackend<'_> {
 
 #[test]
 fn cheap_checks_explain_a_swap_and_a_short_horizon_without_solving() {
-    let plan = run(&load("swap"), Model::Hard, false, SolverKind::Highs, 1e-4);
+    let plan = run(
+        &load("swap-without-buffer"),
+        Model::Hard,
+        false,
+        SolverKind::Highs,
+        1e-4,
+    );
     assert_eq!(plan.status, SolveStatus::Infeasible);
     let cycle = plan.reasons.iter().find(|r| {
         matches!(
@@ -354,6 +360,8 @@ fn the_constructive_plan_is_verified_and_a_valid_mip_start() {
         "three-deliveries",
         "one-delivery",
         "lift-through",
+        "swap",
+        "ring",
     ] {
         let scene = load(name);
         let (steps, completion) = pickmilp::start::lift::constructive_plan(&scene, scene.steps())

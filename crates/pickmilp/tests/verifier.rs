@@ -41,7 +41,7 @@ fn plan_from(scene: &Scene, waypoints: &[([f64; 3], Action, Option<usize>)]) -> 
             let d = &scene.deliveries[j];
             match action {
                 Action::Carry => deliveries[j] = p - grasp_offset_on(ee, d),
-                Action::Place => deliveries[j] = p - grasp_offset_off(ee, d),
+                Action::Place | Action::SetDown => deliveries[j] = p - grasp_offset_off(ee, d),
                 Action::Pick | Action::Move => {}
             }
         }
@@ -300,6 +300,89 @@ fn rejects_a_claimed_completion_or_j_time_that_is_not_the_plans() {
     assert!(
         m.iter()
             .any(|m| m.contains("J_time is 0.666667, the plan says Some(0.5)")),
+        "{m:?}"
+    );
+}
+
+/// One box set down in a buffer zone on its way, picked again, and placed on its target:
+/// `zone` is the buffer's centre (its floor on the table), or no buffer at all.
+fn set_down_on_the_way(zone: Option<[f64; 3]>) -> (Scene, Plan) {
+    let mut v = json!({
+        "format": "pickmilp-scene/1",
+        "name": "buffer test",
+        "workspace": {"min": [0.0, -0.3, 0.0], "max": [0.8, 0.3, 0.4]},
+        "end_effectors": [{"name": "g", "size": [0.04, 0.04, 0.04], "start": [0.2, 0.0, 0.09], "max_speed": [0.4, 0.2, 0.2]}],
+        "deliveries": [{"name": "A", "size": [0.05, 0.05, 0.05], "start": [0.2, 0.0, 0.025], "target": [0.4, 0.0, 0.025], "margin": [0.0, 0.0, 0.02]}],
+        "planning": {"dt": 0.5, "steps": 10, "alpha": 1.0}
+    });
+    if let Some(center) = zone {
+        v["buffers"] = json!([{"name": "shelf spot", "center": center, "size": [0.1, 0.1, 0.01]}]);
+    }
+    let s = Scene::from_json(&v.to_string()).expect("valid test scene");
+    use Action::*;
+    let p = plan_from(
+        &s,
+        &[
+            ([0.2, 0.0, 0.09], Pick, Some(0)),
+            ([0.2, 0.0, 0.1], Carry, Some(0)),
+            ([0.3, 0.1, 0.1], Carry, Some(0)),
+            ([0.3, 0.15, 0.07], Carry, Some(0)),
+            ([0.3, 0.15, 0.09], SetDown, Some(0)),
+            ([0.3, 0.15, 0.09], Pick, Some(0)),
+            ([0.3, 0.15, 0.1], Carry, Some(0)),
+            ([0.4, 0.05, 0.1], Carry, Some(0)),
+            ([0.4, 0.0, 0.07], Carry, Some(0)),
+            ([0.4, 0.0, 0.09], Place, Some(0)),
+            ([0.4, 0.0, 0.15], Move, None),
+        ],
+    );
+    (s, p)
+}
+
+#[test]
+fn accepts_a_set_down_in_a_buffer_zone_and_a_second_pick() {
+    let (s, p) = set_down_on_the_way(Some([0.3, 0.15, 0.005]));
+    assert_eq!(messages(&s, &p), Vec::<String>::new());
+    assert_eq!(p.completion_step, Some(9));
+}
+
+#[test]
+fn rejects_a_set_down_outside_every_buffer_zone() {
+    for zone in [None, Some([0.6, -0.15, 0.005])] {
+        let (s, p) = set_down_on_the_way(zone);
+        let m = messages(&s, &p);
+        assert!(
+            m.iter()
+                .any(|m| m.contains("t=4: g sets A down outside every buffer zone")),
+            "{zone:?}: {m:?}"
+        );
+    }
+}
+
+#[test]
+fn rejects_a_set_down_above_the_zones_floor() {
+    let (s, mut p) = set_down_on_the_way(Some([0.3, 0.15, 0.005]));
+    // The same moves 1 cm higher from the set-down to the second pick: the box hangs in the air.
+    for t in 3..=6 {
+        p.steps[t].end_effectors[0].position.z += 0.01;
+        p.steps[t].deliveries[0].z += 0.01;
+    }
+    let m = messages(&s, &p);
+    assert!(
+        m.iter()
+            .any(|m| m.contains("g sets A down outside every buffer zone")),
+        "{m:?}"
+    );
+}
+
+#[test]
+fn rejects_a_place_off_the_target() {
+    let (s, mut p) = set_down_on_the_way(Some([0.3, 0.15, 0.005]));
+    p.steps[4].end_effectors[0].action = Action::Place;
+    let m = messages(&s, &p);
+    assert!(
+        m.iter()
+            .any(|m| m.contains("t=4: g places A off its target")),
         "{m:?}"
     );
 }

@@ -46,10 +46,12 @@ fn minimal_scene() -> Scene {
             margin: DVec3::new(0.0, 0.0, 0.02),
         }],
         obstacles: Vec::new(),
+        buffers: Vec::new(),
         planning: Planning {
             dt: 0.5,
             steps: 10,
             alpha: 1.0,
+            max_grasps: pickmilp::scene::DEFAULT_MAX_GRASPS,
         },
     }
 }

@@ -4,7 +4,7 @@
 //! workspace centre: a click on "Add" should not leave the user with an error to fix.
 
 use glam::DVec3;
-use pickmilp::scene::{Delivery, EndEffector, Obstacle};
+use pickmilp::scene::{Buffer, Delivery, EndEffector, Obstacle};
 use pickmilp::Scene;
 
 use super::Item;
@@ -21,7 +21,13 @@ pub enum NewItem {
     Delivery,
     /// An obstacle.
     Obstacle,
+    /// A buffer zone on the table.
+    Buffer,
 }
+
+/// Size of a new buffer zone (m): room for one of the bundled scenes' 5 cm boxes with a
+/// margin, and a thin slab on the table.
+const NEW_BUFFER_SIZE_M: DVec3 = DVec3::new(0.08, 0.08, 0.01);
 
 /// Adds a box of `kind` where it does not make the scene invalid, if there is such a place;
 /// returns the new item. Falls back to the workspace centre (then the validator says what is
@@ -60,6 +66,19 @@ pub fn add(scene: &mut Scene, kind: NewItem) -> Item {
                 size: DVec3::new(0.05, 0.05, 0.1),
             });
             Item::Obstacle(scene.obstacles.len() - 1)
+        }
+        NewItem::Buffer => {
+            let name = n("buffer ", scene.buffers.len());
+            // As large as the largest delivery's footprint needs, so that every one fits.
+            let room = scene.deliveries.iter().fold(NEW_BUFFER_SIZE_M, |s, d| {
+                s.max(DVec3::new(d.size.x + 0.03, d.size.y + 0.03, s.z))
+            });
+            scene.buffers.push(Buffer {
+                name,
+                center: DVec3::ZERO,
+                size: room,
+            });
+            Item::Buffer(scene.buffers.len() - 1)
         }
     };
     place_free(scene, item);
@@ -140,6 +159,12 @@ pub fn duplicate(scene: &mut Scene, item: Item) -> Option<Item> {
             scene.obstacles.push(o);
             Item::Obstacle(scene.obstacles.len() - 1)
         }
+        Item::Buffer(i) => {
+            let mut o = scene.buffers.get(i)?.clone();
+            o.name = format!("{} copy", o.name);
+            scene.buffers.push(o);
+            Item::Buffer(scene.buffers.len() - 1)
+        }
     };
     place_free(scene, copy);
     if let Item::Delivery(j) = copy {
@@ -160,6 +185,9 @@ pub fn delete(scene: &mut Scene, item: Item) {
         Item::Obstacle(i) if i < scene.obstacles.len() => {
             scene.obstacles.remove(i);
         }
+        Item::Buffer(i) if i < scene.buffers.len() => {
+            scene.buffers.remove(i);
+        }
         _ => {}
     }
 }
@@ -175,7 +203,12 @@ mod tests {
     #[test]
     fn added_boxes_keep_the_scene_valid() {
         let mut s = scene();
-        for kind in [NewItem::Obstacle, NewItem::Delivery, NewItem::Gripper] {
+        for kind in [
+            NewItem::Obstacle,
+            NewItem::Delivery,
+            NewItem::Gripper,
+            NewItem::Buffer,
+        ] {
             let item = add(&mut s, kind);
             assert!(item.exists(&s));
             assert_eq!(s.validate(), Ok(()), "after adding {kind:?}");

@@ -20,6 +20,8 @@ pub enum Item {
     Target(usize),
     /// An obstacle.
     Obstacle(usize),
+    /// A buffer zone, where a delivery may be set down on its way.
+    Buffer(usize),
 }
 
 impl Item {
@@ -30,6 +32,7 @@ impl Item {
             Item::Delivery(_) => "delivery",
             Item::Target(_) => "target",
             Item::Obstacle(_) => "obstacle",
+            Item::Buffer(_) => "buffer zone",
         }
     }
 
@@ -39,12 +42,14 @@ impl Item {
             Item::Gripper(i) => i < scene.end_effectors.len(),
             Item::Delivery(i) | Item::Target(i) => i < scene.deliveries.len(),
             Item::Obstacle(i) => i < scene.obstacles.len(),
+            Item::Buffer(i) => i < scene.buffers.len(),
         }
     }
 
     /// Every item of `scene`, in drawing order.
     pub fn all(scene: &Scene) -> Vec<Item> {
-        let mut items: Vec<Item> = (0..scene.obstacles.len()).map(Item::Obstacle).collect();
+        let mut items: Vec<Item> = (0..scene.buffers.len()).map(Item::Buffer).collect();
+        items.extend((0..scene.obstacles.len()).map(Item::Obstacle));
         for j in 0..scene.deliveries.len() {
             items.push(Item::Target(j));
             items.push(Item::Delivery(j));
@@ -63,6 +68,7 @@ impl Item {
             "deliveries" if rest.starts_with(".target") => Item::Target(index),
             "deliveries" => Item::Delivery(index),
             "obstacles" => Item::Obstacle(index),
+            "buffers" => Item::Buffer(index),
             _ => return None,
         })
     }
@@ -86,6 +92,7 @@ impl Item {
                 .get(i)
                 .map(|d| format!("{} target", d.name)),
             Item::Obstacle(i) => scene.obstacles.get(i).map(|o| o.name.clone()),
+            Item::Buffer(i) => scene.buffers.get(i).map(|o| o.name.clone()),
         }
         .unwrap_or_default()
     }
@@ -97,6 +104,7 @@ impl Item {
             Item::Delivery(i) => scene.deliveries.get(i).map(|d| (d.start, d.size))?,
             Item::Target(i) => scene.deliveries.get(i).map(|d| (d.target, d.size))?,
             Item::Obstacle(i) => scene.obstacles.get(i).map(|o| (o.center, o.size))?,
+            Item::Buffer(i) => scene.buffers.get(i).map(|o| (o.center, o.size))?,
         })
     }
 
@@ -123,6 +131,11 @@ impl Item {
                     o.center = center;
                 }
             }
+            Item::Buffer(i) => {
+                if let Some(o) = scene.buffers.get_mut(i) {
+                    o.center = center;
+                }
+            }
         }
     }
 }
@@ -146,6 +159,7 @@ mod tests {
             Some(Item::Obstacle(2))
         );
         assert_eq!(Item::from_field("end_effectors[0]"), Some(Item::Gripper(0)));
+        assert_eq!(Item::from_field("buffers[1].center"), Some(Item::Buffer(1)));
         assert_eq!(Item::from_field("planning.steps"), None);
     }
 }

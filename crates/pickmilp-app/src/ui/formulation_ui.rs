@@ -43,6 +43,11 @@ pub fn equation(group: Group) -> &'static str {
         Group::DlvDlvLink32 => "z_dlv,dlv j1,j2,r,t ≥ z_ee,dlv i,j2,r,t and θcry_i,j1,t",
         Group::EeEeRegion => "z_r = 1 => p_ee i1 − p_ee i2 beyond face r,  Σ_r z_r ≥ 1",
         Group::EeEePath => "some r: z_r,t = z_r,t+1 = 1  (gripper–gripper)",
+        Group::BufferZone => "σ_j,k,t = 1 => p_dlv j,t in zone k's footprint, on its floor",
+        Group::BufferSetDown => {
+            "σ_j,k,t ≤ Σ_i θplc_i,j,t;  (16): ψ_j,t+1 − ψ_j,t + Σ_k σ_j,k,t+1 ≥ grasp ends"
+        }
+        Group::GraspCap => "Σ_i,t θpck_i,j,t ≤ max_grasps",
         Group::Constant => "objective constant (export only)",
     }
 }
@@ -86,6 +91,12 @@ pub fn highlight(group: Group, scene: &Scene) -> (Vec<Item>, Vec<PairKind>) {
             (deliveries().collect(), vec![PairKind::DlvDlv])
         }
         Group::EeEeRegion | Group::EeEePath => (grippers().collect(), vec![PairKind::EeEe]),
+        Group::BufferZone | Group::BufferSetDown | Group::GraspCap => (
+            deliveries()
+                .chain((0..scene.buffers.len()).map(Item::Buffer))
+                .collect(),
+            vec![],
+        ),
         Group::Constant => (vec![], vec![]),
     }
 }

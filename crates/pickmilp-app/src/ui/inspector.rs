@@ -46,6 +46,7 @@ pub fn scene_list_ui(
         for (label, kind) in [
             ("+ Delivery", NewItem::Delivery),
             ("+ Obstacle", NewItem::Obstacle),
+            ("+ Buffer", NewItem::Buffer),
             ("+ Gripper", NewItem::Gripper),
         ] {
             if ui.button(label).clicked() {
@@ -137,6 +138,17 @@ pub fn inspector_ui(
             changed |= vec3_ui(ui, "center", &mut o.center, LENGTH_SPEED_M, " m");
             changed |= vec3_ui(ui, "size", &mut o.size, LENGTH_SPEED_M, " m");
         }
+        Item::Buffer(k) => {
+            let o = &mut scene.buffers[k];
+            changed |= name_row(ui, &mut o.name);
+            changed |= vec3_ui(ui, "center", &mut o.center, LENGTH_SPEED_M, " m");
+            changed |= vec3_ui(ui, "size", &mut o.size, LENGTH_SPEED_M, " m");
+            ui.label(
+                RichText::new("A delivery whose footprint fits may be set down here, on the zone's floor, and picked again.")
+                    .small()
+                    .weak(),
+            );
+        }
     }
     if let Some(e) = error.filter(|e| Item::from_field(&e.field).is_some_and(|p| same_box(p, item)))
     {
@@ -178,6 +190,13 @@ pub fn planning_ui(ui: &mut egui::Ui, scene: &mut Scene) -> bool {
         changed |= ui
             .add(DragValue::new(&mut p.alpha).speed(0.01).range(0.0..=100.0))
             .labelled_by(l.id)
+            .changed();
+        ui.end_row();
+        let l = ui.label("grasps per delivery");
+        changed |= ui
+            .add(DragValue::new(&mut p.max_grasps).range(1..=pickmilp::scene::MAX_GRASPS))
+            .labelled_by(l.id)
+            .on_hover_text("With buffer zones: how often one delivery may be picked up (a set-down in a zone, then the target).")
             .changed();
         ui.end_row();
     });

@@ -126,6 +126,7 @@ pub fn action_color(action: Action) -> Color32 {
         Action::Pick => Color32::from_rgb(60, 170, 90),
         Action::Carry => Color32::from_rgb(235, 150, 40),
         Action::Place => Color32::from_rgb(150, 90, 200),
+        Action::SetDown => Color32::from_rgb(40, 160, 150),
     }
 }
 
@@ -136,6 +137,7 @@ pub fn action_name(action: Action) -> &'static str {
         Action::Pick => "pick",
         Action::Carry => "carry",
         Action::Place => "place",
+        Action::SetDown => "set down",
     }
 }
 

@@ -20,6 +20,8 @@ pub mod palette {
     pub const DELIVERY: Rgba = [0.95, 0.6, 0.15, 1.0];
     /// Obstacles.
     pub const OBSTACLE: Rgba = [0.55, 0.55, 0.6, 1.0];
+    /// Buffer zones (hatched on their floor).
+    pub const BUFFER: Rgba = [0.2, 0.65, 0.6, 1.0];
     /// The table top.
     pub const TABLE: Rgba = [0.82, 0.8, 0.76, 1.0];
     /// A box the validator or a reason points at.

@@ -127,6 +127,7 @@ pub(super) fn draw_legend(painter: &egui::Painter, rect: egui::Rect) {
         ("delivery", palette::DELIVERY),
         ("target (ghost, A')", with_alpha(palette::DELIVERY, 0.5)),
         ("obstacle", palette::OBSTACLE),
+        ("buffer zone (hatched)", palette::BUFFER),
         ("region beyond x / y / z faces", palette::REGION_AXES[0]),
         ("problem", palette::PROBLEM),
     ];

@@ -14,6 +14,11 @@ use super::geometry::{palette, with_alpha, Geometry, Rgba, GHOST_ALPHA};
 use super::{Frame, Overlay, ViewOptions, GRID_M};
 use crate::document::Item;
 
+/// Spacing of a buffer zone's hatch lines (m).
+const HATCH_SPACING_M: f64 = 0.01;
+/// Opacity of a buffer zone's box.
+const BUFFER_ALPHA: f32 = 0.22;
+
 /// Table grid lines every this many grid steps.
 const TABLE_GRID_EVERY: f64 = 5.0;
 /// Thickness of the table plate under the workspace (m).
@@ -36,6 +41,7 @@ pub fn build_geometry(
         overlay,
     };
     table(&mut g, scene);
+    buffers(&mut g, scene, &look);
     obstacles(&mut g, scene, &look);
     deliveries(&mut g, scene, &look);
     grippers(&mut g, scene, &look);
@@ -129,6 +135,32 @@ fn table(g: &mut Geometry, scene: &Scene) {
             grid_color,
         );
         y += grid;
+    }
+}
+
+/// Each buffer zone: a translucent box with diagonal hatch lines on its floor, where the
+/// deliveries it fits may be set down.
+fn buffers(g: &mut Geometry, scene: &Scene, look: &Look<'_>) {
+    for (k, zone) in scene.buffers.iter().enumerate() {
+        let item = Item::Buffer(k);
+        let (min, max) = (zone.center - zone.size * 0.5, zone.center + zone.size * 0.5);
+        let color = look.emphasis(item, palette::BUFFER);
+        g.solid_box(min, max, with_alpha(color, BUFFER_ALPHA));
+        g.box_edges(min, max, look.outline_or(item, palette::BUFFER));
+        let z = min.z + 1e-4;
+        // Lines x − y = c across the footprint, clipped to it.
+        let (w, d) = (max.x - min.x, max.y - min.y);
+        let mut c = -d + HATCH_SPACING_M;
+        while c < w {
+            let (x0, y0) = if c >= 0.0 { (c, 0.0) } else { (0.0, -c) };
+            let run = (w - x0).min(d - y0);
+            g.line(
+                DVec3::new(min.x + x0, min.y + y0, z),
+                DVec3::new(min.x + x0 + run, min.y + y0 + run, z),
+                color,
+            );
+            c += HATCH_SPACING_M;
+        }
     }
 }
 

@@ -23,6 +23,7 @@ use pickmilp::formulation::{Model, ModelOptions};
 use pickmilp::scene::instances::{
     generate, instance_seed, with_grippers, MAX_INSTANCE_GRIPPERS, PAPER_RANGES, STEPS_PER_DELIVERY,
 };
+use pickmilp::scene::rearrangement::{self, Family};
 use pickmilp::solver::{SolveOptions, SolverKind, DEFAULT_MIP_REL_GAP};
 use pickmilp::SolveRequest;
 
@@ -41,6 +42,13 @@ pub struct BenchArgs {
     /// at (0.2, 0.15, 0.3) and (0.6, −0.15, 0.3)); instances of two grippers are named `g2-…`.
     #[arg(long, default_value_t = 1)]
     grippers: usize,
+    /// The instances: the paper's evaluation (`paper`), or a rearrangement family on an open
+    /// table with one buffer zone: `swap` (two boxes trade places), `ring` (three, each on the
+    /// next one's target), `blocked` (a box on another's target beside an ordinary delivery).
+    /// A family fixes the number of deliveries (2, 3, 3) and ignores `--deliveries` and
+    /// `--grippers`; its instances are named `swap-i000`, ….
+    #[arg(long, value_enum, default_value = "paper")]
+    family: FamilyArg,
     /// Models, comma-separated.
     #[arg(
         long,
@@ -86,6 +94,30 @@ pub struct BenchArgs {
     /// Report directory.
     #[arg(long)]
     out: PathBuf,
+}
+
+/// `--family`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum FamilyArg {
+    /// The paper's evaluation instances.
+    Paper,
+    /// Two boxes trade places.
+    Swap,
+    /// Three boxes in a ring of targets.
+    Ring,
+    /// A blocked target beside an ordinary delivery.
+    Blocked,
+}
+
+impl FamilyArg {
+    fn family(self) -> Option<Family> {
+        match self {
+            FamilyArg::Paper => None,
+            FamilyArg::Swap => Some(Family::Swap),
+            FamilyArg::Ring => Some(Family::Ring),
+            FamilyArg::Blocked => Some(Family::Blocked),
+        }
+    }
 }
 
 /// How a model is built: this project's default, as printed, or with the implied bounds.
@@ -144,6 +176,8 @@ pub struct Settings {
     pub sweep: bool,
     /// Grippers of every instance.
     pub grippers: usize,
+    /// The rearrangement family, or `None` for the paper's instances.
+    pub family: Option<Family>,
 }
 
 fn parse_sweep(text: &str) -> anyhow::Result<Vec<u64>> {
@@ -376,6 +410,7 @@ fn execute(
         time_limit: args.time_limit,
         mip_gap: args.mip_gap,
         grippers: args.grippers,
+        family: args.family.family(),
         jobs: args.jobs,
         seed: args.seed,
         sweep: sweep.is_some(),
@@ -430,19 +465,25 @@ fn plan_jobs(
     } = *wanted;
     let mut jobs = VecDeque::new();
     let mut skipped = 0usize;
-    for &d in &args.deliveries {
+    let family = args.family.family();
+    let deliveries = family.map_or_else(|| args.deliveries.clone(), |f| vec![f.deliveries()]);
+    for &d in &deliveries {
         let steps_list =
             sweep.map_or_else(|| vec![args.steps_per_delivery * d as u64], <[u64]>::to_vec);
         for i in 0..args.instances {
             let seed = instance_seed(args.seed, d, i);
-            let instance = if args.grippers == 1 {
-                format!("d{d}-i{i:03}")
-            } else {
-                format!("g{}-d{d}-i{i:03}", args.grippers)
+            let instance = match family {
+                Some(f) => format!("{}-i{i:03}", f.name()),
+                None if args.grippers == 1 => format!("d{d}-i{i:03}"),
+                None => format!("g{}-d{d}-i{i:03}", args.grippers),
             };
             for &steps in &steps_list {
-                let scene =
-                    with_grippers(generate(d, seed, Some(steps), &PAPER_RANGES), args.grippers);
+                let scene = match family {
+                    Some(f) => rearrangement::generate(f, seed, steps),
+                    None => {
+                        with_grippers(generate(d, seed, Some(steps), &PAPER_RANGES), args.grippers)
+                    }
+                };
                 let file = out
                     .join("instances")
                     .join(format!("{instance}-n{steps}.json"));

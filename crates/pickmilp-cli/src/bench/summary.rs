@@ -186,6 +186,9 @@ pub fn write_report(
     }
     let mut md = String::new();
     write_settings(&mut md, settings);
+    if let Some(family) = settings.family {
+        write_buffer_needs(&mut md, family, settings.seed, rows);
+    }
     let mut deliveries: Vec<usize> = rows.iter().map(|r| r.deliveries).collect();
     deliveries.sort_unstable();
     deliveries.dedup();
@@ -215,12 +218,55 @@ fn write_settings(md: &mut String, settings: &Settings) {
         "- Solver: {}, {} thread(s) per solve, time limit {} s, relative MIP gap {}",
         settings.solver, settings.threads, settings.time_limit, settings.mip_gap
     );
-    let _ = writeln!(md, "- Instances: seed {}; starts x ∈ [0.05, 0.30], targets x ∈ [0.50, 0.75], |y| ≤ 0.20 m, boxes 5 cm at least 1 cm apart; {}, wall and workspace of the default scene; dt 0.5 s, speed bound (0.40, 0.20, 0.20) m/s, α = 1", settings.seed, if settings.grippers == 2 { "two grippers, at (0.2, 0.15, 0.3) and (0.6, −0.15, 0.3), each like the default scene's" } else { "the gripper" });
+    if let Some(family) = settings.family {
+        let _ = writeln!(md, "- Instances: seed {}; the rearrangement family `{}` ({} deliveries of 5 cm on the open table, x ∈ [0.1, 0.7], |y| ≤ 0.2 m, at least 2 cm apart, one buffer zone of 8 × 8 cm drawn the same way); the gripper and workspace of the default scene; dt 0.5 s, speed bound (0.40, 0.20, 0.20) m/s, α = 1, at most 2 grasps per delivery", settings.seed, family.name(), family.deliveries());
+    } else {
+        let _ = writeln!(md, "- Instances: seed {}; starts x ∈ [0.05, 0.30], targets x ∈ [0.50, 0.75], |y| ≤ 0.20 m, boxes 5 cm at least 1 cm apart; {}, wall and workspace of the default scene; dt 0.5 s, speed bound (0.40, 0.20, 0.20) m/s, α = 1", settings.seed, if settings.grippers == 2 { "two grippers, at (0.2, 0.15, 0.3) and (0.6, −0.15, 0.3), each like the default scene's" } else { "the gripper" });
+    }
     let _ = writeln!(md, "- Variants: `fixed` is this project's default model (pick/place gap closed, J_route scaled below J_time); `(printed)` is the Hard models' own equations (31)–(33) as printed: links at carry steps only, as equalities, J_route weight 1 (the Baseline has none of its own, and runs as `fixed`); `(tight)` is `fixed` with the fast exact mode (bounds from distances and speeds, a constructive MIP start, the horizon cut to its completion); `(lex)` is `tight` solved lexicographically (earliest completion first). Both keep the optimum.");
     if settings.jobs > 1 {
         let _ = writeln!(md, "\n> **Warning:** {} solves ran at once on {} cores: the timings are contended and not comparable with one-at-a-time runs.", settings.jobs, std::thread::available_parallelism().map_or(0, |n| n.get()));
     }
     let _ = writeln!(md, "\nTime is the wall-clock time of the solve; a solve that hit the limit counts at its time, and a time reduction is left out (–) where fewer than half of the solves of either side were optimal. Binaries after presolve are HiGHS's count (– for other backends). Every plan was checked by the independent verifier.\n");
+}
+
+/// How many of the family's instances need their buffer zone: without it the cheap checks
+/// (`why::explain`) prove a cycle of targets. The scenes are drawn again from the seed.
+fn write_buffer_needs(
+    md: &mut String,
+    family: pickmilp::scene::rearrangement::Family,
+    seed: u64,
+    rows: &[ResultRow],
+) {
+    let mut instances: BTreeMap<(String, u64), ()> = BTreeMap::new();
+    for r in rows {
+        instances.insert((r.key.instance.clone(), r.key.steps), ());
+    }
+    let mut needing = 0;
+    for (name, steps) in instances.keys() {
+        let Some(index) = name
+            .rsplit_once("-i")
+            .and_then(|(_, i)| i.parse::<usize>().ok())
+        else {
+            continue;
+        };
+        let instance_seed =
+            pickmilp::scene::instances::instance_seed(seed, family.deliveries(), index);
+        let mut scene = pickmilp::scene::rearrangement::generate(family, instance_seed, *steps);
+        scene.buffers.clear();
+        let cycle = pickmilp::why::explain::explain(&scene).iter().any(|r| {
+            matches!(
+                r.kind,
+                pickmilp::why::explain::ReasonKind::TargetCycle { .. }
+            )
+        });
+        needing += usize::from(cycle);
+    }
+    let _ = writeln!(
+        md,
+        "- Buffer zone needed: {needing} of {} instances (without the zone the checks before the solve prove a cycle of targets); the others can do without it in the right order.",
+        instances.len()
+    );
 }
 
 /// The rows of `d` deliveries.

@@ -12,38 +12,13 @@
 
 use glam::DVec3;
 
-use crate::geometry::PROOF_SLACK_M;
 use crate::scene::{grasp_offset_off, Scene};
 
-/// Slack (in steps) below which a ratio counts as a whole number of steps, so that
-/// floating-point noise never raises a bound past a real plan.
-const STEP_EPSILON: f64 = 1e-9;
+pub use super::steps::{chebyshev_lower_bound, chebyshev_steps};
 
 /// The most deliveries to move for which every assignment to the grippers and every order is
 /// considered (the subsets are enumerated: 2^12 per gripper); past it only distances bound.
 const MAX_SCHEDULED_DELIVERIES: usize = 12;
-
-/// Fewest steps to move from `from` to `to` under the per-axis speed bound, exactly: a plan
-/// built with this many steps per move keeps the speed bound.
-pub fn chebyshev_steps(from: DVec3, to: DVec3, max_speed: DVec3, dt: f64) -> usize {
-    steps_for((to - from).abs(), max_speed * dt)
-}
-
-/// A lower bound on the steps from `from` to `to` under the per-axis speed bound that every
-/// plan a backend can return keeps: the distance is first shortened by [`PROOF_SLACK_M`], so a
-/// move that fits in k steps up to a solver's rounding counts as k steps.
-pub fn chebyshev_lower_bound(from: DVec3, to: DVec3, max_speed: DVec3, dt: f64) -> usize {
-    let distance = ((to - from).abs() - DVec3::splat(PROOF_SLACK_M)).max(DVec3::ZERO);
-    steps_for(distance, max_speed * dt)
-}
-
-fn steps_for(distance: DVec3, step: DVec3) -> usize {
-    let per_axis = distance / step;
-    (0..3)
-        .map(|a| (per_axis[a] - STEP_EPSILON).ceil().max(0.0) as usize)
-        .max()
-        .unwrap_or(0)
-}
 
 /// Step bounds of a scene.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -141,16 +116,45 @@ pub fn step_bounds(scene: &Scene, held_chains: bool) -> StepBounds {
                 .collect()
         })
         .collect();
+    // A delivery that may be set down in a buffer zone and grasped again (`may_regrasp`) can
+    // be picked wherever it was set down and carried in several legs: the one-grasp bounds do
+    // not hold for it, and it gets those of `regrasp` instead; no schedule is built for a
+    // scene that has one.
+    let first_at_start = |j: usize| {
+        (0..scene.end_effectors.len())
+            .map(|i| earliest_grasp[i][j])
+            .min()
+            .unwrap_or(0)
+    };
     let earliest_done: Vec<usize> = (0..scene.deliveries.len())
         .map(|j| {
             if !must_move(j) {
                 0
+            } else if scene.may_regrasp(j) {
+                super::regrasp::earliest_done(scene, j, first_at_start(j))
             } else {
                 (0..scene.end_effectors.len())
                     .map(|i| earliest_grasp[i][j] + carry_steps(scene, &held, i, j))
                     .min()
                     .unwrap_or(0)
             }
+        })
+        .collect();
+    let earliest_grasp: Vec<Vec<usize>> = earliest_grasp
+        .iter()
+        .enumerate()
+        .map(|(i, per_delivery)| {
+            per_delivery
+                .iter()
+                .enumerate()
+                .map(|(j, &t)| {
+                    if scene.may_regrasp(j) {
+                        super::regrasp::earliest_grasp(scene, i, j, t)
+                    } else {
+                        t
+                    }
+                })
+                .collect()
         })
         .collect();
     let mut bounds = StepBounds {
@@ -163,7 +167,12 @@ pub fn step_bounds(scene: &Scene, held_chains: bool) -> StepBounds {
     let to_move: Vec<usize> = (0..scene.deliveries.len())
         .filter(|&j| must_move(j))
         .collect();
-    if !to_move.is_empty() && to_move.len() <= MAX_SCHEDULED_DELIVERIES {
+    if scene.has_regrasps() {
+        if let Some(c) = super::regrasp::one_gripper_completion(scene, &to_move, held_chains) {
+            bounds.completion = bounds.completion.max(c);
+        }
+    }
+    if !to_move.is_empty() && to_move.len() <= MAX_SCHEDULED_DELIVERIES && !scene.has_regrasps() {
         let legs: Vec<Legs> = (0..scene.end_effectors.len())
             .map(|i| gripper_legs(scene, &held, &bounds.earliest_grasp[i], i, &to_move))
             .collect();

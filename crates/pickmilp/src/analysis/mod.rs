@@ -6,4 +6,6 @@ pub mod bounds;
 pub mod passage;
 pub mod reach;
 pub mod regions;
+pub mod regrasp;
 pub mod schedule;
+pub mod steps;

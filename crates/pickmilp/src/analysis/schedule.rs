@@ -337,6 +337,40 @@ fn closed_windows(
         .collect()
 }
 
+/// The most sequences of grasps through buffer zones enumerated for [`regrasp_windows`]; past
+/// it there are no windows.
+const MAX_REGRASP_SEQUENCES: usize = 20_000;
+
+/// With buffer zones and one gripper, its grasp windows (`[0][delivery]`) in plans that
+/// complete by `horizon`: over every sequence of grasps of [`super::regrasp`] whose legs, at
+/// their bounds, end by the horizon, each grasp's pick, hold and release steps between the
+/// earliest schedule (from the start) and the latest (back from the horizon). Exact for the
+/// reasons of the regrasp bound. `None` where that does not apply, or the sequences are too
+/// many.
+pub fn regrasp_windows(
+    scene: &crate::scene::Scene,
+    horizon: usize,
+    held_chains: bool,
+) -> Option<Vec<Vec<GraspWindow>>> {
+    let to_move = super::regrasp::must_move(scene);
+    let mut windows = closed_windows(1, scene.deliveries.len(), &to_move, horizon + 1);
+    let mut sequences = 0usize;
+    let finished = super::regrasp::for_each_sequence(scene, horizon, held_chains, &mut |seq| {
+        sequences += 1;
+        let mut latest_release = horizon;
+        for g in seq.iter().rev() {
+            let latest_pick = latest_release - g.carry;
+            let w = &mut windows[0][g.j];
+            w.pick[g.pick..=latest_pick].fill(true);
+            w.hold[g.pick..latest_release].fill(true);
+            w.place[g.release..=latest_release].fill(true);
+            latest_release = latest_pick.saturating_sub(g.empty);
+        }
+        sequences <= MAX_REGRASP_SEQUENCES
+    })?;
+    (finished && sequences > 0).then_some(windows)
+}
+
 fn fill_windows(legs: &Legs, o: &[usize], horizon: usize, windows: &mut [GraspWindow]) {
     let n = o.len();
     let (mut pick, mut place) = (vec![0; n], vec![0; n]);

@@ -1,4 +1,5 @@
-//! Columns and rows of the motion and action logic: Eqs. (4)–(17), (26), (27).
+//! Columns and rows of the motion and action logic: Eqs. (4)–(17), (26), (27); with buffer
+//! zones, Eq. (16) gains the set-down term of `buffers`.
 
 use glam::DVec3;
 
@@ -28,6 +29,7 @@ pub(super) fn add_columns(b: &mut Builder<'_>) {
     delivery_columns(b);
     action_columns(b);
     target_columns(b);
+    super::buffers::add_columns(b);
 }
 
 /// p^ee (the start fixed by its bounds), v^ee within the speed bound, and u ≥ |v| (Eq. 27).
@@ -178,6 +180,7 @@ pub(super) fn add_rows(b: &mut Builder<'_>) {
         rest_and_target_rows(b, &v, j);
     }
     completion_rows(b, &v);
+    super::buffers::add_rows(b);
 }
 
 /// (4) p_{t+1} = p_t + v_t Δt, and (27) −u ≤ v ≤ u.
@@ -425,9 +428,13 @@ fn rest_and_target_rows(b: &mut Builder<'_>, v: &Vars, j: usize) {
         );
         if t < n {
             let psi_next = Affine::col(v.at_target[j][t + 1]);
-            // (16) ψ_{t+1} − ψ_t ≥ Σ_i (θ^gsp_t − θ^gsp_{t+1}).
+            // (16) ψ_{t+1} − ψ_t ≥ Σ_i (θ^gsp_t − θ^gsp_{t+1}); with buffer zones (ours)
+            // ψ_{t+1} − ψ_t + Σ_k σ_{k,t+1} ≥ …: a grasp may also end in a zone.
             let ended = grasped(b, j, t).plus(&grasped(b, j, t + 1), -1.0);
-            let rise = psi_next.clone().plus(&psi, -1.0);
+            let rise = psi_next
+                .clone()
+                .plus(&psi, -1.0)
+                .plus(&super::buffers::set_down_term(b, j, t + 1), 1.0);
             b.row(
                 Group::PlacedOnTarget16,
                 format!("e16_{id}"),

@@ -81,7 +81,9 @@ fn states(scene: &Scene, formulation: &Formulation, x: &[f64]) -> Vec<PlanStep> 
                 let (action, delivery) = match (held_now, held_before) {
                     (Some(j), Some(jp)) if j == jp => (Action::Carry, Some(j)),
                     (Some(j), _) => (Action::Pick, Some(j)),
-                    (None, Some(jp)) => (Action::Place, Some(jp)),
+                    // A grasp that ends off the target ends in a buffer zone (Eq. 16, ours).
+                    (None, Some(jp)) if is_on(x[v.at_target[jp][t]]) => (Action::Place, Some(jp)),
+                    (None, Some(jp)) => (Action::SetDown, Some(jp)),
                     (None, None) => (Action::Move, None),
                 };
                 EndEffectorState {

@@ -25,6 +25,7 @@
 //!   constrain, Eq. (5)/(6) with a single gripper or delivery) are not generated; presolve
 //!   would remove them anyway, and they would only blur the per-group counts.
 
+mod buffers;
 mod collision;
 mod dynamics;
 mod extract;
@@ -123,6 +124,10 @@ pub struct Vars {
     pub carry: Vec<Vec<Vec<usize>>>,
     /// ψ_{j,t}: delivery j rests on its target.
     pub at_target: Vec<Vec<usize>>,
+    /// σ_{j,k,t} (ours, scenes with buffer zones): delivery j is set down in zone k at step t.
+    /// Per delivery, one `(k, columns t = 0..=N)` per zone it fits; empty for a delivery that
+    /// is grasped once ([`Scene::may_regrasp`]).
+    pub set_down: Vec<Vec<(usize, Vec<usize>)>>,
     /// C_t: every delivery is done.
     pub complete: Vec<usize>,
     /// Every collision pair with its region columns.
@@ -279,7 +284,12 @@ pub fn estimated_columns(scene: &Scene) -> usize {
         + n_dlv * (n_obs + n_dlv.saturating_sub(1))
         + n_ee * n_ee.saturating_sub(1) / 2;
     // Per pair and step: up to 6 region columns and 6 path auxiliaries, plus link auxiliaries.
-    let per_step = 9 * n_ee + 3 * n_dlv + 4 * n_ee * n_dlv + n_dlv + 1 + pairs * (12 + 6 * n_ee);
+    let per_step = 9 * n_ee
+        + 3 * n_dlv
+        + 4 * n_ee * n_dlv
+        + n_dlv * (1 + scene.buffers.len())
+        + 1
+        + pairs * (12 + 6 * n_ee);
     steps.saturating_mul(per_step)
 }
 

@@ -94,7 +94,7 @@ impl<'a> Given<'a> {
     /// The delivery gripper i holds at step t (pick, carry or place), if any.
     fn held_by(&self, i: usize, t: usize) -> Option<usize> {
         let state = &self.steps[t].end_effectors[i];
-        matches!(state.action, Action::Pick | Action::Carry | Action::Place)
+        (state.action.is_grasping() || state.action.is_release())
             .then(|| self.index_of(&state.delivery))
             .flatten()
     }
@@ -174,6 +174,36 @@ impl<'a> Given<'a> {
         }
         for t in 0..=n {
             x[v.complete[t]] = f64::from(u8::from((0..n_dlv).all(|j| x[v.at_target[j][t]] > 0.5)));
+        }
+        self.set_downs(x);
+    }
+
+    /// σ (buffer zones, ours): at each `set_down` step, the first zone whose floor holds the
+    /// delivery. A set-down in no zone of the model leaves σ at 0, and the row check refuses
+    /// the assignment.
+    fn set_downs(&self, x: &mut [f64]) {
+        let v = &self.formulation.vars;
+        for (t, step) in self.steps.iter().enumerate() {
+            for state in step.end_effectors.iter() {
+                let Some(j) = self.index_of(&state.delivery) else {
+                    continue;
+                };
+                if state.action != Action::SetDown {
+                    continue;
+                }
+                let (d, at) = (&self.scene.deliveries[j], self.pos_dlv(j, t));
+                let zone = v.set_down[j].iter().find(|(k, _)| {
+                    self.scene.buffers[*k]
+                        .set_down_range(d, &self.scene.workspace)
+                        .is_some_and(|(lo, hi)| {
+                            (lo - at).max_element() <= REGION_TOLERANCE_M
+                                && (at - hi).max_element() <= REGION_TOLERANCE_M
+                        })
+                });
+                if let Some((_, cols)) = zone {
+                    x[cols[t]] = 1.0;
+                }
+            }
         }
     }
 

@@ -50,7 +50,13 @@ pub(super) fn tighten(b: &mut Builder<'_>) {
     // Exact: see `StepBounds::grasp_windows` (each delivery is grasped at most once and by one
     // gripper, Eqs. 11–17, and each gripper's grasps follow each other, every leg at least its
     // bound).
-    if let Some(windows) = bounds.grasp_windows(b.steps) {
+    // With buffer zones, the windows of `analysis::regrasp` (over every sequence of grasps
+    // through the zones, one gripper).
+    let held_chains = b.options.ties_held_deliveries();
+    let windows = bounds
+        .grasp_windows(b.steps)
+        .or_else(|| crate::analysis::schedule::regrasp_windows(b.scene, b.steps, held_chains));
+    if let Some(windows) = windows {
         for (i, per_gripper) in windows.iter().enumerate() {
             for (j, w) in per_gripper.iter().enumerate() {
                 for t in 0..=b.steps {

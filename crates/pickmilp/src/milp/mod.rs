@@ -101,13 +101,20 @@ pub enum Group {
     EeEeRegion,
     /// Ours: gripper shares one region of another gripper at consecutive steps.
     EeEePath,
+    /// Ours (buffer zones): a set-down flag puts the delivery inside the zone, on its floor;
+    /// columns σ.
+    BufferZone,
+    /// Ours (buffer zones): a set-down happens only at a place step.
+    BufferSetDown,
+    /// Ours (buffer zones): a delivery is grasped at most `planning.max_grasps` times.
+    GraspCap,
     /// The fixed column that carries the objective's constant in exported files.
     Constant,
 }
 
 impl Group {
     /// Every group, in equation order.
-    pub const ALL: [Group; 29] = [
+    pub const ALL: [Group; 32] = [
         Group::Dynamics4,
         Group::OneGripperPerDelivery5,
         Group::OneDeliveryPerGripper6,
@@ -136,6 +143,9 @@ impl Group {
         Group::DlvDlvLink32,
         Group::EeEeRegion,
         Group::EeEePath,
+        Group::BufferZone,
+        Group::BufferSetDown,
+        Group::GraspCap,
         Group::Constant,
     ];
 
@@ -170,6 +180,9 @@ impl Group {
             Group::DlvDlvLink32 => "(32)",
             Group::EeEeRegion => "gg-region",
             Group::EeEePath => "gg-path",
+            Group::BufferZone => "buf-zone",
+            Group::BufferSetDown => "buf-set",
+            Group::GraspCap => "buf-cap",
             Group::Constant => "const",
         }
     }
@@ -205,6 +218,9 @@ impl Group {
             Group::DlvDlvLink32 => "e32",
             Group::EeEeRegion => "gg",
             Group::EeEePath => "ggp",
+            Group::BufferZone => "bz",
+            Group::BufferSetDown => "bs",
+            Group::GraspCap => "bc",
             Group::Constant => "const",
         }
     }
@@ -226,7 +242,9 @@ impl Group {
             Group::RestWhenFree13 => "A delivery only moves while it is grasped.",
             Group::AtTarget14 => "The 'done' flag of a delivery puts it on its target.",
             Group::FreeAtTarget15 => "A delivery counted as done is not held.",
-            Group::PlacedOnTarget16 => "Ending a grasp means the delivery is on its target.",
+            Group::PlacedOnTarget16 => {
+                "Ending a grasp means the delivery is on its target (or, ours, set down in a buffer zone)."
+            }
             Group::StaysOnTarget17 => {
                 "Done stays done, and every delivery is done at the last step."
             }
@@ -252,6 +270,11 @@ impl Group {
             }
             Group::EeEeRegion => "A gripper flagged in a region of another gripper is inside it.",
             Group::EeEePath => "Two grippers keep a separating region over every step.",
+            Group::BufferZone => {
+                "A delivery set down in a buffer zone rests on its floor, its footprint inside."
+            }
+            Group::BufferSetDown => "A set-down is the first step after a grasp.",
+            Group::GraspCap => "A delivery is grasped at most max_grasps times.",
             Group::Constant => "Carries the objective's constant term in exported files.",
         }
     }

@@ -270,7 +270,12 @@ pub fn bound_violations(scene: &Scene, plan: &Plan, held_chains: bool) -> Vec<St
         }
     }
     // Every grasp lies inside its gripper's windows for the plan's own completion step.
-    if let Some(windows) = plan.completion_step.and_then(|c| bounds.grasp_windows(c)) {
+    let windows = plan.completion_step.and_then(|c| {
+        bounds
+            .grasp_windows(c)
+            .or_else(|| crate::analysis::schedule::regrasp_windows(scene, c, held_chains))
+    });
+    if let Some(windows) = windows {
         for step in &plan.steps {
             for (i, e) in step.end_effectors.iter().enumerate() {
                 let Some(j) = index(&e.delivery) else {
@@ -281,7 +286,9 @@ pub fn bound_violations(scene: &Scene, plan: &Plan, held_chains: bool) -> Vec<St
                 let inside = match e.action {
                     crate::plan::Action::Pick => w.pick.get(t).copied().unwrap_or(false),
                     crate::plan::Action::Carry => w.hold.get(t).copied().unwrap_or(false),
-                    crate::plan::Action::Place => w.place.get(t).copied().unwrap_or(false),
+                    crate::plan::Action::Place | crate::plan::Action::SetDown => {
+                        w.place.get(t).copied().unwrap_or(false)
+                    }
                     crate::plan::Action::Move => true,
                 };
                 if !inside {

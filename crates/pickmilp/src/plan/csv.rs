@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use super::{Action, Plan};
+use super::Plan;
 use crate::scene::Scene;
 
 /// The header of [`Plan::trajectory_csv`].
@@ -30,22 +30,12 @@ impl Plan {
                     p.x,
                     p.y,
                     p.z,
-                    action_name(state.action),
+                    state.action.name(),
                     field(state.delivery.as_deref().unwrap_or("")),
                 );
             }
         }
         out
-    }
-}
-
-/// The action's name in the plan file.
-fn action_name(action: Action) -> &'static str {
-    match action {
-        Action::Move => "move",
-        Action::Pick => "pick",
-        Action::Carry => "carry",
-        Action::Place => "place",
     }
 }
 
@@ -61,6 +51,7 @@ fn field(text: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::plan::Action;
     use crate::plan::PlanStep;
     use crate::scene::presets::default_scene;
 

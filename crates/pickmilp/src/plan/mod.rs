@@ -29,6 +29,11 @@ pub enum Action {
     Carry,
     /// First step after a grasp: the delivery rests on its target, the gripper at b^off above.
     Place,
+    /// First step after a grasp that ends in a buffer zone: the delivery rests on the zone's
+    /// floor, the gripper at b^off above; a later `pick` grasps it again. This project's
+    /// addition (scenes with `buffers`); plans without it read as before.
+    #[serde(rename = "set_down")]
+    SetDown,
 }
 
 impl Action {
@@ -36,6 +41,22 @@ impl Action {
     /// moves with it over the segment to the next step.
     pub fn is_grasping(self) -> bool {
         matches!(self, Action::Pick | Action::Carry)
+    }
+
+    /// Whether this is the first step after a grasp, the delivery at rest (place or set-down).
+    pub fn is_release(self) -> bool {
+        matches!(self, Action::Place | Action::SetDown)
+    }
+
+    /// The action's name in plan files and CSV.
+    pub fn name(self) -> &'static str {
+        match self {
+            Action::Move => "move",
+            Action::Pick => "pick",
+            Action::Carry => "carry",
+            Action::Place => "place",
+            Action::SetDown => "set_down",
+        }
     }
 }
 
@@ -149,18 +170,47 @@ impl Plan {
                 let verb = match ee.action {
                     Action::Pick => "picks",
                     Action::Place => "places",
+                    Action::SetDown => "sets down",
                     Action::Move | Action::Carry => continue,
                 };
                 let gripper = scene.end_effectors.get(i).map_or("?", |e| e.name.as_str());
                 let delivery = ee.delivery.as_deref().unwrap_or("?");
+                let zone = if ee.action == Action::SetDown {
+                    zone_holding(scene, step, delivery)
+                        .map(|z| format!(" in {z}"))
+                        .unwrap_or_default()
+                } else {
+                    String::new()
+                };
                 lines.push(format!(
-                    "t={:.1} s  {gripper} {verb} {delivery}",
+                    "t={:.1} s  {gripper} {verb} {delivery}{zone}",
                     step.t as f64 * self.dt
                 ));
             }
         }
         lines
     }
+}
+
+/// How far (m) a set-down delivery may be from a zone's floor and still be named as in it:
+/// the verifier's position tolerance.
+const ZONE_TOLERANCE_M: f64 = 1e-5;
+
+/// The name of the buffer zone whose floor holds delivery `name` at `step`, if any.
+fn zone_holding<'a>(scene: &'a Scene, step: &PlanStep, name: &str) -> Option<&'a str> {
+    let j = scene.deliveries.iter().position(|d| d.name == name)?;
+    let (d, at) = (&scene.deliveries[j], *step.deliveries.get(j)?);
+    scene
+        .buffers
+        .iter()
+        .find(|z| {
+            z.set_down_range(d, &scene.workspace)
+                .is_some_and(|(lo, hi)| {
+                    (lo - at).max_element() <= ZONE_TOLERANCE_M
+                        && (at - hi).max_element() <= ZONE_TOLERANCE_M
+                })
+        })
+        .map(|z| z.name.as_str())
 }
 
 /// Whether a solution value of a binary column is 1.

@@ -3,12 +3,13 @@
 //! step of each other, boxes snapped face to face with obstacles and with each other, low
 //! ceilings and shelves, targets against the workspace's sides, one to three grippers of
 //! different speeds, deliveries already on their targets, margins, α ≠ 1, horizons near what
-//! the moves need (some too short on purpose).
+//! the moves need (some too short on purpose), and buffer zones (on the table or a shelf, some
+//! too small, with swaps that need them and cases that do not).
 
 use glam::DVec3;
 
 use super::instances::SplitMix64;
-use super::{Delivery, EndEffector, Obstacle, Planning, Scene, Workspace, SCENE_FORMAT};
+use super::{Buffer, Delivery, EndEffector, Obstacle, Planning, Scene, Workspace, SCENE_FORMAT};
 
 /// Draws with the knobs the generator needs.
 pub struct Draw(SplitMix64);
@@ -55,13 +56,83 @@ pub fn scene(seed: u64, index: u64) -> Option<(Scene, Draw)> {
         super::instances::instance_seed(seed, 0, index as usize) ^ 0xD1FF_E4E7,
     ));
     for _ in 0..MAX_ATTEMPTS {
-        let scene = adversarial_scene(&mut draw, seed, index);
+        let mut scene = adversarial_scene(&mut draw, seed, index);
         if scene.validate().is_ok() {
+            with_buffer(&mut scene, seed, index);
             return Some((scene, draw));
         }
     }
     None
 }
+
+/// The chance that a case gets a buffer zone.
+const BUFFER_CHANCE: f64 = 0.25;
+
+/// With [`BUFFER_CHANCE`], a buffer zone on the table or on a shelf (sometimes too small for
+/// every delivery), and with one or more deliveries sometimes a swap of the first two, which
+/// needs it, and the steps a detour to it takes. Its own draws, so that every case without a
+/// zone is the scene earlier versions drew for the same seed and index. The scene stays as
+/// it was when no valid zone comes out of [`MAX_ATTEMPTS`] draws.
+fn with_buffer(scene: &mut Scene, seed: u64, index: u64) {
+    let mut draw = Draw(SplitMix64::new(
+        super::instances::instance_seed(seed, 1, index as usize) ^ 0xB0FF_E125,
+    ));
+    if !draw.chance(BUFFER_CHANCE) {
+        return;
+    }
+    for _ in 0..MAX_ATTEMPTS {
+        let mut candidate = scene.clone();
+        let widest = candidate
+            .deliveries
+            .iter()
+            .fold(DVec3::ZERO, |s, d| s.max(d.size));
+        let room = if draw.chance(0.2) {
+            0.8 // too small for the widest delivery, maybe for all
+        } else {
+            1.0 + draw.range(0.0, 1.0)
+        };
+        let size = DVec3::new(widest.x * room, widest.y * room, draw.range(0.005, 0.03));
+        let shelves: Vec<&Obstacle> = candidate
+            .obstacles
+            .iter()
+            .filter(|o| o.name.starts_with("shelf"))
+            .collect();
+        let center = match shelves.first() {
+            Some(o) if draw.chance(0.3) => DVec3::new(
+                o.center.x + draw.range(-0.5, 0.5) * (o.size.x - size.x).max(0.0),
+                o.center.y + draw.range(-0.5, 0.5) * (o.size.y - size.y).max(0.0),
+                o.center.z + 0.5 * o.size.z + 0.5 * size.z,
+            ),
+            _ => resting(draw.range(0.05, 0.75), draw.range(-0.25, 0.25), 0.0, size),
+        };
+        candidate.buffers.push(Buffer {
+            name: "buffer".into(),
+            center,
+            size,
+        });
+        if candidate.deliveries.len() > 1 && draw.chance(0.5) {
+            let (a, b) = (
+                candidate.deliveries[0].clone(),
+                candidate.deliveries[1].clone(),
+            );
+            candidate.deliveries[1].start = a
+                .target
+                .with_z(a.target.z - 0.5 * a.size.z + 0.5 * b.size.z);
+            candidate.deliveries[1].target =
+                a.start.with_z(a.start.z - 0.5 * a.size.z + 0.5 * b.size.z);
+        }
+        let detour = draw.range(4.0, 12.0).round() as u64;
+        candidate.planning.steps = (candidate.planning.steps + detour).min(MAX_STEPS_WITH_BUFFER);
+        if candidate.validate().is_ok() {
+            *scene = candidate;
+            return;
+        }
+    }
+}
+
+/// The longest horizon of a case with a buffer zone: the detour and the second grasp take
+/// steps, and the plain model must still finish within the harness's time limit.
+const MAX_STEPS_WITH_BUFFER: u64 = 30;
 
 /// The box of an object resting with its bottom at `floor` (m).
 fn resting(x: f64, y: f64, floor: f64, size: DVec3) -> DVec3 {
@@ -104,10 +175,12 @@ fn adversarial_scene(draw: &mut Draw, seed: u64, index: u64) -> Scene {
         end_effectors,
         deliveries,
         obstacles,
+        buffers: Vec::new(),
         planning: Planning {
             dt,
             steps: 1,
             alpha: [1.0, 0.0, 0.5, 3.0][draw.weighted(&[6.0, 1.5, 1.0, 1.5])],
+            max_grasps: crate::scene::DEFAULT_MAX_GRASPS,
         },
     };
     if snap {
@@ -366,6 +439,8 @@ mod tests {
         assert!(count(&|c| c.obstacles.iter().any(|o| o.name.starts_with("shelf"))) > 10);
         assert!(count(&|c| c.obstacles.iter().any(|o| o.name.starts_with("ceiling"))) > 10);
         assert!(count(&|c| c.planning.alpha != 1.0) > 20);
+        assert!(count(&|c| !c.buffers.is_empty()) > 20);
+        assert!(count(&|c| c.has_regrasps() && c.deliveries.len() > 1) > 5);
         // Boxes face to face: a delivery touching an obstacle exactly.
         let touching = count(&|c| {
             c.deliveries.iter().any(|d| {

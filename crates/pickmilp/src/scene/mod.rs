@@ -13,6 +13,7 @@ use crate::geometry::Aabb;
 pub mod adversarial;
 pub mod instances;
 pub mod presets;
+pub mod rearrangement;
 mod validate;
 
 pub use validate::{SceneError, SceneErrorKind};
@@ -32,6 +33,15 @@ pub const MAX_END_EFFECTORS: usize = 8;
 pub const MAX_DELIVERIES: usize = 24;
 /// See [`MAX_END_EFFECTORS`].
 pub const MAX_OBSTACLES: usize = 64;
+/// See [`MAX_END_EFFECTORS`].
+pub const MAX_BUFFERS: usize = 8;
+
+/// The default of `planning.max_grasps`: with a buffer zone, a delivery may be grasped twice
+/// (to a buffer, then to its target), which is what a swap or a ring of targets needs.
+pub const DEFAULT_MAX_GRASPS: u64 = 2;
+/// The largest `planning.max_grasps` accepted: each grasp more multiplies the orders the
+/// solver must rule out, and no rearrangement of a few boxes needs more than three.
+pub const MAX_GRASPS: u64 = 4;
 
 /// Geometric tolerance of validation (metres): boxes that touch within this are not
 /// overlapping, boxes that stick out of the workspace by less are inside.
@@ -58,6 +68,11 @@ pub struct Scene {
     /// Fixed boxes nothing may touch.
     #[serde(default)]
     pub obstacles: Vec<Obstacle>,
+    /// Zones where a delivery may be set down for a while on its way to its target (this
+    /// project's addition to the paper, see [`Buffer`]). Without any, a delivery is put down
+    /// only on its target, as in the paper.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub buffers: Vec<Buffer>,
     /// Time discretisation and objective weights.
     pub planning: Planning,
 }
@@ -115,6 +130,21 @@ pub struct Obstacle {
     pub size: DVec3,
 }
 
+/// A buffer zone: a box standing on the table or on top of an obstacle. A delivery whose
+/// footprint fits inside the zone's may be set down there, resting on the zone's floor (its
+/// bottom face), and grasped again later; it is done only on its target. The zone's height is
+/// the room it claims above its floor; it does not limit what rests there.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Buffer {
+    /// Name used in plans and messages.
+    pub name: String,
+    /// Centre (m).
+    pub center: DVec3,
+    /// Full size (m).
+    pub size: DVec3,
+}
+
 /// Time discretisation and objective settings.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -126,10 +156,26 @@ pub struct Planning {
     /// α of the distance weights w_t (Eq. 29): later moves cost up to (1 + α) times more.
     #[serde(default = "default_alpha")]
     pub alpha: f64,
+    /// The most grasps of one delivery when the scene has buffer zones (default
+    /// [`DEFAULT_MAX_GRASPS`], at most [`MAX_GRASPS`]); without buffers every delivery is
+    /// grasped once, as in the paper.
+    #[serde(
+        default = "default_max_grasps",
+        skip_serializing_if = "is_default_max_grasps"
+    )]
+    pub max_grasps: u64,
 }
 
 fn default_alpha() -> f64 {
     1.0
+}
+
+fn default_max_grasps() -> u64 {
+    DEFAULT_MAX_GRASPS
+}
+
+fn is_default_max_grasps(n: &u64) -> bool {
+    *n == DEFAULT_MAX_GRASPS
 }
 
 impl Scene {
@@ -168,6 +214,26 @@ impl Scene {
             .map(|e| e.max_speed.element_sum())
             .sum();
         (1.0 + self.planning.alpha).powf(t as f64 / n - 1.0) / ((n + 1.0) * (n + 1.0) * speed_sum)
+    }
+
+    /// The buffer zones delivery `j` can be set down in: those its footprint fits.
+    pub fn buffers_for(&self, j: usize) -> Vec<usize> {
+        let d = &self.deliveries[j];
+        (0..self.buffers.len())
+            .filter(|&k| self.buffers[k].fits(d, &self.workspace))
+            .collect()
+    }
+
+    /// Whether delivery `j` may be grasped more than once: some buffer zone fits it and
+    /// `planning.max_grasps` allows a second grasp. The fast mode's one-grasp proofs do not
+    /// hold for such a delivery.
+    pub fn may_regrasp(&self, j: usize) -> bool {
+        self.planning.max_grasps > 1 && !self.buffers_for(j).is_empty()
+    }
+
+    /// Whether any delivery may be grasped more than once ([`Scene::may_regrasp`]).
+    pub fn has_regrasps(&self) -> bool {
+        (0..self.deliveries.len()).any(|j| self.may_regrasp(j))
     }
 
     /// Indices of the deliveries not already on their targets: the ones a plan must move.
@@ -223,6 +289,38 @@ impl Obstacle {
     /// The obstacle's box.
     pub fn aabb(&self) -> Aabb {
         Aabb::from_center_size(self.center, self.size)
+    }
+}
+
+impl Buffer {
+    /// The zone's box.
+    pub fn aabb(&self) -> Aabb {
+        Aabb::from_center_size(self.center, self.size)
+    }
+
+    /// Height of the zone's floor (m): where a delivery set down in it rests.
+    pub fn floor_z(&self) -> f64 {
+        self.center.z - 0.5 * self.size.z
+    }
+
+    /// The centres a delivery set down here can take (min, max): its footprint inside the
+    /// zone's, its bottom on the floor (so min.z = max.z). `None` when it does not fit: wider
+    /// or deeper than the zone, or taller than the workspace above the floor.
+    pub fn set_down_range(&self, d: &Delivery, workspace: &Workspace) -> Option<(DVec3, DVec3)> {
+        let zone = self.aabb();
+        let half = d.half_size();
+        let z = self.floor_z() + half.z;
+        let lo = DVec3::new(zone.min.x + half.x, zone.min.y + half.y, z);
+        let hi = DVec3::new(zone.max.x - half.x, zone.max.y - half.y, z);
+        let fits = lo.x <= hi.x + SCENE_TOLERANCE_M
+            && lo.y <= hi.y + SCENE_TOLERANCE_M
+            && z + half.z <= workspace.max.z + SCENE_TOLERANCE_M;
+        fits.then(|| (lo.min(hi), hi.max(lo)))
+    }
+
+    /// Whether delivery `d` can be set down here ([`Buffer::set_down_range`]).
+    pub fn fits(&self, d: &Delivery, workspace: &Workspace) -> bool {
+        self.set_down_range(d, workspace).is_some()
     }
 }
 

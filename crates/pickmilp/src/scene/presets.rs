@@ -29,6 +29,8 @@ pub const PRESETS: &[(&str, &str)] = &[
         "low-shelf",
         include_str!("../../../../assets/scenes/low-shelf.json"),
     ),
+    ("swap", include_str!("../../../../assets/scenes/swap.json")),
+    ("ring", include_str!("../../../../assets/scenes/ring.json")),
 ];
 
 /// Name of the default scene.

@@ -3,8 +3,8 @@
 use glam::DVec3;
 
 use super::{
-    Scene, MAX_DELIVERIES, MAX_END_EFFECTORS, MAX_OBSTACLES, MAX_STEPS, SCENE_FORMAT,
-    SCENE_TOLERANCE_M,
+    Scene, MAX_BUFFERS, MAX_DELIVERIES, MAX_END_EFFECTORS, MAX_GRASPS, MAX_OBSTACLES, MAX_STEPS,
+    SCENE_FORMAT, SCENE_TOLERANCE_M,
 };
 use crate::geometry::Aabb;
 
@@ -27,7 +27,8 @@ pub enum SceneErrorKind {
     NonPositive,
     /// A margin or weight that must not be negative is.
     Negative,
-    /// `planning.steps` is zero or above [`MAX_STEPS`].
+    /// `planning.steps` is zero or above [`MAX_STEPS`], or `planning.max_grasps` is zero or
+    /// above [`MAX_GRASPS`].
     Steps,
     /// No gripper, no delivery, or more objects than the documented caps.
     Count,
@@ -41,6 +42,8 @@ pub enum SceneErrorKind {
     Overlap,
     /// A target overlaps an obstacle or another target.
     TargetOverlap,
+    /// A buffer zone neither stands on the table nor on top of an obstacle, or cuts into one.
+    Buffer,
     /// The MILP this scene needs would exceed the documented size limit.
     TooLarge,
 }
@@ -186,9 +189,11 @@ pub(super) fn validate(scene: &Scene) -> Result<(), SceneError> {
     grippers(scene)?;
     deliveries(scene)?;
     obstacles(scene)?;
+    buffers(scene)?;
     inside_workspace(scene)?;
     start_overlaps(scene)?;
-    targets(scene)
+    targets(scene)?;
+    buffer_supports(scene)
 }
 
 /// At least one gripper and one delivery, and no kind of object past its cap.
@@ -216,6 +221,7 @@ fn counts(scene: &Scene) -> Result<(), SceneError> {
         ),
         ("deliveries", scene.deliveries.len(), MAX_DELIVERIES),
         ("obstacles", scene.obstacles.len(), MAX_OBSTACLES),
+        ("buffers", scene.buffers.len(), MAX_BUFFERS),
     ] {
         if n > cap {
             return Err(SceneError::new(
@@ -250,6 +256,13 @@ fn planning(p: &super::Planning) -> Result<(), SceneError> {
             K::Steps,
             "planning.steps",
             format!("must be between 1 and {MAX_STEPS}, got {}", p.steps),
+        ));
+    }
+    if p.max_grasps == 0 || p.max_grasps > MAX_GRASPS {
+        return Err(SceneError::new(
+            K::Steps,
+            "planning.max_grasps",
+            format!("must be between 1 and {MAX_GRASPS}, got {}", p.max_grasps),
         ));
     }
     if !p.alpha.is_finite() {
@@ -304,6 +317,13 @@ fn names(scene: &Scene) -> Result<(), SceneError> {
                 .iter()
                 .enumerate()
                 .map(|(k, o)| (format!("obstacles[{k}].name"), &o.name)),
+        )
+        .chain(
+            scene
+                .buffers
+                .iter()
+                .enumerate()
+                .map(|(k, o)| (format!("buffers[{k}].name"), &o.name)),
         );
     for (field, name) in all {
         if name.trim().is_empty() {
@@ -365,6 +385,55 @@ fn obstacles(scene: &Scene) -> Result<(), SceneError> {
     Ok(())
 }
 
+/// Each buffer zone: a finite centre, a positive size.
+fn buffers(scene: &Scene) -> Result<(), SceneError> {
+    for (k, z) in scene.buffers.iter().enumerate() {
+        finite(&format!("buffers[{k}].center"), z.center)?;
+        positive(&format!("buffers[{k}].size"), z.size, "size")?;
+    }
+    Ok(())
+}
+
+/// Each buffer zone stands on the table (the workspace's floor) or on top of an obstacle that
+/// carries its whole footprint, and cuts into no obstacle: a delivery set down in it rests on
+/// something and touches nothing.
+fn buffer_supports(scene: &Scene) -> Result<(), SceneError> {
+    for (k, zone) in scene.buffers.iter().enumerate() {
+        let field = format!("buffers[{k}]");
+        let (b, floor) = (zone.aabb(), zone.floor_z());
+        if let Some(o) = scene.obstacles.iter().find(|o| overlaps(&b, &o.aabb())) {
+            return Err(SceneError::new(
+                SceneErrorKind::Buffer,
+                field,
+                format!(
+                    "the buffer zone \"{}\" cuts into the obstacle \"{}\"",
+                    zone.name, o.name
+                ),
+            ));
+        }
+        let on_table = (floor - scene.workspace.min.z).abs() <= SCENE_TOLERANCE_M;
+        let on_obstacle = scene.obstacles.iter().any(|o| {
+            let top = o.aabb();
+            (top.max.z - floor).abs() <= SCENE_TOLERANCE_M
+                && top.min.x <= b.min.x + SCENE_TOLERANCE_M
+                && top.min.y <= b.min.y + SCENE_TOLERANCE_M
+                && top.max.x >= b.max.x - SCENE_TOLERANCE_M
+                && top.max.y >= b.max.y - SCENE_TOLERANCE_M
+        });
+        if !on_table && !on_obstacle {
+            return Err(SceneError::new(
+                SceneErrorKind::Buffer,
+                format!("{field}.center"),
+                format!(
+                    "the buffer zone \"{}\" has its floor at z = {floor:.4} m: it must stand on the table (z = {:.4} m) or on top of an obstacle that carries its whole footprint",
+                    zone.name, scene.workspace.min.z
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Every box inside the workspace: grippers, deliveries (start and target), obstacles.
 fn inside_workspace(scene: &Scene) -> Result<(), SceneError> {
     for (i, e) in scene.end_effectors.iter().enumerate() {
@@ -391,6 +460,14 @@ fn inside_workspace(scene: &Scene) -> Result<(), SceneError> {
     }
     for (k, o) in scene.obstacles.iter().enumerate() {
         inside(&format!("obstacles[{k}]"), "the obstacle", &o.aabb(), scene)?;
+    }
+    for (k, z) in scene.buffers.iter().enumerate() {
+        inside(
+            &format!("buffers[{k}]"),
+            "the buffer zone",
+            &z.aabb(),
+            scene,
+        )?;
     }
     Ok(())
 }

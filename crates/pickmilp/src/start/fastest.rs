@@ -17,6 +17,8 @@ use crate::geometry::Aabb;
 use crate::plan::{Action, EndEffectorState, PlanStep};
 use crate::scene::{grasp_offset_off, grasp_offset_on, Scene};
 
+use super::transfers::Transfer;
+
 /// Orders tried for one gripper when there are too many deliveries to try them all.
 const MAX_RANKED_ORDERS: usize = 24;
 
@@ -116,13 +118,13 @@ fn append(
     }
 }
 
-/// The plan of gripper `g` alone for one order of deliveries (every other gripper waits at
+/// The plan of gripper `g` alone for one sequence of grasps (every other gripper waits at
 /// its start), or `None` when a leg finds no way within `steps`.
-pub(crate) fn plan_in_order(
+pub(crate) fn plan_of_transfers(
     scene: &Scene,
     formulation: &Formulation,
     g: usize,
-    order: &[usize],
+    transfers: &[Transfer],
     steps: usize,
 ) -> Option<Vec<PlanStep>> {
     let planner = Planner {
@@ -133,7 +135,7 @@ pub(crate) fn plan_in_order(
     };
     let mut plan = vec![PlanStep::start(scene)];
     let mut held_last: Option<Hold> = None;
-    for &j in order {
+    for &Transfer { j, to, release } in transfers {
         let d = &scene.deliveries[j];
         let ee = &scene.end_effectors[g];
         let (on, off) = (grasp_offset_on(ee, d), grasp_offset_off(ee, d));
@@ -147,11 +149,12 @@ pub(crate) fn plan_in_order(
             offset: on,
         });
         let here = plan[plan.len() - 1].end_effectors[g].position;
+        let rests_at = plan[plan.len() - 1].deliveries[j];
         let to_pick = planner.leg(
             &plan,
             None,
             steps,
-            (here, d.start + off),
+            (here, rests_at + off),
             [held_last, None, resting],
         )?;
         append(
@@ -163,7 +166,7 @@ pub(crate) fn plan_in_order(
             j,
             None,
         );
-        let (from, to) = (d.start + off, d.target + off);
+        let (from, to) = (rests_at + off, to + off);
         let to_place = planner.leg(
             &plan,
             Some(j),
@@ -176,7 +179,7 @@ pub(crate) fn plan_in_order(
             &mut plan,
             g,
             &to_place,
-            (Action::Carry, Action::Place),
+            (Action::Carry, release),
             j,
             Some((on, off)),
         );
@@ -234,8 +237,9 @@ pub(crate) fn path_length(plan: &[PlanStep]) -> f64 {
         .sum()
 }
 
-/// The fastest plan of gripper `g` alone for `deliveries` over the orders `orders` (the
-/// shorter path among equally fast ones), unpadded; `None` when no order fits in `steps`.
+/// The fastest plan of gripper `g` alone over the orders `orders` (with buffer zones also
+/// through them, [`super::transfers::candidates`]; the shorter path among equally fast ones),
+/// unpadded; `None` when none fits in `steps`.
 pub(crate) fn fastest_for(
     scene: &Scene,
     formulation: &Formulation,
@@ -244,9 +248,9 @@ pub(crate) fn fastest_for(
     steps: usize,
 ) -> Option<Vec<PlanStep>> {
     let mut best: Option<Vec<PlanStep>> = None;
-    for order in orders {
+    for transfers in super::transfers::candidates(scene, orders) {
         let limit = best.as_ref().map_or(steps, |b| b.len() - 1);
-        if let Some(p) = plan_in_order(scene, formulation, g, order, limit) {
+        if let Some(p) = plan_of_transfers(scene, formulation, g, &transfers, limit) {
             let better = best.as_ref().is_none_or(|b| {
                 p.len() < b.len() || (p.len() == b.len() && path_length(&p) < path_length(b))
             });

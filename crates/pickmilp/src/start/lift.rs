@@ -5,6 +5,11 @@
 //! incumbent from the first node, and its completion step bounds the optimal one, so the
 //! model's horizon can be cut to it.
 //!
+//! With buffer zones, one delivery may first be set down in a zone and taken to its target
+//! last but where the order puts it: that is how a swap or a ring of targets gets a start. Of
+//! every plan tried, the shortest whose segments are collision-free
+//! ([`crate::verify::collisions`]) is the start.
+//!
 //! It gives up (returns `None`) where lifting over everything is impossible (a wall too tall,
 //! a shelf overhead): the solver then starts from nothing, as it would anyway.
 
@@ -13,6 +18,8 @@ use glam::DVec3;
 use crate::analysis::bounds::chebyshev_steps;
 use crate::plan::{Action, EndEffectorState, PlanStep};
 use crate::scene::{grasp_offset_off, grasp_offset_on, Scene};
+
+use super::transfers::Transfer;
 
 /// Gap kept above the highest box when travelling over it (m).
 const TRAVEL_CLEARANCE_M: f64 = 0.005;
@@ -60,7 +67,7 @@ impl Tape<'_> {
             if let Some((j, on, off)) = held {
                 next.deliveries[j] = match act {
                     Action::Carry => p - on,
-                    Action::Place => p - off,
+                    Action::Place | Action::SetDown => p - off,
                     Action::Pick | Action::Move => next.deliveries[j],
                 };
             }
@@ -83,8 +90,8 @@ fn highest_top(scene: &Scene, deliveries: &[DVec3], skip: Option<usize>) -> f64 
     obstacles.chain(resting).fold(0.0, f64::max)
 }
 
-/// The plan for one order, or `None` where it cannot lift high enough.
-fn lift_in_order(scene: &Scene, order: &[usize]) -> Option<Vec<PlanStep>> {
+/// The plan for one sequence of legs, or `None` where it cannot lift high enough.
+fn lift_legs(scene: &Scene, legs: &[Transfer]) -> Option<Vec<PlanStep>> {
     let ee = &scene.end_effectors[0];
     let ceiling = scene.workspace.max.z - ee.half_size().z;
     let first = PlanStep::start(scene);
@@ -92,11 +99,11 @@ fn lift_in_order(scene: &Scene, order: &[usize]) -> Option<Vec<PlanStep>> {
         scene,
         steps: vec![first],
     };
-    for &j in order {
+    for &Transfer { j, to, release } in legs {
         let d = &scene.deliveries[j];
         let (on, off) = (grasp_offset_on(ee, d), grasp_offset_off(ee, d));
-        let pick = d.start + off;
-        let place = d.target + off;
+        let pick = tape.last().deliveries[j] + off;
+        let place = to + off;
         let resting = tape.last().deliveries.clone();
         // Travelling empty: the gripper's bottom clears every top.
         let free_z = highest_top(scene, &resting, None) + TRAVEL_CLEARANCE_M + ee.half_size().z;
@@ -107,7 +114,21 @@ fn lift_in_order(scene: &Scene, order: &[usize]) -> Option<Vec<PlanStep>> {
             return None;
         }
         let here = tape.last().end_effectors[0].position;
-        let up = free_z.max(here.z);
+        let mut up = free_z.max(here.z);
+        let (dt, speed) = (scene.planning.dt, ee.max_speed);
+        let empty_segments = chebyshev_steps(here, here.with_z(up), speed, dt)
+            + chebyshev_steps(here.with_z(up), pick.with_z(up), speed, dt)
+            + chebyshev_steps(pick.with_z(up), pick, speed, dt);
+        if tape.last().end_effectors[0].action.is_release() && empty_segments < 3 {
+            // From a release to the next pick in fewer than three moves: the delivery held at
+            // the release (and the one held at the pick) ties the gripper's regions to its own
+            // (Eqs. 31–32), and such a short path shares no region at consecutive steps
+            // (Eqs. 22–23). Rise, travel and descend instead.
+            up = here.z.max(pick.z) + TRAVEL_CLEARANCE_M;
+            if up > ceiling {
+                return None;
+            }
+        }
         tape.travel(
             DVec3::new(here.x, here.y, up),
             Action::Move,
@@ -150,7 +171,7 @@ fn lift_in_order(scene: &Scene, order: &[usize]) -> Option<Vec<PlanStep>> {
         if tape.last().end_effectors[0].position == place {
             return None; // a grasp must end with a place step one move later
         }
-        tape.travel(place, Action::Carry, Action::Place, held);
+        tape.travel(place, Action::Carry, release, held);
     }
     Some(tape.steps)
 }
@@ -169,15 +190,15 @@ pub(crate) fn orders(items: &[usize]) -> Vec<Vec<usize>> {
 /// gripper waits) to `steps + 1` states; `None` if none fits in `steps` or none exists.
 pub fn constructive_plan(scene: &Scene, steps: usize) -> Option<(Vec<PlanStep>, usize)> {
     let to_move = scene.deliveries_to_move();
-    let mut best: Option<Vec<PlanStep>> = None;
-    for order in orders(&to_move) {
-        if let Some(p) = lift_in_order(scene, &order) {
-            if best.as_ref().is_none_or(|b| p.len() < b.len()) {
-                best = Some(p);
-            }
-        }
-    }
-    let mut plan = best?;
+    let mut plans: Vec<Vec<PlanStep>> = super::transfers::candidates(scene, &orders(&to_move))
+        .iter()
+        .filter_map(|legs| lift_legs(scene, legs))
+        .collect();
+    // Shortest first (stable: the first order of equal length wins, as before).
+    plans.sort_by_key(Vec::len);
+    let mut plan = plans
+        .into_iter()
+        .find(|p| crate::verify::collisions(scene, p).is_empty())?;
     let completion = plan.len() - 1;
     if completion > steps {
         return None;

@@ -8,6 +8,7 @@
 pub mod fastest;
 pub mod lift;
 pub mod shared;
+pub mod transfers;
 
 use crate::analysis::bounds::StepBounds;
 use crate::formulation::{self, Formulation, ModelOptions};

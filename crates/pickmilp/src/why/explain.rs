@@ -4,9 +4,11 @@
 //! Each check is a proof, not a guess: it fires only when no plan of the model can exist.
 //! - The horizon is shorter than the lower bound of [`crate::analysis::bounds`] (distance over speed).
 //! - With one gripper, a cycle of targets: A's target is occupied by B at the start, B's by
-//!   A (a swap), or longer chains. A delivery is carried once and put down only on its target
-//!   (Eqs. 15–17), and one gripper holds one delivery, so the first delivery of the cycle to be
-//!   placed finds its target still occupied.
+//!   A (a swap), or longer chains, and no delivery of the cycle fits a buffer zone (or
+//!   `planning.max_grasps` is 1). Such a delivery is carried once and put down only on its
+//!   target (Eqs. 15–17), and one gripper holds one delivery, so the first delivery of the cycle
+//!   to be placed finds its target still occupied. The message says what would help: a zone,
+//!   and where one fits ([`crate::why::buffer_spot`]), or why the zones there do not.
 //! - A gripper cannot get into grasp position over a delivery, at its start or its target:
 //!   the position is above the workspace, or inside an obstacle.
 
@@ -254,6 +256,9 @@ fn target_cycles(scene: &Scene, reasons: &mut Vec<Reason>) {
             }
         }
     }
+    // A delivery of the cycle that may be set down in a buffer zone breaks it: it waits there
+    // while the others are placed.
+    seen.retain(|cycle| !cycle.iter().any(|&j| scene.may_regrasp(j)));
     for cycle in seen {
         let names: Vec<&str> = cycle
             .iter()
@@ -272,12 +277,65 @@ fn target_cycles(scene: &Scene, reasons: &mut Vec<Reason>) {
         reasons.push(Reason {
             kind: ReasonKind::TargetCycle { cycle: cycle.clone() },
             message: format!(
-                "the targets form a cycle ({}): {}. A delivery is put down only on its target and one gripper holds one delivery, so the first of them to be placed finds its target occupied; move a target, or add a gripper",
+                "the targets form a cycle ({}): {}. Without a buffer zone a delivery is put down only on its target and one gripper holds one delivery, so the first of them to be placed finds its target occupied; {}",
                 names.join(" → "),
-                chain.join(", ")
+                chain.join(", "),
+                buffer_hint(scene, &cycle)
             ),
             objects: cycle.iter().map(|&j| ObjectRef::Delivery(j)).collect(),
         });
+    }
+}
+
+/// What to do about a cycle: a buffer zone, where one would fit, or why the zones there are
+/// not enough.
+fn buffer_hint(scene: &Scene, cycle: &[usize]) -> String {
+    if scene.planning.max_grasps < 2 && !scene.buffers.is_empty() {
+        return format!(
+            "planning.max_grasps is {}, so no delivery can be picked again from a buffer zone: raise it to 2",
+            scene.planning.max_grasps
+        );
+    }
+    if !scene.buffers.is_empty() {
+        let smallest = cycle
+            .iter()
+            .map(|&j| &scene.deliveries[j])
+            .min_by(|a, b| (a.size.x * a.size.y).total_cmp(&(b.size.x * b.size.y)));
+        let zones: Vec<String> = scene
+            .buffers
+            .iter()
+            .map(|z| format!("\"{}\" ({})", z.name, size_text(z.size)))
+            .collect();
+        return match smallest {
+            Some(d) => format!(
+                "the buffer zones {} are too small for any of them (\"{}\" needs a floor of at least {:.3} × {:.3} m with {:.3} m of room above it): make one larger, or add one",
+                zones.join(", "),
+                d.name,
+                d.size.x,
+                d.size.y,
+                d.size.z
+            ),
+            None => String::new(),
+        };
+    }
+    let centroid = cycle
+        .iter()
+        .map(|&j| scene.deliveries[j].start)
+        .sum::<DVec3>()
+        / cycle.len().max(1) as f64;
+    let spot = cycle
+        .iter()
+        .find_map(|&j| crate::why::buffer_spot::free_spot(scene, j, centroid).map(|s| (j, s)));
+    match spot {
+        Some((j, (center, size))) => format!(
+            "add a buffer zone (\"+ Buffer\" in the app, `buffers` in the scene): one of {} at [{:.3}, {:.3}, {:.3}] would hold \"{}\"",
+            size_text(size),
+            center.x,
+            center.y,
+            center.z,
+            scene.deliveries[j].name
+        ),
+        None => "add a buffer zone (`buffers` in the scene), or move a target: the table has no free spot for one of them".into(),
     }
 }
 

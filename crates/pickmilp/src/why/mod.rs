@@ -2,5 +2,6 @@
 //! proof ([`explain`]), and the diagnosis by relaxing families of rows when only the solver
 //! proves infeasibility ([`diagnose`]).
 
+pub mod buffer_spot;
 pub mod diagnose;
 pub mod explain;
