@@ -137,23 +137,6 @@ try {
   await page.waitForTimeout(1200);
   await page.screenshot({ path: join(out, 'solved.png') });
 
-  // HiGHS in WebAssembly, the browser's default solver, on the default two-delivery scene.
-  const wall = await readFile(join(root, 'assets/scenes/two-deliveries-wall.json'), 'utf8');
-  await page.evaluate((json) => window.pickmilp.loadScene(json), wall);
-  // microlp cannot prove it optimal in a few seconds, but it must end with the fast mode's
-  // start, verified (it once dropped the start in WebAssembly when its first slice was short).
-  const pure = await page.evaluate(async () => JSON.parse(await window.pickmilp.solve({ solver: 'microlp', timeLimitSecs: 4 })));
-  check(pure.verified === true && (pure.status === 'feasible' || pure.status === 'optimal'), `microlp ends a short solve of the default scene with a verified plan (status ${pure.status}, verified ${pure.verified})`);
-  const highs = await page.evaluate(async () => {
-    const started = performance.now();
-    const plan = JSON.parse(await window.pickmilp.solve({ solver: 'highs-wasm', timeLimitSecs: 120 }));
-    return { plan, seconds: (performance.now() - started) / 1000 };
-  });
-  console.log(`     highs-wasm: ${highs.plan.status} in ${highs.seconds.toFixed(2)} s, first plan after ${highs.plan.stats.first_plan_seconds}`);
-  check(highs.plan.verified === true && highs.plan.status === 'optimal', `highs-wasm solves the default scene to a verified optimum (status ${highs.plan.status})`);
-  await page.waitForTimeout(1500);
-  await page.screenshot({ path: join(out, 'solved-highs-wasm.png') });
-
   // A swap through a buffer zone: infeasible without the zone, planned, verified and played
   // with it (the second pick and the set-down are in the plan the page hands out).
   const swap = await readFile(join(root, 'assets/scenes/swap.json'), 'utf8');
@@ -175,9 +158,24 @@ try {
   await page.evaluate(async () => window.pickmilp.solve({ solver: 'highs-wasm', timeLimitSecs: 120 }));
   await page.waitForTimeout(2500);
   await page.screenshot({ path: join(out, 'swap-buffer.png') });
-  // Back to the default scene, which the checks below take as the last one loaded.
+
+  // HiGHS in WebAssembly, the browser's default solver, on the default two-delivery scene.
+  const wall = await readFile(join(root, 'assets/scenes/two-deliveries-wall.json'), 'utf8');
   await page.evaluate((json) => window.pickmilp.loadScene(json), wall);
-  await appTakes(JSON.parse(wall).name);
+  // microlp cannot prove it optimal in a few seconds, but it must end with the fast mode's
+  // start, verified (it once dropped the start in WebAssembly when its first slice was short).
+  const pure = await page.evaluate(async () => JSON.parse(await window.pickmilp.solve({ solver: 'microlp', timeLimitSecs: 4 })));
+  check(pure.verified === true && (pure.status === 'feasible' || pure.status === 'optimal'), `microlp ends a short solve of the default scene with a verified plan (status ${pure.status}, verified ${pure.verified})`);
+  const highs = await page.evaluate(async () => {
+    const started = performance.now();
+    const plan = JSON.parse(await window.pickmilp.solve({ solver: 'highs-wasm', timeLimitSecs: 120 }));
+    return { plan, seconds: (performance.now() - started) / 1000 };
+  });
+  console.log(`     highs-wasm: ${highs.plan.status} in ${highs.seconds.toFixed(2)} s, first plan after ${highs.plan.stats.first_plan_seconds}`);
+  check(highs.plan.verified === true && highs.plan.status === 'optimal', `highs-wasm solves the default scene to a verified optimum (status ${highs.plan.status})`);
+  await page.waitForTimeout(1500);
+  await page.screenshot({ path: join(out, 'solved-highs-wasm.png') });
+
 
   const malformed = await page.evaluate(() => {
     try { window.pickmilp.loadScene('{"format": "pickmilp-scene/1", "workspace": '); return null; } catch (e) { return String(e.message); }

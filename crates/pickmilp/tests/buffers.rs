@@ -240,3 +240,28 @@ fn a_scene_with_a_zone_and_nothing_to_move_plans_at_once() {
     assert!(plan.verified, "{:?}", plan.violations);
     assert_eq!(plan.completion_step, Some(0));
 }
+
+#[test]
+fn one_group_of_grasp_sequences_at_a_time_finds_the_models_optimum() {
+    // The start of this seeded swap is not optimal, so the groups of sequences of grasps
+    // through the zone must find what the model as built finds.
+    let path = format!(
+        "{}/../../tests/scenes/swap-seeded.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let scene = Scene::from_json(&std::fs::read_to_string(path).expect("test scene"))
+        .expect("valid test scene");
+    let fast = run(&scene, SolveRequest::fast(Model::Hard));
+    let plain = run(&scene, SolveRequest::plain(Model::Hard));
+    assert_eq!(fast.status, SolveStatus::Optimal);
+    assert_eq!(plain.status, SolveStatus::Optimal);
+    assert!(fast.verified && plain.verified);
+    assert_eq!(fast.completion_step, plain.completion_step);
+    let (f, p) = (
+        fast.objective.expect("fast"),
+        plain.objective.expect("plain"),
+    );
+    assert!((f - p).abs() <= 1e-4 * p.abs(), "fast {f} vs plain {p}");
+    let broken = pickmilp::pipeline::differential::bound_violations(&scene, &plain, true);
+    assert!(broken.is_empty(), "{broken:?}");
+}

@@ -224,7 +224,7 @@ pub fn one_gripper_completion(
 /// that must move in one of them (a grasp of a delivery already on its target only adds
 /// time). `None` where the programme does not apply or there is nothing to move; `Some(false)`
 /// when `visit` stopped it.
-pub(crate) fn for_each_sequence(
+pub fn for_each_sequence(
     scene: &Scene,
     horizon: usize,
     held_chains: bool,
@@ -246,7 +246,7 @@ pub(crate) fn for_each_sequence(
 }
 
 /// The deliveries every plan moves, as the bounds count them (`Delivery::must_move`).
-pub(crate) fn must_move(scene: &Scene) -> Vec<usize> {
+pub fn must_move(scene: &Scene) -> Vec<usize> {
     (0..scene.deliveries.len())
         .filter(|&j| scene.deliveries[j].must_move())
         .collect()
@@ -255,9 +255,11 @@ pub(crate) fn must_move(scene: &Scene) -> Vec<usize> {
 /// One grasp of a sequence at its earliest: the delivery, its pick and release steps, and the
 /// steps of its empty move and carry.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Grasp {
+pub struct Grasp {
     /// The delivery.
     pub j: usize,
+    /// Where the grasp ends: `None` on the target, else in this zone.
+    pub zone: Option<usize>,
     /// Its pick step at the earliest.
     pub pick: usize,
     /// Its release step at the earliest.
@@ -294,6 +296,10 @@ fn enumerate(
         after[j] = goal;
         stack.push(Grasp {
             j,
+            zone: match goal {
+                Rest::Zone(k) => Some(k),
+                _ => None,
+            },
             pick,
             release,
             empty,

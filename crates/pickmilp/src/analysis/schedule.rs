@@ -357,18 +357,30 @@ pub fn regrasp_windows(
     let mut sequences = 0usize;
     let finished = super::regrasp::for_each_sequence(scene, horizon, held_chains, &mut |seq| {
         sequences += 1;
-        let mut latest_release = horizon;
-        for g in seq.iter().rev() {
-            let latest_pick = latest_release - g.carry;
-            let w = &mut windows[0][g.j];
-            w.pick[g.pick..=latest_pick].fill(true);
-            w.hold[g.pick..latest_release].fill(true);
-            w.place[g.release..=latest_release].fill(true);
-            latest_release = latest_pick.saturating_sub(g.empty);
-        }
+        open_sequence(seq, horizon, &mut windows[0]);
         sequences <= MAX_REGRASP_SEQUENCES
     })?;
     (finished && sequences > 0).then_some(windows)
+}
+
+/// Opens, in `windows` (one gripper's, per delivery), each grasp of `seq` between its earliest
+/// step and its latest (each leg at its bound, back from `horizon`).
+pub fn open_sequence(seq: &[super::regrasp::Grasp], horizon: usize, windows: &mut [GraspWindow]) {
+    let mut latest_release = horizon;
+    for g in seq.iter().rev() {
+        let latest_pick = latest_release - g.carry;
+        let w = &mut windows[g.j];
+        w.pick[g.pick..=latest_pick].fill(true);
+        w.hold[g.pick..latest_release].fill(true);
+        w.place[g.release..=latest_release].fill(true);
+        latest_release = latest_pick.saturating_sub(g.empty);
+    }
+}
+
+/// Closed windows for one gripper, open for the deliveries that need not move.
+pub fn closed_for_sequences(scene: &crate::scene::Scene, horizon: usize) -> Vec<GraspWindow> {
+    let to_move = super::regrasp::must_move(scene);
+    closed_windows(1, scene.deliveries.len(), &to_move, horizon + 1).remove(0)
 }
 
 fn fill_windows(legs: &Legs, o: &[usize], horizon: usize, windows: &mut [GraspWindow]) {

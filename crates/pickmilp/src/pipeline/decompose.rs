@@ -81,20 +81,39 @@ pub fn solve(
     options: &SolveOptions,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<MilpSolution, solver::SolverError> {
+    let groups = ordered_groups(problem);
+    let start = problem.start.map(|(_, x)| x);
+    solve_groups(
+        problem.formulation,
+        groups,
+        start,
+        backend,
+        options,
+        progress,
+    )
+}
+
+/// Solves each group's restricted model in turn (the start's first), each after the first with
+/// the incumbent as its cutoff, skipping the groups whose bound the incumbent meets.
+fn solve_groups(
+    f: &Formulation,
+    groups: Vec<Group>,
+    start: Option<&[f64]>,
+    backend: &dyn MilpSolver,
+    options: &SolveOptions,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<MilpSolution, solver::SolverError> {
     let started = Instant::now();
-    let f = problem.formulation;
     let mut state = Progressed {
-        best: problem
-            .start
-            .map(|(_, x)| (f.milp.objective_value(x), x.to_vec())),
+        best: start.map(|x| (f.milp.objective_value(x), x.to_vec())),
         complete: true,
         gap: 0.0,
         nodes: Some(0),
         iterations: Some(0),
-        first_plan_seconds: problem.start.map(|_| 0.0),
+        first_plan_seconds: start.map(|_| 0.0),
         message: None,
     };
-    for group in ordered_groups(problem) {
+    for group in groups {
         // Exact within the gap: every plan of the group costs at least `group.lower`.
         let beaten = state
             .best
@@ -112,7 +131,7 @@ pub fn solve(
         }
         let offset = started.elapsed().as_secs_f64();
         solve_group(
-            problem,
+            (f, start),
             &group,
             backend,
             options,
@@ -126,24 +145,20 @@ pub fn solve(
 
 /// Solves one group's restricted model with the incumbent as cutoff, and takes what it finds.
 fn solve_group(
-    problem: &Problem<'_>,
-    group: &Group<'_>,
+    (f, start): (&Formulation, Option<&[f64]>),
+    group: &Group,
     backend: &dyn MilpSolver,
     options: &SolveOptions,
     (remaining, offset): (Option<f64>, f64),
     state: &mut Progressed,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<(), solver::SolverError> {
-    let f = problem.formulation;
-    let Some(windows) = group_windows(problem.bounds, &group.members, f.steps) else {
+    let Some(windows) = group.windows.as_ref() else {
         state.complete = false;
         return Ok(());
     };
-    let milp = restricted(f, &windows);
-    let own_start = problem
-        .start
-        .filter(|_| group.has_start)
-        .map(|(_, x)| x.to_vec());
+    let milp = restricted(f, windows);
+    let own_start = start.filter(|_| group.has_start).map(<[f64]>::to_vec);
     let sub_options = SolveOptions {
         time_limit_secs: remaining,
         objective_cutoff: state
@@ -237,10 +252,10 @@ fn finish(
 /// The groups of schedules, each with its bound: J_time of every plan that completes at the
 /// horizon plus the least pinned bound on J_dist of its members; the start's group first,
 /// then the most promising, so that the cutoff bites early.
-fn ordered_groups<'a>(problem: &Problem<'a>) -> Vec<Group<'a>> {
+fn ordered_groups(problem: &Problem<'_>) -> Vec<Group> {
     let f = problem.formulation;
     let j_time = f.steps as f64 / (problem.scene.steps() + 1) as f64;
-    let mut out: Vec<Group<'a>> = groups(problem.schedules)
+    let mut out: Vec<Group> = groups(problem.schedules)
         .into_iter()
         .map(|members| {
             let lower = members
@@ -256,27 +271,34 @@ fn ordered_groups<'a>(problem: &Problem<'a>) -> Vec<Group<'a>> {
                 .start
                 .is_some_and(|(first, _)| members.contains(&first));
             Group {
-                members,
+                windows: group_windows(problem.bounds, &members, f.steps),
                 lower,
                 has_start,
             }
         })
         .collect();
-    out.sort_by(|a, b| {
+    sort_groups(&mut out);
+    out
+}
+
+/// The start's group first, then by bound.
+fn sort_groups(groups: &mut [Group]) {
+    groups.sort_by(|a, b| {
         b.has_start
             .cmp(&a.has_start)
             .then(a.lower.total_cmp(&b.lower))
     });
-    out
 }
 
 /// The most subproblems one decomposition solves: past it, schedules that share their first
 /// deliveries are solved together (their windows joined).
 pub const MAX_SUBPROBLEMS: usize = 120;
 
-/// Schedules solved as one subproblem, with a lower bound on the objective of their plans.
-struct Group<'a> {
-    members: Vec<&'a Schedule>,
+/// Schedules (or sequences of grasps through buffer zones) solved as one subproblem: the union
+/// of their windows (`None`: some member has none, and the group is left unsolved), a lower
+/// bound on the objective of their plans, and whether the start is one of them.
+struct Group {
+    windows: Option<Vec<Vec<GraspWindow>>>,
     lower: f64,
     has_start: bool,
 }
@@ -307,6 +329,121 @@ fn groups(schedules: &[Schedule]) -> Vec<Vec<&Schedule>> {
         }
     }
     vec![schedules.iter().collect()]
+}
+
+/// With buffer zones and one gripper, the model solved one group of sequences of grasps
+/// through the zones at a time ([`crate::analysis::regrasp`]), when more than one and at most
+/// [`MAX_SCHEDULES`] fit the horizon; `None` when that does not apply. Exact as the schedules
+/// are: every plan that completes by the horizon has its grasps of the deliveries that must
+/// move in one sequence, each inside that sequence's windows
+/// ([`crate::analysis::schedule::regrasp_windows`]), so the least optimum over the groups is
+/// the model's. `start` is the start's states and its column values.
+pub fn solve_regrasp(
+    scene: &Scene,
+    formulation: &Formulation,
+    start: Option<(&[crate::plan::PlanStep], &[f64])>,
+    backend: &dyn MilpSolver,
+    options: &SolveOptions,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<Option<MilpSolution>, solver::SolverError> {
+    use crate::analysis::{regrasp, schedule};
+    let horizon = formulation.steps;
+    let held_chains = formulation.options.ties_held_deliveries();
+    let mut sequences: Vec<Vec<regrasp::Grasp>> = Vec::new();
+    let finished = regrasp::for_each_sequence(scene, horizon, held_chains, &mut |seq| {
+        sequences.push(seq.to_vec());
+        sequences.len() <= MAX_SCHEDULES
+    });
+    if finished != Some(true) || sequences.len() < 2 {
+        return Ok(None);
+    }
+    let keys: Vec<Vec<(usize, Option<usize>)>> = sequences
+        .iter()
+        .map(|s| s.iter().map(|g| (g.j, g.zone)).collect())
+        .collect();
+    let start_key = start.map(|(steps, _)| release_sequence(scene, steps));
+    // Every plan of a group completes no earlier than the completion bound.
+    let bounds = crate::analysis::bounds::step_bounds(scene, held_chains);
+    let lower = bounds.completion as f64 / (scene.steps() + 1) as f64;
+    let mut groups: Vec<Group> = prefix_groups(&keys)
+        .into_iter()
+        .map(|members| {
+            let mut windows = schedule::closed_for_sequences(scene, horizon);
+            for &m in &members {
+                schedule::open_sequence(&sequences[m], horizon, &mut windows);
+            }
+            Group {
+                windows: Some(vec![windows]),
+                lower,
+                has_start: start_key
+                    .as_ref()
+                    .is_some_and(|k| members.iter().any(|&m| keys[m] == *k)),
+            }
+        })
+        .collect();
+    sort_groups(&mut groups);
+    let values = start.map(|(_, x)| x);
+    solve_groups(formulation, groups, values, backend, options, progress).map(Some)
+}
+
+/// Gripper 0's releases in `steps`, in order: the delivery, and the zone it is set down in
+/// (`None`: placed on its target), as [`crate::analysis::regrasp::Grasp`] names them.
+fn release_sequence(scene: &Scene, steps: &[crate::plan::PlanStep]) -> Vec<(usize, Option<usize>)> {
+    use crate::plan::Action;
+    let mut out = Vec::new();
+    for step in steps {
+        let Some(state) = step.end_effectors.first() else {
+            continue;
+        };
+        let Some(j) = state
+            .delivery
+            .as_deref()
+            .and_then(|n| scene.deliveries.iter().position(|d| d.name == n))
+        else {
+            continue;
+        };
+        let at = step.deliveries[j];
+        match state.action {
+            Action::Place => out.push((j, None)),
+            Action::SetDown => {
+                let d = &scene.deliveries[j];
+                let zone = scene.buffers.iter().position(|z| {
+                    z.set_down_range(d, &scene.workspace)
+                        .is_some_and(|(lo, hi)| {
+                            (lo - at).max_element() <= crate::geometry::PROOF_SLACK_M
+                                && (at - hi).max_element() <= crate::geometry::PROOF_SLACK_M
+                        })
+                });
+                out.push((j, zone));
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+/// Indices of `keys` in at most [`MAX_SUBPROBLEMS`] groups: each alone when they are few, else
+/// grouped by their first k entries, for the largest k that is few enough.
+fn prefix_groups<T: PartialEq>(keys: &[Vec<T>]) -> Vec<Vec<usize>> {
+    let longest = keys.iter().map(Vec::len).max().unwrap_or(0);
+    for k in (1..=longest).rev() {
+        let mut heads: Vec<&[T]> = Vec::new();
+        let mut out: Vec<Vec<usize>> = Vec::new();
+        for (i, key) in keys.iter().enumerate() {
+            let head = &key[..k.min(key.len())];
+            match heads.iter().position(|h| *h == head) {
+                Some(g) => out[g].push(i),
+                None => {
+                    heads.push(head);
+                    out.push(vec![i]);
+                }
+            }
+        }
+        if out.len() <= MAX_SUBPROBLEMS {
+            return out;
+        }
+    }
+    vec![(0..keys.len()).collect()]
 }
 
 /// The union of the members' windows.

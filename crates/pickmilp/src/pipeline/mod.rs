@@ -250,7 +250,22 @@ fn run_solver(
             };
             decompose::solve(&problem, backend, &options, progress)?
         }
-        None => solver::solve_checked(backend, &formulation.milp, &options, progress)?,
+        None => {
+            // With buffer zones: one group of sequences of grasps through them at a time.
+            let start = known_feasible
+                .as_ref()
+                .map(|(_, steps)| steps.as_slice())
+                .zip(options.mip_start.as_deref());
+            let by_sequence = if request.constructive_start && scene.has_regrasps() {
+                decompose::solve_regrasp(scene, &formulation, start, backend, &options, progress)?
+            } else {
+                None
+            };
+            match by_sequence {
+                Some(solution) => solution,
+                None => solver::solve_checked(backend, &formulation.milp, &options, progress)?,
+            }
+        }
     };
     Ok((formulation, solution))
 }
