@@ -65,19 +65,36 @@ export interface PickmilpSolveOptions {
   fast?: boolean;
 }
 
+/** A progress report of a running solve (null where the backend cannot say). */
+export interface PickmilpProgress {
+  seconds: number;
+  primalBound: number | null;
+  dualBound: number | null;
+  nodes: number | null;
+}
+
 export interface PickmilpApi {
   /** The app's version. */
   readonly version: string;
-  /** Validates `json` (throws an Error naming the field) and makes it the app's scene at its next frame. */
-  loadScene(json: string): void;
+  /** Validates the scene, JSON text or an object (throws an Error naming the field), and makes it the app's scene at its next frame. */
+  loadScene(scene: string | object): void;
   /** The app's scene as JSON. */
   scene(): string;
+  /** The app's scene as an object. */
+  sceneObject(): object;
   /** Solves the app's scene; resolves with the outcome as plan JSON (any status); rejects on bad options, a running solve, an invalid scene, a backend that could not run, or a cancel before any plan. */
   solve(options?: PickmilpSolveOptions): Promise<string>;
   /** Stops the running solve: its promise resolves with status 'cancelled' and the best verified plan, or rejects when it had none. */
   cancel(): void;
   /** The verified plan of the scene on screen as JSON, or null (none yet, or the scene was edited since). */
   plan(): string | null;
+  /** `plan()` as an object, or null. */
+  planObject(): PickmilpPlan | null;
+  /** Adds a listener: 'progress' gets each report of a running solve, 'plan' each new verified plan of the scene on screen (as an object). Throws on an unknown event. */
+  on(event: 'progress', listener: (report: PickmilpProgress) => void): void;
+  on(event: 'plan', listener: (plan: PickmilpPlan) => void): void;
+  /** Removes a listener added with `on`. */
+  off(event: 'progress' | 'plan', listener: (value: never) => void): void;
   /** Frames the app has painted. */
   frameCount(): number;
 }

@@ -79,8 +79,24 @@ try {
   await page.evaluate((json) => window.pickmilp.loadScene(json), oneDelivery);
   check(await appTakes(JSON.parse(oneDelivery).name), 'loadScene replaces the app\'s scene and scene() returns it');
 
+  // Events: listeners of `progress` and `plan` hear the solve; an unknown event throws.
+  await page.evaluate(() => {
+    window.heard = { progress: 0, plans: [] };
+    window.pickmilp.on('progress', (p) => { if (typeof p.seconds === 'number') window.heard.progress += 1; });
+    window.heardPlan = (plan) => window.heard.plans.push(plan);
+    window.pickmilp.on('plan', window.heardPlan);
+  });
+  const badEvent = await page.evaluate(() => { try { window.pickmilp.on('nope', () => {}); return null; } catch (e) { return e.message; } });
+  check(badEvent !== null && badEvent.includes("unknown event 'nope'"), `on() refuses an unknown event (${badEvent})`);
   const run = await page.evaluate(async () => JSON.parse(await window.pickmilp.solve({ solver: 'microlp', timeLimitSecs: 60 })));
   const current = await page.evaluate(() => window.pickmilp.plan());
+  const heard = await page.evaluate(() => ({ progress: window.heard.progress, plans: window.heard.plans.map((p) => [p.verified, p.objective]) }));
+  check(heard.plans.length >= 1 && heard.plans.every(([v]) => v === true)
+    && heard.plans[heard.plans.length - 1][1] === run.objective,
+    `plan listeners hear each verified plan, the last is the result (${heard.plans.length} plan events)`);
+  const objects = await page.evaluate(() => ({ scene: window.pickmilp.sceneObject().name, plan: window.pickmilp.planObject().objective, text: JSON.parse(window.pickmilp.plan()).objective }));
+  check(objects.scene === JSON.parse(oneDelivery).name && objects.plan === objects.text, 'sceneObject() and planObject() are the scene and the plan as objects');
+  await page.evaluate(() => { window.heard.progress = 0; });
   check(run.verified === true && run.status === 'optimal', `solve() resolves with a verified optimal plan (status ${run.status}, verified ${run.verified})`);
   check(run.steps.length > 0, 'the plan has its steps');
   check(current !== null && JSON.parse(current).objective === run.objective, 'plan() returns the plan the app shows');
@@ -94,8 +110,8 @@ try {
   const moved = JSON.parse(oneDelivery);
   moved.deliveries[0].start[1] += 0.02;
   moved.name = 'one delivery, moved';
-  await page.evaluate((json) => window.pickmilp.loadScene(json), JSON.stringify(moved));
-  check(await appTakes(moved.name), 'the edited scene is loaded');
+  await page.evaluate((scene) => window.pickmilp.loadScene(scene), moved);
+  check(await appTakes(moved.name), 'the edited scene is loaded (loadScene takes an object too)');
   check((await page.evaluate(() => window.pickmilp.plan())) === null, 'plan() gives no stale plan after an edit');
 
   // The page stays live while a solve runs in the worker: three deliveries as built, which
@@ -119,6 +135,8 @@ try {
   });
   if (fullSize) await page.setViewportSize(fullSize);
   check(live.status !== 'optimal', `the long solve ran to its limit (status ${live.status})`);
+  // off() takes a listener back: the plan listener hears nothing of the next solve.
+  await page.evaluate(() => { window.pickmilp.off('plan', window.heardPlan); window.heard.plans = []; });
   // cancel() stops a solve that would run for a minute: as built, microlp has no plan after a
   // second, so the promise rejects saying it was cancelled (with a plan it resolves with
   // status cancelled); without cancel() it would end at its limit, status time_limit.
@@ -144,6 +162,8 @@ try {
   check(await appTakes(JSON.parse(swap).name), 'loadScene takes a scene with a buffer zone');
   const swapped = await page.evaluate(async () => JSON.parse(await window.pickmilp.solve({ solver: 'highs-wasm', timeLimitSecs: 120 })));
   const swapActions = (swapped.steps || []).map((s) => s.end_effectors[0].action);
+  const heardAfterOff = await page.evaluate(() => window.heard.plans.length);
+  check(heardAfterOff === 0, `a listener taken back with off() hears no later plan (${heardAfterOff})`);
   check(swapped.verified === true && swapped.status === 'optimal' && swapActions.includes('set_down')
     && swapActions.filter((a) => a === 'pick').length === 3,
     `the swap plans through the buffer zone in the browser (status ${swapped.status}, ${swapActions.filter((a) => a === 'set_down').length} set-down)`);
@@ -166,6 +186,9 @@ try {
   // start, verified (it once dropped the start in WebAssembly when its first slice was short).
   const pure = await page.evaluate(async () => JSON.parse(await window.pickmilp.solve({ solver: 'microlp', timeLimitSecs: 4 })));
   check(pure.verified === true && (pure.status === 'feasible' || pure.status === 'optimal'), `microlp ends a short solve of the default scene with a verified plan (status ${pure.status}, verified ${pure.verified})`);
+  // microlp reports between its slices of branch and bound; the listener hears them.
+  const progressHeard = await page.evaluate(() => window.heard.progress);
+  check(progressHeard >= 1, `progress listeners hear the reports of a running solve (${progressHeard} reports)`);
   const highs = await page.evaluate(async () => {
     const started = performance.now();
     const plan = JSON.parse(await window.pickmilp.solve({ solver: 'highs-wasm', timeLimitSecs: 120 }));

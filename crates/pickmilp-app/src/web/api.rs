@@ -1,6 +1,9 @@
-//! The JS API on `window.pickmilp`: `version`, `loadScene(json)`, `scene()`, `solve(opts)`
-//! (a promise of the plan's JSON), `cancel()`, `plan()` and `frameCount()`; documented for
-//! course pages in `docs/js-api.md`, typed in `web/pickmilp.d.ts`.
+//! The JS API on `window.pickmilp`: `version`, `loadScene(scene)` (JSON text or an object),
+//! `scene()` / `sceneObject()`, `solve(opts)` (a promise of the plan's JSON), `cancel()`,
+//! `plan()` / `planObject()`, `on(event, listener)` / `off(event, listener)` for `progress` and
+//! `plan` events, and `frameCount()`; documented for course pages in `docs/js-api.md`, typed in
+//! `web/pickmilp.d.ts`. Scenes and plans cross as JSON text everywhere, and as objects from the
+//! `*Object` functions and in the events' payloads.
 //!
 //! The API's functions run outside the app's frame, so they only queue commands and read what
 //! the app last published, in state shared through a thread local; the app takes the commands
@@ -40,7 +43,15 @@ struct Shared {
     frames: u64,
     commands: Vec<Command>,
     waiting: VecDeque<(js_sys::Function, js_sys::Function)>,
+    /// Listeners of `progress` and of `plan` events, in the order they were added.
+    progress_listeners: Vec<js_sys::Function>,
+    plan_listeners: Vec<js_sys::Function>,
+    /// The progress last told to the listeners.
+    told_progress: Option<pickmilp::solver::Progress>,
 }
+
+/// The events `on(event, listener)` knows.
+const EVENTS: &[&str] = &["progress", "plan"];
 
 thread_local! {
     static SHARED: RefCell<Shared> = RefCell::new(Shared::default());
@@ -97,8 +108,15 @@ pub(super) fn after_frame(app: &mut PickApp) {
             // Serialised only when it changes, not every frame.
             s.plan_json = shown.map(Plan::to_json);
             s.plan = shown.cloned();
+            if let Some(json) = &s.plan_json {
+                let plan = parsed(json);
+                for listener in &s.plan_listeners {
+                    let _ = listener.call1(&JsValue::NULL, &plan);
+                }
+            }
         }
         s.frames = app.rt.frames;
+        tell_listeners(&mut s, app);
         for result in finished {
             let Some((resolve, reject)) = s.waiting.pop_front() else {
                 continue;
@@ -109,6 +127,36 @@ pub(super) fn after_frame(app: &mut PickApp) {
             };
         }
     });
+}
+
+/// JSON text as a JavaScript object (`null` if it does not parse, which our own JSON always does).
+fn parsed(json: &str) -> JsValue {
+    js_sys::JSON::parse(json).unwrap_or(JsValue::NULL)
+}
+
+/// Tells the `progress` listeners the running solve's latest report, once per report, as an
+/// object `{seconds, primalBound, dualBound, nodes}` (`null` where the backend cannot say).
+fn tell_listeners(s: &mut Shared, app: &PickApp) {
+    let Some(progress) = app.rt.solve.as_ref().and_then(|(r, _)| r.progress) else {
+        return;
+    };
+    if s.told_progress == Some(progress) || s.progress_listeners.is_empty() {
+        return;
+    }
+    s.told_progress = Some(progress);
+    let report = js_sys::Object::new();
+    let number = |v: Option<f64>| v.map_or(JsValue::NULL, JsValue::from_f64);
+    for (key, value) in [
+        ("seconds", JsValue::from_f64(progress.seconds)),
+        ("primalBound", number(progress.primal_bound)),
+        ("dualBound", number(progress.dual_bound)),
+        ("nodes", number(progress.nodes.map(|n| n as f64))),
+    ] {
+        let _ = js_sys::Reflect::set(&report, &JsValue::from_str(key), &value);
+    }
+    for listener in &s.progress_listeners {
+        let _ = listener.call1(&JsValue::NULL, &report);
+    }
 }
 
 /// The options `solve(opts)` reads; any other key is an error.
@@ -201,19 +249,29 @@ fn install(ctx: &egui::Context) -> Result<(), JsValue> {
     set("solve", &solve_fn(ctx))?;
     set("cancel", &cancel_fn(ctx))?;
     set("plan", &plan_fn())?;
+    set("sceneObject", &scene_object_fn())?;
+    set("planObject", &plan_object_fn())?;
+    set("on", &listener_fn(true))?;
+    set("off", &listener_fn(false))?;
     set("frameCount", &frame_count_fn())?;
     js_sys::Reflect::set(&window, &JsValue::from_str("pickmilp"), &api)?;
     Ok(())
 }
 
-/// `loadScene(json)`: validates the scene at the call (a bad one throws) and queues it for the
-/// app's next frame.
+/// `loadScene(scene)`: validates the scene (JSON text, or an object as `sceneObject()` gives)
+/// at the call (a bad one throws) and queues it for the app's next frame.
 fn load_scene_fn(ctx: &egui::Context) -> JsValue {
     let repaint = ctx.clone();
     Closure::<dyn Fn(JsValue) -> Result<(), JsValue>>::new(move |json: JsValue| {
-        let text = json
-            .as_string()
-            .ok_or_else(|| js_error("loadScene(json): json must be a string"))?;
+        let text = if json.is_object() {
+            js_sys::JSON::stringify(&json)
+                .ok()
+                .and_then(|t| t.as_string())
+                .ok_or_else(|| js_error("loadScene(scene): the object cannot be written as JSON"))?
+        } else {
+            json.as_string()
+                .ok_or_else(|| js_error("loadScene(scene): scene must be JSON text or an object"))?
+        };
         let limit = MAX_SCENE_FILE_BYTES as usize;
         if text.len() > limit {
             return Err(js_error(&format!(
@@ -292,6 +350,62 @@ fn plan_fn() -> JsValue {
                 .map_or(JsValue::NULL, |p| JsValue::from_str(&p))
         })
     })
+    .into_js_value()
+}
+
+/// `sceneObject()`: the app's scene as an object.
+fn scene_object_fn() -> JsValue {
+    Closure::<dyn Fn() -> JsValue>::new(|| SHARED.with(|s| parsed(&s.borrow().scene_json)))
+        .into_js_value()
+}
+
+/// `planObject()`: `plan()` as an object, or null.
+fn plan_object_fn() -> JsValue {
+    Closure::<dyn Fn() -> JsValue>::new(|| {
+        SHARED.with(|s| {
+            s.borrow()
+                .plan_json
+                .as_deref()
+                .map_or(JsValue::NULL, parsed)
+        })
+    })
+    .into_js_value()
+}
+
+/// `on(event, listener)` (`add`) or `off(event, listener)`: `progress` listeners get each
+/// report of a running solve, `plan` listeners each new verified plan of the scene on screen
+/// (an object, as `planObject()`). An unknown event or a listener that is not a function throws.
+fn listener_fn(add: bool) -> JsValue {
+    let name = if add { "on" } else { "off" };
+    Closure::<dyn Fn(JsValue, JsValue) -> Result<(), JsValue>>::new(
+        move |event: JsValue, listener: JsValue| {
+            let event = event.as_string().unwrap_or_default();
+            if !EVENTS.contains(&event.as_str()) {
+                return Err(js_error(&format!(
+                    "{name}(event, listener): unknown event '{event}' (the events are {})",
+                    EVENTS.join(", ")
+                )));
+            }
+            let listener: js_sys::Function = listener.dyn_into().map_err(|_| {
+                js_error(&format!(
+                    "{name}(event, listener): listener must be a function"
+                ))
+            })?;
+            SHARED.with(|s| {
+                let mut s = s.borrow_mut();
+                let list = if event == "progress" {
+                    &mut s.progress_listeners
+                } else {
+                    &mut s.plan_listeners
+                };
+                list.retain(|l| l != &listener);
+                if add {
+                    list.push(listener);
+                }
+            });
+            Ok(())
+        },
+    )
     .into_js_value()
 }
 
