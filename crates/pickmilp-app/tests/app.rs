@@ -411,3 +411,47 @@ fn a_buffer_zone_added_by_its_button_turns_a_swap_into_a_plan_with_a_set_down() 
     let picks = lane.iter().filter(|a| **a == Action::Pick).count();
     assert_eq!(picks, 3, "one delivery is picked again: {lane:?}");
 }
+
+#[test]
+fn the_search_plot_shows_the_solvers_reports_and_stays_with_the_plan() {
+    let mut h = harness();
+    let three = pickmilp::scene::presets::PRESETS
+        .iter()
+        .find(|(n, _)| *n == "three-deliveries")
+        .expect("bundled")
+        .1;
+    h.state_mut()
+        .import(three, "three-deliveries")
+        .expect("valid preset");
+    h.state_mut().settings.solver = SolverKind::Highs;
+    h.state_mut().settings.fast = false;
+    h.state_mut().settings.time_limit_secs = 3.0;
+    h.run_steps(2);
+    assert!(
+        h.query_by_label("Search").is_none(),
+        "no plot before a solve"
+    );
+    h.get_by_label("Solve").click();
+    h.run_steps(1);
+    wait_for_solve(&mut h, 120, "the solve ends at its limit");
+    h.run_steps(3);
+    let shown = h.state().shown.as_ref().expect("the outcome is shown");
+    let reports = shown.search.len();
+    assert!(
+        reports >= 1,
+        "the solve's reports are kept with its outcome"
+    );
+    assert!(
+        shown
+            .search
+            .windows(2)
+            .all(|w| w[0].seconds <= w[1].seconds),
+        "in time order"
+    );
+    assert!(h.query_by_label("Search").is_some(), "the plot stays");
+    assert!(
+        h.query_by_label_contains(&format!("{reports} reports over"))
+            .is_some(),
+        "the plot says how many reports it draws"
+    );
+}

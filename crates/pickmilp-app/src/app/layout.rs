@@ -15,7 +15,7 @@ use super::{CachedFormulation, PickApp, RightTab};
 use crate::document::{files, share, Item};
 use crate::ui::formulation_ui::{self, formulation_ui};
 use crate::ui::inspector::{inspector_ui, planning_ui, scene_list_ui};
-use crate::ui::solve_ui::{plan_summary_ui, solve_settings_ui};
+use crate::ui::solve_ui::{plan_summary_ui, search_plot_ui, solve_settings_ui};
 use crate::ui::timeline::{self, timeline_ui};
 use crate::view3d::svg::view_svg;
 use crate::view3d::{view_toolbar_ui, view_ui, Overlay};
@@ -206,6 +206,15 @@ impl PickApp {
                 }
                 if actions.cancel {
                     self.cancel_solve();
+                }
+                // The search: live while a solve runs, then with its plan.
+                let search = match (&self.rt.solve, &self.shown) {
+                    (Some((run, _)), _) => Some(run.history.as_slice()),
+                    (None, Some(shown)) => Some(shown.search.as_slice()),
+                    (None, None) => None,
+                };
+                if let Some(history) = search.filter(|h| !h.is_empty()) {
+                    search_plot_ui(ui, history);
                 }
                 if let Some(shown) = &self.shown {
                     ui.separator();

@@ -57,6 +57,9 @@ pub struct ShownPlan {
     pub plan: Plan,
     /// The scene it belongs to.
     pub scene: Scene,
+    /// The solve's progress reports (incumbent and bound over time), for the search plot.
+    #[serde(default)]
+    pub search: Vec<pickmilp::solver::Progress>,
 }
 
 /// A message in the status line.

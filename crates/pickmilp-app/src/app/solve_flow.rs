@@ -60,9 +60,17 @@ impl PickApp {
         let outcome = run.poll(&mut self.rt.workers);
         if let Some(plan) = run.incumbent.take().filter(|p| p.verified) {
             // A verified plan while the solve goes on: show it now, replace it at the end.
-            let scene = self.rt.solve.as_ref().map(|(_, s)| s.clone());
-            if let Some(scene) = scene {
-                self.shown = Some(ShownPlan { plan, scene });
+            let scene = self
+                .rt
+                .solve
+                .as_ref()
+                .map(|(r, s)| (s.clone(), r.history.clone()));
+            if let Some((scene, search)) = scene {
+                self.shown = Some(ShownPlan {
+                    plan,
+                    scene,
+                    search,
+                });
                 self.playback.t_secs = 0.0;
                 self.playback.playing = true;
             }
@@ -70,15 +78,20 @@ impl PickApp {
         let Some(outcome) = outcome else {
             return;
         };
-        let Some((_, scene)) = self.rt.solve.take() else {
+        let Some((run, scene)) = self.rt.solve.take() else {
             return;
         };
-        let result = self.end_solve(outcome, scene);
+        let result = self.end_solve(outcome, scene, run.history);
         self.rt.finished.push(result);
     }
 
     /// The end of a solve of `scene`: the status line, the plan on screen and the playhead.
-    fn end_solve(&mut self, outcome: Outcome, scene: Scene) -> SolveResult {
+    fn end_solve(
+        &mut self,
+        outcome: Outcome,
+        scene: Scene,
+        search: Vec<pickmilp::solver::Progress>,
+    ) -> SolveResult {
         match outcome {
             Outcome::Finished(JobEvent::Done { plan }) => {
                 let mut plan = *plan;
@@ -99,6 +112,7 @@ impl PickApp {
                 self.shown = Some(ShownPlan {
                     plan: plan.clone(),
                     scene,
+                    search,
                 });
                 self.right_tab = RightTab::Solve;
                 Ok(plan)

@@ -19,6 +19,22 @@ pub enum Outcome {
     Cancelled,
 }
 
+/// The most progress reports a solve keeps for its plot: past it, every second one is
+/// dropped, so a long solve keeps its whole course at half the resolution.
+pub const MAX_SEARCH_POINTS: usize = 2048;
+
+/// Appends `p` to `history`, thinning it when it is full.
+fn record(history: &mut Vec<Progress>, p: Progress) {
+    if history.len() >= MAX_SEARCH_POINTS {
+        let mut keep = false;
+        history.retain(|_| {
+            keep = !keep;
+            keep
+        });
+    }
+    history.push(p);
+}
+
 /// A solve in progress.
 pub struct RunningSolve {
     /// When it started.
@@ -27,6 +43,8 @@ pub struct RunningSolve {
     pub request: JobRequest,
     /// The latest progress report.
     pub progress: Option<Progress>,
+    /// Every report so far (thinned to at most [`MAX_SEARCH_POINTS`]), for the search plot.
+    pub history: Vec<Progress>,
     /// Whether Cancel was pressed.
     pub cancel_requested: bool,
     /// A verified plan that arrived while solving and is not yet shown.
@@ -46,6 +64,7 @@ impl RunningSolve {
             started: Instant::now(),
             request,
             progress: None,
+            history: Vec::new(),
             cancel_requested: false,
             incumbent: None,
             backend,
@@ -61,7 +80,10 @@ impl RunningSolve {
     pub fn poll(&mut self, workers: &mut WorkerPool) -> Option<Outcome> {
         for event in self.backend.drain(workers) {
             match event {
-                JobEvent::Progress(p) => self.progress = Some(p),
+                JobEvent::Progress(p) => {
+                    self.progress = Some(p);
+                    record(&mut self.history, p);
+                }
                 JobEvent::Incumbent { plan } => self.incumbent = Some(*plan),
                 other => return Some(Outcome::Finished(other)),
             }

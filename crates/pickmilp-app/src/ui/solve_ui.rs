@@ -165,6 +165,54 @@ fn progress_ui(ui: &mut egui::Ui, run: &RunningSolve) {
     }
 }
 
+/// Height of the search plot (points).
+const SEARCH_PLOT_HEIGHT: f32 = 150.0;
+
+/// The search as the solver reported it: the incumbent's objective and the proven bound over
+/// the seconds of the solve (as `pickmilp bench` writes them to `progress.csv`), and the last
+/// gap. Drawn with egui_plot; a report the backend could not make (no incumbent yet, no bound)
+/// leaves its point out.
+pub fn search_plot_ui(ui: &mut egui::Ui, history: &[pickmilp::solver::Progress]) {
+    egui::CollapsingHeader::new("Search")
+        .default_open(true)
+        .show(ui, |ui| {
+            let series = |pick: fn(&pickmilp::solver::Progress) -> Option<f64>| -> Vec<[f64; 2]> {
+                history
+                    .iter()
+                    .filter_map(|p| pick(p).map(|v| [p.seconds, v]))
+                    .collect()
+            };
+            let incumbent = series(|p| p.primal_bound);
+            let bound = series(|p| p.dual_bound);
+            let last = history.last();
+            let gap = last.and_then(|p| {
+                let (pb, db) = (p.primal_bound?, p.dual_bound?);
+                Some((pb - db).abs() / pb.abs().max(1e-9))
+            });
+            ui.label(format!(
+                "{} reports over {:.1} s{}",
+                history.len(),
+                last.map_or(0.0, |p| p.seconds),
+                gap.map_or(String::new(), |g| format!(" · gap {:.2} %", g * 100.0))
+            ));
+            egui_plot::Plot::new("search plot")
+                .height(SEARCH_PLOT_HEIGHT)
+                .legend(egui_plot::Legend::default())
+                .x_axis_label("s")
+                .y_axis_label("objective")
+                .allow_scroll(false)
+                .show(ui, |plot| {
+                    plot.line(
+                        egui_plot::Line::new("incumbent", incumbent)
+                            .color(Color32::from_rgb(235, 150, 40)),
+                    );
+                    plot.line(
+                        egui_plot::Line::new("bound", bound).color(Color32::from_rgb(60, 120, 220)),
+                    );
+                });
+        });
+}
+
 /// The outcome of the last solve.
 pub fn plan_summary_ui(ui: &mut egui::Ui, plan: &Plan, stale: bool) {
     verdict_ui(ui, plan, stale);
