@@ -450,8 +450,11 @@ fn the_search_plot_shows_the_solvers_reports_and_stays_with_the_plan() {
     );
     assert!(h.query_by_label("Search").is_some(), "the plot stays");
     assert!(
-        h.query_by_label_contains(&format!("{reports} reports over"))
-            .is_some(),
+        h.query_by_label_contains(&format!(
+            "{reports} report{} over",
+            if reports == 1 { "" } else { "s" }
+        ))
+        .is_some(),
         "the plot says how many reports it draws"
     );
 }

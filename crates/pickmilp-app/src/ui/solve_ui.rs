@@ -167,6 +167,12 @@ fn progress_ui(ui: &mut egui::Ui, run: &RunningSolve) {
 
 /// Height of the search plot (points).
 const SEARCH_PLOT_HEIGHT: f32 = 150.0;
+/// Radius of the search plot's markers (points).
+const SEARCH_MARKER_RADIUS: f32 = 2.0;
+/// The incumbent's colour in the search plot (the timeline's carry orange).
+const INCUMBENT_COLOR: Color32 = Color32::from_rgb(235, 150, 40);
+/// The bound's colour in the search plot.
+const BOUND_COLOR: Color32 = Color32::from_rgb(60, 120, 220);
 
 /// The search as the solver reported it: the incumbent's objective and the proven bound over
 /// the seconds of the solve (as `pickmilp bench` writes them to `progress.csv`), and the last
@@ -190,8 +196,9 @@ pub fn search_plot_ui(ui: &mut egui::Ui, history: &[pickmilp::solver::Progress])
                 Some((pb - db).abs() / pb.abs().max(1e-9))
             });
             ui.label(format!(
-                "{} reports over {:.1} s{}",
+                "{} report{} over {:.1} s{}",
                 history.len(),
+                if history.len() == 1 { "" } else { "s" },
                 last.map_or(0.0, |p| p.seconds),
                 gap.map_or(String::new(), |g| format!(" · gap {:.2} %", g * 100.0))
             ));
@@ -202,13 +209,18 @@ pub fn search_plot_ui(ui: &mut egui::Ui, history: &[pickmilp::solver::Progress])
                 .y_axis_label("objective")
                 .allow_scroll(false)
                 .show(ui, |plot| {
-                    plot.line(
-                        egui_plot::Line::new("incumbent", incumbent)
-                            .color(Color32::from_rgb(235, 150, 40)),
-                    );
-                    plot.line(
-                        egui_plot::Line::new("bound", bound).color(Color32::from_rgb(60, 120, 220)),
-                    );
+                    for (name, points, color) in [
+                        ("incumbent", incumbent, INCUMBENT_COLOR),
+                        ("bound", bound, BOUND_COLOR),
+                    ] {
+                        // Markers too: a short solve may report once, and a line needs two.
+                        plot.points(
+                            egui_plot::Points::new(name, points.clone())
+                                .color(color)
+                                .radius(SEARCH_MARKER_RADIUS),
+                        );
+                        plot.line(egui_plot::Line::new(name, points).color(color));
+                    }
                 });
         });
 }
