@@ -61,6 +61,23 @@ fn drag(h: &mut Harness<'_, PickApp>, from: egui::Pos2, to: egui::Pos2) {
     h.run_steps(2);
 }
 
+/// The app on the bundled three-delivery scene, set to solve it with HiGHS as built (no fast
+/// mode): a solve that runs for seconds, reporting as it goes.
+fn three_deliveries_as_built() -> Harness<'static, PickApp> {
+    let mut h = harness();
+    let three = pickmilp::scene::presets::PRESETS
+        .iter()
+        .find(|(n, _)| *n == "three-deliveries")
+        .expect("bundled")
+        .1;
+    h.state_mut()
+        .import(three, "three-deliveries")
+        .expect("valid preset");
+    h.state_mut().settings.solver = SolverKind::Highs;
+    h.state_mut().settings.fast = false;
+    h
+}
+
 /// Steps the app until its solve has ended, failing with `what` after `secs` seconds.
 fn wait_for_solve(h: &mut Harness<'_, PickApp>, secs: u64, what: &str) {
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(secs);
@@ -335,17 +352,7 @@ fn the_3d_view_draws_with_wgpu() {
 
 #[test]
 fn cancel_stops_a_long_solve_and_the_ui_stays_live() {
-    let mut h = harness();
-    let three = pickmilp::scene::presets::PRESETS
-        .iter()
-        .find(|(n, _)| *n == "three-deliveries")
-        .expect("bundled")
-        .1;
-    h.state_mut()
-        .import(three, "three-deliveries")
-        .expect("valid preset");
-    h.state_mut().settings.solver = SolverKind::Highs;
-    h.state_mut().settings.fast = false;
+    let mut h = three_deliveries_as_built();
     h.state_mut().settings.time_limit_secs = 600.0;
     h.run_steps(2);
     h.get_by_label("Solve").click();
@@ -414,17 +421,7 @@ fn a_buffer_zone_added_by_its_button_turns_a_swap_into_a_plan_with_a_set_down() 
 
 #[test]
 fn the_search_plot_shows_the_solvers_reports_and_stays_with_the_plan() {
-    let mut h = harness();
-    let three = pickmilp::scene::presets::PRESETS
-        .iter()
-        .find(|(n, _)| *n == "three-deliveries")
-        .expect("bundled")
-        .1;
-    h.state_mut()
-        .import(three, "three-deliveries")
-        .expect("valid preset");
-    h.state_mut().settings.solver = SolverKind::Highs;
-    h.state_mut().settings.fast = false;
+    let mut h = three_deliveries_as_built();
     h.state_mut().settings.time_limit_secs = 3.0;
     h.run_steps(2);
     assert!(

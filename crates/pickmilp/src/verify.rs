@@ -303,7 +303,7 @@ fn check_releases(scene: &Scene, steps: &[PlanStep], out: &mut Verification) {
                         ee.name, d.name
                     ),
                 ),
-                Action::SetDown if !in_some_buffer(scene, j, at) => out.push(
+                Action::SetDown if scene.zone_holding(j, at, POSITION_TOLERANCE_M).is_none() => out.push(
                     Some(step.t),
                     format!(
                         "{} sets {} down outside every buffer zone that fits it (or not on the zone's floor)",
@@ -314,18 +314,6 @@ fn check_releases(scene: &Scene, steps: &[PlanStep], out: &mut Verification) {
             }
         }
     }
-}
-
-/// Whether centre `at` of delivery `j` rests inside a buffer zone that fits it.
-fn in_some_buffer(scene: &Scene, j: usize, at: DVec3) -> bool {
-    let d = &scene.deliveries[j];
-    scene.buffers.iter().any(|zone| {
-        zone.set_down_range(d, &scene.workspace)
-            .is_some_and(|(lo, hi)| {
-                (lo - at).max_element() <= POSITION_TOLERANCE_M
-                    && (at - hi).max_element() <= POSITION_TOLERANCE_M
-            })
-    })
 }
 
 /// A delivery is held by at most one gripper, and moves only over a segment it is held at.

@@ -23,6 +23,22 @@ fn run(scene: &Scene, request: SolveRequest) -> Plan {
     solve(scene, &request, &mut |_| {}).expect("solve runs")
 }
 
+/// The model as built proves the same completion and objective as the fast plan `fast`, and its
+/// plan keeps every bound and grasp window the fast mode fixed columns by.
+fn same_optimum_as_built(scene: &Scene, fast: &Plan) {
+    let plain = run(scene, SolveRequest::plain(Model::Hard));
+    assert_eq!(plain.status, SolveStatus::Optimal);
+    assert!(fast.verified && plain.verified, "{:?}", plain.violations);
+    assert_eq!(plain.completion_step, fast.completion_step);
+    let (f, p) = (
+        fast.objective.expect("fast"),
+        plain.objective.expect("plain"),
+    );
+    assert!((f - p).abs() <= 1e-4 * p.abs(), "fast {f} vs plain {p}");
+    let broken = pickmilp::pipeline::differential::bound_violations(scene, &plain, true);
+    assert!(broken.is_empty(), "{broken:?}");
+}
+
 fn cycle_message(plan: &Plan) -> &str {
     assert_eq!(plan.status, SolveStatus::Infeasible);
     plan.reasons
@@ -64,19 +80,8 @@ fn a_swap_plans_through_the_buffer_zone_and_the_fast_mode_keeps_the_optimum() {
     assert_eq!(picks_of_parked, 2, "{actions:?}");
     assert_eq!(fast.completion_step, Some(12));
 
-    let plain = run(&scene, SolveRequest::plain(Model::Hard));
-    assert_eq!(plain.status, SolveStatus::Optimal);
-    assert!(plain.verified, "{:?}", plain.violations);
-    assert_eq!(plain.completion_step, fast.completion_step);
-    let (f, p) = (
-        fast.objective.expect("fast"),
-        plain.objective.expect("plain"),
-    );
-    assert!((f - p).abs() <= 1e-4 * p.abs(), "fast {f} vs plain {p}");
-    // The model's optimum keeps every bound and grasp window the fast mode fixed columns by
-    // (the regrasp bound is the optimum's completion step here: 12).
-    let broken = pickmilp::pipeline::differential::bound_violations(&scene, &plain, true);
-    assert!(broken.is_empty(), "{broken:?}");
+    // The regrasp bound is the optimum's completion step here: 12.
+    same_optimum_as_built(&scene, &fast);
     let bounds = pickmilp::analysis::bounds::step_bounds(&scene, true);
     assert_eq!(bounds.completion, 12);
     assert!(pickmilp::analysis::schedule::regrasp_windows(&scene, 12, true).is_some());
@@ -252,16 +257,6 @@ fn one_group_of_grasp_sequences_at_a_time_finds_the_models_optimum() {
     let scene = Scene::from_json(&std::fs::read_to_string(path).expect("test scene"))
         .expect("valid test scene");
     let fast = run(&scene, SolveRequest::fast(Model::Hard));
-    let plain = run(&scene, SolveRequest::plain(Model::Hard));
     assert_eq!(fast.status, SolveStatus::Optimal);
-    assert_eq!(plain.status, SolveStatus::Optimal);
-    assert!(fast.verified && plain.verified);
-    assert_eq!(fast.completion_step, plain.completion_step);
-    let (f, p) = (
-        fast.objective.expect("fast"),
-        plain.objective.expect("plain"),
-    );
-    assert!((f - p).abs() <= 1e-4 * p.abs(), "fast {f} vs plain {p}");
-    let broken = pickmilp::pipeline::differential::bound_violations(&scene, &plain, true);
-    assert!(broken.is_empty(), "{broken:?}");
+    same_optimum_as_built(&scene, &fast);
 }

@@ -191,15 +191,10 @@ impl<'a> Given<'a> {
                 if state.action != Action::SetDown {
                     continue;
                 }
-                let (d, at) = (&self.scene.deliveries[j], self.pos_dlv(j, t));
-                let zone = v.set_down[j].iter().find(|(k, _)| {
-                    self.scene.buffers[*k]
-                        .set_down_range(d, &self.scene.workspace)
-                        .is_some_and(|(lo, hi)| {
-                            (lo - at).max_element() <= REGION_TOLERANCE_M
-                                && (at - hi).max_element() <= REGION_TOLERANCE_M
-                        })
-                });
+                let holding = self
+                    .scene
+                    .zone_holding(j, self.pos_dlv(j, t), REGION_TOLERANCE_M);
+                let zone = v.set_down[j].iter().find(|(k, _)| Some(*k) == holding);
                 if let Some((_, cols)) = zone {
                     x[cols[t]] = 1.0;
                 }

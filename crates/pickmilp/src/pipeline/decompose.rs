@@ -406,15 +406,7 @@ fn release_sequence(scene: &Scene, steps: &[crate::plan::PlanStep]) -> Vec<(usiz
         match state.action {
             Action::Place => out.push((j, None)),
             Action::SetDown => {
-                let d = &scene.deliveries[j];
-                let zone = scene.buffers.iter().position(|z| {
-                    z.set_down_range(d, &scene.workspace)
-                        .is_some_and(|(lo, hi)| {
-                            (lo - at).max_element() <= crate::geometry::PROOF_SLACK_M
-                                && (at - hi).max_element() <= crate::geometry::PROOF_SLACK_M
-                        })
-                });
-                out.push((j, zone));
+                out.push((j, scene.zone_holding(j, at, crate::geometry::PROOF_SLACK_M)));
             }
             _ => {}
         }

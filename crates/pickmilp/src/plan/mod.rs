@@ -199,18 +199,8 @@ const ZONE_TOLERANCE_M: f64 = 1e-5;
 /// The name of the buffer zone whose floor holds delivery `name` at `step`, if any.
 fn zone_holding<'a>(scene: &'a Scene, step: &PlanStep, name: &str) -> Option<&'a str> {
     let j = scene.deliveries.iter().position(|d| d.name == name)?;
-    let (d, at) = (&scene.deliveries[j], *step.deliveries.get(j)?);
-    scene
-        .buffers
-        .iter()
-        .find(|z| {
-            z.set_down_range(d, &scene.workspace)
-                .is_some_and(|(lo, hi)| {
-                    (lo - at).max_element() <= ZONE_TOLERANCE_M
-                        && (at - hi).max_element() <= ZONE_TOLERANCE_M
-                })
-        })
-        .map(|z| z.name.as_str())
+    let k = scene.zone_holding(j, *step.deliveries.get(j)?, ZONE_TOLERANCE_M)?;
+    Some(scene.buffers[k].name.as_str())
 }
 
 /// Whether a solution value of a binary column is 1.

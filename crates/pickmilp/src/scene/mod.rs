@@ -224,6 +224,18 @@ impl Scene {
             .collect()
     }
 
+    /// The first buffer zone that fits delivery `j` and whose floor holds its centre `at`
+    /// (within `tolerance_m` of the set-down range on every axis), if any.
+    pub fn zone_holding(&self, j: usize, at: DVec3, tolerance_m: f64) -> Option<usize> {
+        let d = &self.deliveries[j];
+        self.buffers.iter().position(|zone| {
+            zone.set_down_range(d, &self.workspace)
+                .is_some_and(|(lo, hi)| {
+                    (lo - at).max_element() <= tolerance_m && (at - hi).max_element() <= tolerance_m
+                })
+        })
+    }
+
     /// Whether delivery `j` may be grasped more than once: some buffer zone fits it and
     /// `planning.max_grasps` allows a second grasp. The fast mode's one-grasp proofs do not
     /// hold for such a delivery.
