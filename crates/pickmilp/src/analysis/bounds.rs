@@ -164,9 +164,7 @@ pub fn step_bounds(scene: &Scene, held_chains: bool) -> StepBounds {
         best_assignment: None,
         legs: None,
     };
-    let to_move: Vec<usize> = (0..scene.deliveries.len())
-        .filter(|&j| must_move(j))
-        .collect();
+    let to_move = scene.deliveries_that_must_move();
     if scene.has_regrasps() {
         if let Some(c) = super::regrasp::one_gripper_completion(scene, &to_move, held_chains) {
             bounds.completion = bounds.completion.max(c);

@@ -230,7 +230,7 @@ pub fn for_each_sequence(
     held_chains: bool,
     visit: &mut dyn FnMut(&[Grasp]) -> bool,
 ) -> Option<bool> {
-    let to_move = must_move(scene);
+    let to_move = scene.deliveries_that_must_move();
     if to_move.is_empty() || !applies(scene, &to_move, held_chains) {
         return None;
     }
@@ -243,13 +243,6 @@ pub fn for_each_sequence(
         &mut stack,
         visit,
     ))
-}
-
-/// The deliveries every plan moves, as the bounds count them (`Delivery::must_move`).
-pub fn must_move(scene: &Scene) -> Vec<usize> {
-    (0..scene.deliveries.len())
-        .filter(|&j| scene.deliveries[j].must_move())
-        .collect()
 }
 
 /// One grasp of a sequence at its earliest: the delivery, its pick and release steps, and the

@@ -352,7 +352,7 @@ pub fn regrasp_windows(
     horizon: usize,
     held_chains: bool,
 ) -> Option<Vec<Vec<GraspWindow>>> {
-    let to_move = super::regrasp::must_move(scene);
+    let to_move = scene.deliveries_that_must_move();
     let mut windows = closed_windows(1, scene.deliveries.len(), &to_move, horizon + 1);
     let mut sequences = 0usize;
     let finished = super::regrasp::for_each_sequence(scene, horizon, held_chains, &mut |seq| {
@@ -379,7 +379,7 @@ pub fn open_sequence(seq: &[super::regrasp::Grasp], horizon: usize, windows: &mu
 
 /// Closed windows for one gripper, open for the deliveries that need not move.
 pub fn closed_for_sequences(scene: &crate::scene::Scene, horizon: usize) -> Vec<GraspWindow> {
-    let to_move = super::regrasp::must_move(scene);
+    let to_move = scene.deliveries_that_must_move();
     closed_windows(1, scene.deliveries.len(), &to_move, horizon + 1).remove(0)
 }
 

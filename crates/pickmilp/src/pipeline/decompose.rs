@@ -311,16 +311,33 @@ fn groups(schedules: &[Schedule]) -> Vec<Vec<&Schedule>> {
         .flat_map(|s| s.iter().map(Vec::len))
         .max()
         .unwrap_or(0);
+    let head = |i: usize, k: usize| -> Vec<&[usize]> {
+        schedules[i].iter().map(|o| &o[..k.min(o.len())]).collect()
+    };
+    grouped_by_head(schedules.len(), longest, head)
+        .into_iter()
+        .map(|members| members.into_iter().map(|i| &schedules[i]).collect())
+        .collect()
+}
+
+/// Indices `0..count` in at most [`MAX_SUBPROBLEMS`] groups of equal `head(i, k)` (what item i
+/// begins with, up to k steps of it), for the largest k ≤ `longest` that is few enough; one
+/// group of all when none is. Each alone when they are few.
+fn grouped_by_head<H: PartialEq>(
+    count: usize,
+    longest: usize,
+    head: impl Fn(usize, usize) -> H,
+) -> Vec<Vec<usize>> {
     for k in (1..=longest).rev() {
-        let mut keys: Vec<Vec<&[usize]>> = Vec::new();
-        let mut out: Vec<Vec<&Schedule>> = Vec::new();
-        for s in schedules {
-            let key: Vec<&[usize]> = s.iter().map(|o| &o[..k.min(o.len())]).collect();
-            match keys.iter().position(|x| *x == key) {
-                Some(g) => out[g].push(s),
+        let mut heads: Vec<H> = Vec::new();
+        let mut out: Vec<Vec<usize>> = Vec::new();
+        for i in 0..count {
+            let h = head(i, k);
+            match heads.iter().position(|x| *x == h) {
+                Some(g) => out[g].push(i),
                 None => {
-                    keys.push(key);
-                    out.push(vec![s]);
+                    heads.push(h);
+                    out.push(vec![i]);
                 }
             }
         }
@@ -328,7 +345,7 @@ fn groups(schedules: &[Schedule]) -> Vec<Vec<&Schedule>> {
             return out;
         }
     }
-    vec![schedules.iter().collect()]
+    vec![(0..count).collect()]
 }
 
 /// With buffer zones and one gripper, the model solved one group of sequences of grasps
@@ -337,10 +354,11 @@ fn groups(schedules: &[Schedule]) -> Vec<Vec<&Schedule>> {
 /// are: every plan that completes by the horizon has its grasps of the deliveries that must
 /// move in one sequence, each inside that sequence's windows
 /// ([`crate::analysis::schedule::regrasp_windows`]), so the least optimum over the groups is
-/// the model's. `start` is the start's states and its column values.
+/// the model's. `start` is the start's states and its column values, `completion_bound` the
+/// scene's ([`StepBounds::completion`]).
 pub fn solve_regrasp(
     scene: &Scene,
-    formulation: &Formulation,
+    (formulation, completion_bound): (&Formulation, usize),
     start: Option<(&[crate::plan::PlanStep], &[f64])>,
     backend: &dyn MilpSolver,
     options: &SolveOptions,
@@ -363,9 +381,10 @@ pub fn solve_regrasp(
         .collect();
     let start_key = start.map(|(steps, _)| release_sequence(scene, steps));
     // Every plan of a group completes no earlier than the completion bound.
-    let bounds = crate::analysis::bounds::step_bounds(scene, held_chains);
-    let lower = bounds.completion as f64 / (scene.steps() + 1) as f64;
-    let mut groups: Vec<Group> = prefix_groups(&keys)
+    let lower = completion_bound as f64 / (scene.steps() + 1) as f64;
+    let longest = keys.iter().map(Vec::len).max().unwrap_or(0);
+    let head = |i: usize, k: usize| &keys[i][..k.min(keys[i].len())];
+    let mut groups: Vec<Group> = grouped_by_head(keys.len(), longest, head)
         .into_iter()
         .map(|members| {
             let mut windows = schedule::closed_for_sequences(scene, horizon);
@@ -412,30 +431,6 @@ fn release_sequence(scene: &Scene, steps: &[crate::plan::PlanStep]) -> Vec<(usiz
         }
     }
     out
-}
-
-/// Indices of `keys` in at most [`MAX_SUBPROBLEMS`] groups: each alone when they are few, else
-/// grouped by their first k entries, for the largest k that is few enough.
-fn prefix_groups<T: PartialEq>(keys: &[Vec<T>]) -> Vec<Vec<usize>> {
-    let longest = keys.iter().map(Vec::len).max().unwrap_or(0);
-    for k in (1..=longest).rev() {
-        let mut heads: Vec<&[T]> = Vec::new();
-        let mut out: Vec<Vec<usize>> = Vec::new();
-        for (i, key) in keys.iter().enumerate() {
-            let head = &key[..k.min(key.len())];
-            match heads.iter().position(|h| *h == head) {
-                Some(g) => out[g].push(i),
-                None => {
-                    heads.push(head);
-                    out.push(vec![i]);
-                }
-            }
-        }
-        if out.len() <= MAX_SUBPROBLEMS {
-            return out;
-        }
-    }
-    vec![(0..keys.len()).collect()]
 }
 
 /// The union of the members' windows.

@@ -257,7 +257,8 @@ fn run_solver(
                 .map(|(_, steps)| steps.as_slice())
                 .zip(options.mip_start.as_deref());
             let by_sequence = if request.constructive_start && scene.has_regrasps() {
-                decompose::solve_regrasp(scene, &formulation, start, backend, &options, progress)?
+                let problem = (&formulation, step_bounds.completion);
+                decompose::solve_regrasp(scene, problem, start, backend, &options, progress)?
             } else {
                 None
             };

@@ -248,6 +248,14 @@ impl Scene {
         (0..self.deliveries.len()).any(|j| self.may_regrasp(j))
     }
 
+    /// Indices of the deliveries every plan of every model must move, as a proof may assume
+    /// ([`Delivery::must_move`]); the bounds and schedules count these.
+    pub fn deliveries_that_must_move(&self) -> Vec<usize> {
+        (0..self.deliveries.len())
+            .filter(|&j| self.deliveries[j].must_move())
+            .collect()
+    }
+
     /// Indices of the deliveries not already on their targets: the ones a plan must move.
     pub fn deliveries_to_move(&self) -> Vec<usize> {
         (0..self.deliveries.len())
