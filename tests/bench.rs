@@ -164,6 +164,14 @@ fn tiny_run_writes_the_whole_report_and_resumes() {
         );
     }
 
+    // The main figure: each model's median time against the Baseline (the paper claims
+    // nothing for one delivery, so only this run's bars).
+    let texts = svg_texts(&out.join("figures/time-vs-paper.svg"));
+    for wanted in ["this run (HiGHS)", "1: hard", "1: hard-soft (printed)"] {
+        assert!(texts.iter().any(|t| t == wanted), "{wanted}: {texts:?}");
+    }
+    assert!(summary.contains("figures/time-vs-paper.svg"));
+
     // Rerunning the same command solves nothing again.
     let again = bench(
         &out,
@@ -229,4 +237,257 @@ fn bad_bench_arguments_are_refused() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(!out.exists(), "nothing is written for bad arguments");
+}
+
+/// The bench options of the shard tests: 3 instances × 2 models × 2 variants, a second each.
+const SHARD_RUN: &[&str] = &[
+    "--deliveries",
+    "1",
+    "--instances",
+    "3",
+    "--models",
+    "baseline,hard",
+    "--variants",
+    "fixed,tight",
+    "--steps-per-delivery",
+    "8",
+    "--time-limit",
+    "30",
+];
+
+fn scripts() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scripts")
+}
+
+/// The rows of a `results.csv` without the columns that measure time.
+fn rows_without_timing(path: &Path) -> Vec<Vec<String>> {
+    let (header, rows) = csv(path);
+    let timing: Vec<usize> = header
+        .iter()
+        .enumerate()
+        .filter(|(_, h)| *h == "seconds" || *h == "first_plan_seconds")
+        .map(|(i, _)| i)
+        .collect();
+    assert_eq!(timing.len(), 2, "{header:?}");
+    rows.into_iter()
+        .map(|r| {
+            r.into_iter()
+                .enumerate()
+                .filter(|(i, _)| !timing.contains(i))
+                .map(|(_, c)| c)
+                .collect()
+        })
+        .collect()
+}
+
+fn files_in(dir: &Path) -> Vec<(String, String)> {
+    let mut files: Vec<(String, String)> = std::fs::read_dir(dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| {
+            let e = e.expect("entry");
+            (
+                e.file_name().to_string_lossy().into_owned(),
+                std::fs::read_to_string(e.path()).expect("read"),
+            )
+        })
+        .collect();
+    files.sort();
+    files
+}
+
+fn script(name: &str, args: &[&str], env: &[(&str, &str)]) -> Output {
+    let mut command = Command::new("bash");
+    command
+        .arg(scripts().join(name))
+        .args(args)
+        .env("PICKMILP", env!("CARGO_BIN_EXE_pickmilp"));
+    for (k, v) in env {
+        command.env(k, v);
+    }
+    command.output().expect("runs bash")
+}
+
+#[test]
+fn the_gnu_parallel_recipe_merged_equals_a_single_run_and_the_slurm_script_runs_one_shard() {
+    assert!(
+        Command::new("parallel")
+            .arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success()),
+        "GNU parallel is missing: `cargo xtask setup` installs it (apt-get install parallel)"
+    );
+    for name in ["parallel-bench.sh", "slurm-bench.sh"] {
+        let o = Command::new("bash")
+            .arg("-n")
+            .arg(scripts().join(name))
+            .output()
+            .expect("bash");
+        assert!(
+            o.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    let out = out_dir("shards");
+    let out_s = out.to_str().unwrap_or_default();
+    let mut args = vec!["2", out_s];
+    args.extend_from_slice(SHARD_RUN);
+    let o = script("parallel-bench.sh", &args, &[("PARALLEL_ARGS", "--jobs 2")]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let single = out.join("single");
+    let mut args = SHARD_RUN.to_vec();
+    args.extend(["--out", single.to_str().unwrap_or_default()]);
+    let o = pickmilp(&[&["bench"], args.as_slice()].concat());
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+
+    let merged = out.join("merged");
+    let expected = rows_without_timing(&single.join("results.csv"));
+    assert_eq!(expected.len(), 3 * 2 * 2);
+    for k in 0..2 {
+        let n = csv(&out.join(format!("shard-{k}/results.csv"))).1.len();
+        assert!(n > 0 && n < expected.len(), "shard {k} has {n} solves");
+    }
+    assert_eq!(
+        rows_without_timing(&merged.join("results.csv")),
+        expected,
+        "the merged rows, in the single run's order, equal the single run's but for the times"
+    );
+    assert_eq!(
+        files_in(&merged.join("instances")),
+        files_in(&single.join("instances"))
+    );
+    let names = |dir: &Path| -> Vec<String> { files_in(dir).into_iter().map(|(n, _)| n).collect() };
+    assert_eq!(
+        names(&merged.join("figures")),
+        names(&single.join("figures"))
+    );
+    let summary = std::fs::read_to_string(merged.join("summary.md")).expect("summary");
+    assert!(summary.contains("Run as 2 shards"), "{summary}");
+    assert!(summary.contains("| hard (tight) |"), "{summary}");
+
+    // The Slurm script, as array task 1 of 2: the same solves as the recipe's shard 1.
+    let slurm = out.join("slurm");
+    let mut args = vec![slurm.to_str().unwrap_or_default()];
+    args.extend_from_slice(SHARD_RUN);
+    let o = script(
+        "slurm-bench.sh",
+        &args,
+        &[
+            ("SLURM_ARRAY_TASK_ID", "1"),
+            ("SLURM_ARRAY_TASK_COUNT", "2"),
+        ],
+    );
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert_eq!(
+        rows_without_timing(&slurm.join("shard-1/results.csv")),
+        rows_without_timing(&out.join("shard-1/results.csv"))
+    );
+    let o = script(
+        "slurm-bench.sh",
+        &args,
+        &[
+            ("SLURM_ARRAY_TASK_ID", "2"),
+            ("SLURM_ARRAY_TASK_COUNT", "2"),
+        ],
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("outside an array of 2"));
+
+    // What the merge refuses, each with its reason.
+    let shard = |k: usize| out.join(format!("shard-{k}"));
+    let merge = |to: &str, dirs: &[PathBuf]| -> String {
+        let to = out.join(to);
+        let mut a = vec![
+            "bench".to_string(),
+            "merge".into(),
+            to.display().to_string(),
+        ];
+        a.extend(dirs.iter().map(|d| d.display().to_string()));
+        let refs: Vec<&str> = a.iter().map(String::as_str).collect();
+        let o = pickmilp(&refs);
+        assert_eq!(o.status.code(), Some(2), "{a:?} should be refused");
+        assert!(!to.join("results.csv").exists());
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    assert!(merge("m1", &[shard(0)]).contains("shard 1/2 is missing"));
+    assert!(merge("m2", &[shard(0), shard(0)]).contains("given twice"));
+    assert!(merge("m3", &[shard(0), single.clone()]).contains("not a shard"));
+    // A shard with one solve lost, and one with a solve copied from the other shard.
+    let lost = out.join("lost");
+    copy_dir(&shard(1), &lost);
+    let text = std::fs::read_to_string(lost.join("results.csv")).expect("read");
+    let lines: Vec<&str> = text.lines().collect();
+    std::fs::write(
+        lost.join("results.csv"),
+        lines[..lines.len() - 1].join("\n") + "\n",
+    )
+    .expect("write");
+    assert!(merge("m4", &[shard(0), lost.clone()]).contains("1 of 12 solves are missing"));
+    let text0 = std::fs::read_to_string(shard(0).join("results.csv")).expect("read");
+    std::fs::write(
+        lost.join("results.csv"),
+        text + text0.lines().nth(1).expect("a row") + "\n",
+    )
+    .expect("write");
+    assert!(merge("m5", &[shard(0), lost]).contains("belongs to shard 0/2"));
+    // Shards of other settings.
+    let other = out.join("other");
+    let mut args = SHARD_RUN.to_vec();
+    args.extend([
+        "--seed",
+        "2",
+        "--shard",
+        "1/2",
+        "--out",
+        other.to_str().unwrap_or_default(),
+    ]);
+    let o = pickmilp(&[&["bench"], args.as_slice()].concat());
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(merge("m6", &[shard(0), other]).contains("different settings (seed: 1 → 2)"));
+    // A shard directory is not resumed with another shard or other settings.
+    let shard_1 = shard(1);
+    let mut args = SHARD_RUN.to_vec();
+    args.extend([
+        "--shard",
+        "0/2",
+        "--out",
+        shard_1.to_str().unwrap_or_default(),
+    ]);
+    let o = pickmilp(&[&["bench"], args.as_slice()].concat());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("was run with --shard 1/2"));
+    std::fs::remove_dir_all(&out).ok();
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).expect("mkdir");
+    for entry in std::fs::read_dir(from).expect("list") {
+        let entry = entry.expect("entry");
+        let target = to.join(entry.file_name());
+        if entry.file_type().expect("type").is_dir() {
+            copy_dir(&entry.path(), &target);
+        } else {
+            std::fs::copy(entry.path(), target).expect("copy");
+        }
+    }
 }

@@ -17,7 +17,7 @@ const FORBIDDEN_IN_CORE: &[&str] = &["egui", "eframe", "wgpu", "winit"];
 /// Debian packages the build and the tests need, each with a program or file that shows it
 /// is there: cmake builds HiGHS, libclang runs bindgen, Mesa's lavapipe renders the app's
 /// wgpu tests without a GPU, Chromium runs the browser test, npm fetches wasm-opt and
-/// playwright-core.
+/// playwright-core, GNU parallel runs the bench's shards in the test of its recipe.
 const DEBIAN_PACKAGES: &[(&str, &str)] = &[
     ("cmake", "cmake"),
     ("libclang-dev", "/usr/lib/llvm-14/lib/libclang.so"),
@@ -27,6 +27,7 @@ const DEBIAN_PACKAGES: &[(&str, &str)] = &[
     ),
     ("chromium", "chromium"),
     ("npm", "npm"),
+    ("parallel", "parallel"),
 ];
 
 fn main() -> ExitCode {

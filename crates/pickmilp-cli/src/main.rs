@@ -47,7 +47,7 @@ enum Command {
     /// List the bundled scenes.
     Presets,
     /// Reproduce the paper's evaluation: random instances, every model, figures and a summary.
-    Bench(bench::BenchArgs),
+    Bench(bench::BenchCli),
     /// Compare the default mode with the model as built on generated adversarial scenes; exit 1
     /// when any case disagrees (the shrunk scenes are written to OUT/disagreements/).
     Differential(differential::DifferentialArgs),

@@ -413,3 +413,89 @@ pub fn sweep(path: &Path, title: &str, y_desc: &str, series: &[(&str, SweepPoint
     root.present()?;
     Ok(())
 }
+
+/// One model's change of median time against the Baseline (percent), ours and the paper's.
+pub struct VersusPaper {
+    /// The category: number of deliveries and model label.
+    pub label: String,
+    /// This run's change, if it can be said.
+    pub ours: Option<f64>,
+    /// The paper's claim, if it makes one.
+    pub paper: Option<f64>,
+}
+
+/// The main figure: per number of deliveries and model, this run's change of median time
+/// against the Baseline beside the paper's claimed change, as pairs of bars from zero.
+pub fn versus_paper(path: &Path, title: &str, rows: &[VersusPaper]) -> DrawResult {
+    let root = SVGBackend::new(path, (SIZE.0 + 200, SIZE.1)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let values: Vec<f64> = rows
+        .iter()
+        .flat_map(|r| [r.ours, r.paper])
+        .flatten()
+        .collect();
+    let lo = values.iter().copied().fold(0.0, f64::min);
+    let hi = values.iter().copied().fold(0.0, f64::max);
+    let pad = 0.1 * (hi - lo).max(10.0);
+    let labels: Vec<String> = rows.iter().map(|r| r.label.clone()).collect();
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, TITLE)
+        .margin(15)
+        .x_label_area_size(60)
+        .y_label_area_size(80)
+        .build_cartesian_2d(category_range(rows.len()), (lo - pad)..(hi + pad))?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_desc("deliveries: model")
+        .y_desc("median time against the Baseline (%)")
+        .x_label_formatter(&|v| match v {
+            SegmentValue::CenterOf(i) => labels.get(*i).cloned().unwrap_or_default(),
+            _ => String::new(),
+        })
+        .draw()?;
+    chart.draw_series(std::iter::once(PathElement::new(
+        vec![
+            (SegmentValue::Exact(0), 0.0),
+            (SegmentValue::Exact(rows.len()), 0.0),
+        ],
+        BLACK.stroke_width(1),
+    )))?;
+    // Pixels of one category (the plot's width less the label area and margins), and of the
+    // gaps at its outside and in its middle.
+    let category_px = (f64::from(SIZE.0 + 200) - 110.0) / rows.len().max(1) as f64;
+    let (outer, inner) = ((0.12 * category_px) as u32, (0.5 * category_px) as u32);
+    for (which, (name, c)) in [
+        ("this run (HiGHS)", colour(0)),
+        ("the paper (Gurobi)", colour(1)),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        // The left half of each category is this run's bar, the right half the paper's.
+        let bars = rows.iter().enumerate().filter_map(|(i, r)| {
+            let v = if which == 0 { r.ours } else { r.paper }?;
+            let mut bar = Rectangle::new(
+                [
+                    (SegmentValue::Exact(i), 0.0),
+                    (SegmentValue::Exact(i + 1), v),
+                ],
+                c.mix(0.85).filled(),
+            );
+            let (left, right) = if which == 0 {
+                (outer, inner)
+            } else {
+                (inner, outer)
+            };
+            bar.set_margin(0, 0, left, right);
+            Some(bar)
+        });
+        chart
+            .draw_series(bars)?
+            .label(name)
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], c.filled()));
+    }
+    draw_legend(&mut chart)?;
+    root.present()?;
+    Ok(())
+}

@@ -4,10 +4,13 @@
 //! them or give them to another solver), solves each with every requested model, verifies
 //! every plan, and writes `results.csv` (one row per solve), `progress.csv` (the bounds over
 //! time), the figures as SVG and `summary.md`. It is resumable: rows already in `results.csv`
-//! are not solved again.
+//! are not solved again. With `--shard K/N` it makes only its share of the solves (`spec`);
+//! `pickmilp bench merge` joins the shards into the report a single run would write (`merge`).
 
 mod figures;
+mod merge;
 mod rows;
+mod spec;
 mod stats;
 mod summary;
 
@@ -20,14 +23,34 @@ use std::sync::{mpsc, Mutex};
 use anyhow::{bail, Context};
 use indicatif::{ProgressBar, ProgressStyle};
 use pickmilp::formulation::{Model, ModelOptions};
-use pickmilp::scene::instances::{
-    generate, instance_seed, with_grippers, MAX_INSTANCE_GRIPPERS, PAPER_RANGES, STEPS_PER_DELIVERY,
-};
-use pickmilp::scene::rearrangement::{self, Family};
+use pickmilp::scene::instances::{MAX_INSTANCE_GRIPPERS, STEPS_PER_DELIVERY};
+use pickmilp::scene::rearrangement::Family;
 use pickmilp::solver::{SolveOptions, SolverKind, DEFAULT_MIP_REL_GAP};
 use pickmilp::SolveRequest;
 
 use rows::{Key, ProgressRow, ResultRow, PROGRESS_COLUMNS, RESULT_COLUMNS};
+use spec::{RunRecord, RunSpec, Shard, RUN_FORMAT};
+
+/// `pickmilp bench`: a run (the options), or `pickmilp bench merge`.
+#[derive(clap::Args, Debug)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub struct BenchCli {
+    /// `merge`, or none for a run.
+    #[command(subcommand)]
+    pub action: Option<BenchAction>,
+    /// The run's options.
+    #[command(flatten)]
+    pub run: BenchArgs,
+}
+
+/// The subcommands of `pickmilp bench`.
+#[derive(clap::Subcommand, Debug)]
+pub enum BenchAction {
+    /// Join the shard directories of one run (`--shard K/N`, every K once) into OUT: the
+    /// rows, the instances, the figures and `summary.md` a single run would write. Refuses
+    /// shards of other settings, and missing or duplicated solves.
+    Merge(merge::MergeArgs),
+}
 
 /// The options of `pickmilp bench`.
 #[derive(clap::Args, Debug)]
@@ -91,9 +114,14 @@ pub struct BenchArgs {
     /// Solves run at once. Above 1 the timings contend for the cores and the summary says so.
     #[arg(long, default_value_t = 1)]
     jobs: usize,
+    /// Run only shard K of N (K from 0): the solves whose instance, horizon, model and variant
+    /// fall in it, a split that depends on these settings alone. Each shard writes a complete,
+    /// resumable directory; `pickmilp bench merge` joins them.
+    #[arg(long, value_parser = Shard::parse)]
+    shard: Option<Shard>,
     /// Report directory.
-    #[arg(long)]
-    out: PathBuf,
+    #[arg(long, required = true)]
+    out: Option<PathBuf>,
 }
 
 /// `--family`.
@@ -135,6 +163,7 @@ enum Variant {
 }
 
 impl Variant {
+    /// The name in `results.csv` and on the command line.
     fn name(self) -> &'static str {
         match self {
             Variant::Fixed => "fixed",
@@ -142,6 +171,18 @@ impl Variant {
             Variant::Tight => "tight",
             Variant::Lex => "lex",
         }
+    }
+
+    /// Parses [`Variant::name`].
+    fn from_name(name: &str) -> Option<Variant> {
+        [
+            Variant::Fixed,
+            Variant::Printed,
+            Variant::Tight,
+            Variant::Lex,
+        ]
+        .into_iter()
+        .find(|v| v.name() == name)
     }
 }
 
@@ -158,8 +199,12 @@ struct Job {
 
 /// The settings of a run, as the summary reports them.
 pub struct Settings {
-    /// The command line.
+    /// The command line (of the single run, for merged shards).
     pub command: String,
+    /// The machine (or machines, for merged shards).
+    pub machine: String,
+    /// How many shards were merged, for a merged run.
+    pub shards: Option<usize>,
     /// Backend name and version.
     pub solver: String,
     /// Threads per solve.
@@ -303,9 +348,8 @@ pub enum BenchError {
 /// The checked plan of a run.
 struct Prepared {
     solver: SolverKind,
-    models: Vec<Model>,
-    variants: Vec<Variant>,
-    sweep: Option<Vec<u64>>,
+    spec: RunSpec,
+    out: PathBuf,
 }
 
 fn prepare(args: &BenchArgs) -> anyhow::Result<Prepared> {
@@ -313,6 +357,9 @@ fn prepare(args: &BenchArgs) -> anyhow::Result<Prepared> {
     if !solver.is_available() {
         bail!("--solver: {} is not part of this build", solver.name());
     }
+    let Some(out) = args.out.clone() else {
+        bail!("--out: the report directory is required");
+    };
     let models: Vec<Model> = args.models.iter().map(|&m| m.into()).collect();
     let variants: Vec<Variant> = match (&args.variants, args.printed_hard) {
         (Some(v), _) => v.clone(),
@@ -341,51 +388,105 @@ fn prepare(args: &BenchArgs) -> anyhow::Result<Prepared> {
         bail!("--time-limit {why}");
     }
     let sweep = args.sweep_steps.as_deref().map(parse_sweep).transpose()?;
-    Ok(Prepared {
-        solver,
-        models,
-        variants,
-        sweep,
-    })
+    let family = args.family.family();
+    let spec = RunSpec {
+        family: family.map_or("paper", Family::name).into(),
+        deliveries: family.map_or_else(|| args.deliveries.clone(), |f| vec![f.deliveries()]),
+        instances: args.instances,
+        grippers: if family.is_some() { 1 } else { args.grippers },
+        models: models.iter().map(|m| m.name().to_string()).collect(),
+        variants: variants.iter().map(|v| v.name().to_string()).collect(),
+        solver: solver.name().into(),
+        threads: args.threads,
+        time_limit: args.time_limit,
+        mip_gap: args.mip_gap,
+        steps_per_delivery: sweep.is_none().then_some(args.steps_per_delivery),
+        sweep_steps: sweep,
+        seed: args.seed,
+    };
+    Ok(Prepared { solver, spec, out })
 }
 
-/// Runs the evaluation and writes the report.
-pub fn run(args: BenchArgs, command: String) -> Result<PathBuf, BenchError> {
-    let Prepared {
-        solver,
-        models,
-        variants,
-        sweep,
-    } = prepare(&args).map_err(BenchError::Invalid)?;
-    execute(&args, command, solver, &models, &variants, sweep).map_err(BenchError::Failed)
+/// Runs `pickmilp bench` or `pickmilp bench merge`.
+pub fn run(cli: BenchCli, command: String) -> Result<PathBuf, BenchError> {
+    match cli.action {
+        Some(BenchAction::Merge(args)) => merge::run(&args),
+        None => run_bench(&cli.run, command),
+    }
 }
 
-fn execute(
-    args: &BenchArgs,
-    command: String,
-    solver: SolverKind,
-    models: &[Model],
-    variants: &[Variant],
-    sweep: Option<Vec<u64>>,
-) -> anyhow::Result<PathBuf> {
-    let backend = solver.backend()?;
-    let out = args.out.clone();
+/// Runs the evaluation (or one shard of it) and writes the report.
+fn run_bench(args: &BenchArgs, command: String) -> Result<PathBuf, BenchError> {
+    let Prepared { solver, spec, out } = prepare(args).map_err(BenchError::Invalid)?;
+    let backend = solver.backend().map_err(|e| BenchError::Failed(e.into()))?;
+    let record = RunRecord {
+        format: RUN_FORMAT.into(),
+        pickmilp: env!("CARGO_PKG_VERSION").into(),
+        solver_version: backend.version(),
+        spec,
+        shard: args.shard,
+        jobs: args.jobs,
+        machine: summary::machine(),
+        command,
+    };
+    check_resume(&out, &record).map_err(BenchError::Invalid)?;
+    execute(&out, &record, solver).map_err(BenchError::Failed)
+}
+
+/// A directory is resumed only by a run that solves the same way: the same backend, limits,
+/// instances and shard; an unsharded run may add models, variants, instances and sizes.
+fn check_resume(out: &Path, record: &RunRecord) -> anyhow::Result<()> {
+    let Some(earlier) = RunRecord::read(out)? else {
+        if out.join("results.csv").exists() {
+            bail!(
+                "{} holds results but no settings.json (an older version's run); use another --out",
+                out.display()
+            );
+        }
+        return Ok(());
+    };
+    if earlier.shard != record.shard {
+        let name = |s: Option<Shard>| s.map_or_else(|| "none".to_string(), Shard::label);
+        bail!(
+            "{} was run with --shard {}, this run has {}; use another --out",
+            out.display(),
+            name(earlier.shard),
+            name(record.shard)
+        );
+    }
+    if let Some(why) = record
+        .spec
+        .difference(&earlier.spec, record.shard.is_some())
+    {
+        bail!(
+            "{} was run with other settings ({why}); use another --out",
+            out.display()
+        );
+    }
+    if earlier.solver_version != record.solver_version {
+        bail!(
+            "{} was solved with {}, this build has {}; use another --out",
+            out.display(),
+            earlier.solver_version,
+            record.solver_version
+        );
+    }
+    Ok(())
+}
+
+fn execute(out: &Path, record: &RunRecord, solver: SolverKind) -> anyhow::Result<PathBuf> {
     fs::create_dir_all(out.join("instances"))
         .with_context(|| format!("cannot create {}", out.display()))?;
+    record.write(out)?;
+    let spec = &record.spec;
     let results_path = out.join("results.csv");
     let progress_path = out.join("progress.csv");
     let done = resume(&results_path, &progress_path)?;
-    let wanted = Wanted {
-        solver,
-        models,
-        variants,
-        sweep: sweep.as_deref(),
-    };
-    let (jobs, skipped) = plan_jobs(args, &out, &wanted, &done)?;
+    let (jobs, skipped) = plan_jobs(out, record, &done)?;
     let options = SolveOptions {
-        time_limit_secs: Some(args.time_limit),
-        threads: args.threads,
-        mip_rel_gap: args.mip_gap,
+        time_limit_secs: Some(spec.time_limit),
+        threads: spec.threads,
+        mip_rel_gap: spec.mip_gap,
         report_presolved_size: solver == SolverKind::Highs,
         ..SolveOptions::default()
     };
@@ -396,44 +497,47 @@ fn execute(
         );
     }
     run_jobs(
-        args.jobs,
+        record.jobs,
         jobs,
         solver,
         &options,
         &results_path,
         &progress_path,
     )?;
-    let settings = Settings {
-        command,
-        solver: backend.version(),
-        threads: args.threads,
-        time_limit: args.time_limit,
-        mip_gap: args.mip_gap,
-        grippers: args.grippers,
-        family: args.family.family(),
-        jobs: args.jobs,
-        seed: args.seed,
-        sweep: sweep.is_some(),
-    };
+    let settings = settings_of(record, record.command.clone(), record.machine.clone(), None)?;
     let all_rows = read_results(&results_path)?;
     let progress = read_progress(&progress_path)?;
-    summary::write_report(&out, &settings, &all_rows, &progress)?;
+    summary::write_report(out, &settings, &all_rows, &progress)?;
     Ok(out.join("summary.md"))
 }
 
-/// What a run solves: with which backend, which models and variants, at which horizons
-/// (`sweep`; else N_stp per delivery).
-struct Wanted<'a> {
-    solver: SolverKind,
-    models: &'a [Model],
-    variants: &'a [Variant],
-    sweep: Option<&'a [u64]>,
+/// The summary's settings of a run recorded in `record`.
+fn settings_of(
+    record: &RunRecord,
+    command: String,
+    machine: String,
+    shards: Option<usize>,
+) -> anyhow::Result<Settings> {
+    let spec = &record.spec;
+    Ok(Settings {
+        command,
+        machine,
+        shards,
+        solver: record.solver_version.clone(),
+        threads: spec.threads,
+        time_limit: spec.time_limit,
+        mip_gap: spec.mip_gap,
+        grippers: spec.grippers,
+        family: spec::family_of(&spec.family)?,
+        jobs: record.jobs,
+        seed: spec.seed,
+        sweep: spec.sweep_steps.is_some(),
+    })
 }
 
 /// Resume: the solves already done, keeping only their progress rows (those of solves that
 /// did not finish are dropped, to be written again).
 fn resume(results_path: &Path, progress_path: &Path) -> anyhow::Result<HashSet<Key>> {
-    // Resume: keep what is done, drop progress rows of solves that did not finish.
     let done_rows = read_results(results_path)?;
     let done: HashSet<Key> = done_rows.iter().map(|r| r.key.clone()).collect();
     let kept: Vec<ProgressRow> = read_progress(progress_path)?
@@ -449,88 +553,53 @@ fn resume(results_path: &Path, progress_path: &Path) -> anyhow::Result<HashSet<K
     Ok(done)
 }
 
-/// The solves still to do, in order, writing each instance's scene once; and how many were
-/// done already.
+/// The solves still to do (of this shard), in order, writing each instance's scene once;
+/// and how many were done already.
 fn plan_jobs(
-    args: &BenchArgs,
     out: &Path,
-    wanted: &Wanted<'_>,
+    record: &RunRecord,
     done: &HashSet<Key>,
 ) -> anyhow::Result<(VecDeque<Job>, usize)> {
-    let Wanted {
-        solver,
-        models,
-        variants,
-        sweep,
-    } = *wanted;
+    let spec = &record.spec;
+    let slots = spec.slots()?;
+    let shard_of = record.shard.map(|s| spec::shard_of_slots(&slots, s.count));
     let mut jobs = VecDeque::new();
     let mut skipped = 0usize;
-    let family = args.family.family();
-    let deliveries = family.map_or_else(|| args.deliveries.clone(), |f| vec![f.deliveries()]);
-    for &d in &deliveries {
-        let steps_list =
-            sweep.map_or_else(|| vec![args.steps_per_delivery * d as u64], <[u64]>::to_vec);
-        for i in 0..args.instances {
-            let seed = instance_seed(args.seed, d, i);
-            let instance = match family {
-                Some(f) => format!("{}-i{i:03}", f.name()),
-                None if args.grippers == 1 => format!("d{d}-i{i:03}"),
-                None => format!("g{}-d{d}-i{i:03}", args.grippers),
-            };
-            for &steps in &steps_list {
-                let scene = match family {
-                    Some(f) => rearrangement::generate(f, seed, steps),
-                    None => {
-                        with_grippers(generate(d, seed, Some(steps), &PAPER_RANGES), args.grippers)
-                    }
-                };
-                let file = out
-                    .join("instances")
-                    .join(format!("{instance}-n{steps}.json"));
-                if !file.exists() {
-                    fs::write(&file, scene.to_json())?;
-                }
-                for &model in models {
-                    for &variant in variants {
-                        // The Baseline has no equation of its own that is read differently:
-                        // it runs once, as `fixed`.
-                        let variant = match variant {
-                            Variant::Printed if model == Model::Baseline => {
-                                if variants.contains(&Variant::Fixed) {
-                                    continue;
-                                }
-                                Variant::Fixed
-                            }
-                            v => v,
-                        };
-                        let key = Key {
-                            instance: instance.clone(),
-                            steps,
-                            model: model.name().into(),
-                            variant: variant.name().into(),
-                            solver: solver.name().into(),
-                        };
-                        if done.contains(&key) {
-                            skipped += 1;
-                            continue;
-                        }
-                        jobs.push_back(Job {
-                            key,
-                            deliveries: d,
-                            scene: scene.clone(),
-                            model: ModelOptions {
-                                model,
-                                printed_hard: variant == Variant::Printed,
-                                tightened: matches!(variant, Variant::Tight | Variant::Lex),
-                                horizon: None,
-                            },
-                            constructive_start: matches!(variant, Variant::Tight | Variant::Lex),
-                            lexicographic: variant == Variant::Lex,
-                        });
-                    }
-                }
+    let mut scene: Option<(String, pickmilp::Scene)> = None;
+    for (i, slot) in slots.iter().enumerate() {
+        if let (Some(shard), Some(of)) = (record.shard, &shard_of) {
+            if of[i] != shard.index {
+                continue;
             }
         }
+        let file_name = slot.instance_file();
+        let file = out.join("instances").join(&file_name);
+        if !file.exists() || !done.contains(&slot.key) {
+            // Slots of one instance and horizon are consecutive: draw its scene once.
+            let drawn = match scene.take() {
+                Some((name, s)) if name == file_name => s,
+                _ => slot.scene(spec)?,
+            };
+            if !file.exists() {
+                fs::write(&file, drawn.to_json())?;
+            }
+            scene = Some((file_name, drawn));
+        }
+        if done.contains(&slot.key) {
+            skipped += 1;
+            continue;
+        }
+        let Some((_, drawn)) = &scene else {
+            continue;
+        };
+        jobs.push_back(Job {
+            key: slot.key.clone(),
+            deliveries: slot.deliveries,
+            scene: drawn.clone(),
+            model: slot.model_options(),
+            constructive_start: matches!(slot.variant, Variant::Tight | Variant::Lex),
+            lexicographic: slot.variant == Variant::Lex,
+        });
     }
     Ok((jobs, skipped))
 }

@@ -90,7 +90,8 @@ fn labels(rows: &[&ResultRow]) -> Vec<(String, String)> {
     v
 }
 
-fn machine() -> String {
+/// This machine: its CPU, logical cores and system.
+pub fn machine() -> String {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
         .and_then(|t| {
@@ -192,17 +193,28 @@ pub fn write_report(
     let mut deliveries: Vec<usize> = rows.iter().map(|r| r.deliveries).collect();
     deliveries.sort_unstable();
     deliveries.dedup();
+    let mut versus = Vec::new();
     for &d in &deliveries {
         let group = group_of(rows, d);
         write_results_table(&mut md, &group);
         if group.per_label.contains_key("baseline") {
-            write_reductions(&mut md, &group);
+            versus.extend(write_reductions(&mut md, &group));
         }
         write_figures(&mut md, &fig_dir, &group, &by_key)?;
         if settings.sweep && group.counts.len() > 1 {
             write_sweep(&mut md, &fig_dir, &group)?;
         }
         md.push('\n');
+    }
+    if !versus.is_empty() {
+        let file = "time-vs-paper.svg";
+        figures::versus_paper(
+            &fig_dir.join(file),
+            "median time against the Baseline: this run and the paper's claims",
+            &versus,
+        )
+        .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+        let _ = writeln!(md, "Main figure: [the median time of each model against the Baseline, beside the paper's claimed reductions](figures/{file}) (a bar is missing where the paper claims nothing, or where fewer than half of either side's solves were optimal).\n");
     }
     std::fs::write(out.join("summary.md"), md).context("cannot write summary.md")?;
     Ok(())
@@ -212,7 +224,10 @@ pub fn write_report(
 fn write_settings(md: &mut String, settings: &Settings) {
     let _ = writeln!(md, "# PickMILP evaluation\n");
     let _ = writeln!(md, "Command: `{}`\n", settings.command);
-    let _ = writeln!(md, "- Machine: {}", machine());
+    if let Some(shards) = settings.shards {
+        let _ = writeln!(md, "Run as {shards} shards (`--shard K/{shards}`), joined by `pickmilp bench merge`; shards that ran at the same time on one machine contend for its cores as `--jobs` does.\n");
+    }
+    let _ = writeln!(md, "- Machine: {}", settings.machine);
     let _ = writeln!(
         md,
         "- Solver: {}, {} thread(s) per solve, time limit {} s, relative MIP gap {}",
@@ -364,8 +379,10 @@ fn write_results_table(md: &mut String, group: &Group<'_>) {
     }
 }
 
-/// Reductions against the Baseline of the same variant, beside the paper's.
-fn write_reductions(md: &mut String, group: &Group<'_>) {
+/// Reductions against the Baseline of the same variant, beside the paper's; returns the time
+/// changes of every model, for the figure beside the paper's claims.
+fn write_reductions(md: &mut String, group: &Group<'_>) -> Vec<figures::VersusPaper> {
+    let mut versus = Vec::new();
     let (d, labs, per_label) = (group.deliveries, &group.labs, &group.per_label);
     let fixed_base = &per_label["baseline"];
     // Each variant is compared with the Baseline of the same variant where there is one.
@@ -409,6 +426,11 @@ fn write_reductions(md: &mut String, group: &Group<'_>) {
             .iter()
             .find(|p| p.deliveries == d && p.model == m)
             .map_or((None, None, None), |p| (p.binaries, p.time, p.iterations));
+        versus.push(figures::VersusPaper {
+            label: format!("{d}: {}", label(m, v)),
+            ours: ours.1,
+            paper: paper.1,
+        });
         let p = |x: Option<f64>| fmt(x, 0) + if x.is_some() { " %" } else { "" };
         let _ = writeln!(
             md,
@@ -425,6 +447,7 @@ fn write_reductions(md: &mut String, group: &Group<'_>) {
             agreement(ours.2, paper.2),
         );
     }
+    versus
 }
 
 /// The five figures of the main horizon, linked from the report.
