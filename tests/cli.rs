@@ -260,7 +260,7 @@ fn an_unverified_plan_exits_5_and_is_not_written() {
     let plan = temp("never.json");
     let out = pickmilp(&[
         "solve",
-        &repo("tests/scenes/lift-through.json"),
+        &repo("assets/scenes/lift-through.json"),
         "--printed-hard",
         "--out",
         plan.to_str().unwrap_or_default(),

@@ -73,6 +73,22 @@ export interface PickmilpProgress {
   nodes: number | null;
 }
 
+/** One thing the verifier found wrong with a refused plan. */
+export interface PickmilpViolation {
+  /** The step (the first of the segment, for a collision), or null. */
+  t: number | null;
+  message: string;
+  /** The boxes it is about, by name (both boxes of a collision). */
+  objects: string[];
+}
+
+/** The rejected plan of the scene on screen: its reasons, never its trajectory. */
+export interface PickmilpRejection {
+  /** Whether the rejected-plan mode shows it. */
+  inspecting: boolean;
+  violations: PickmilpViolation[];
+}
+
 export interface PickmilpApi {
   /** The app's version. */
   readonly version: string;
@@ -95,6 +111,10 @@ export interface PickmilpApi {
   on(event: 'plan', listener: (plan: PickmilpPlan) => void): void;
   /** Removes a listener added with `on`. */
   off(event: 'progress' | 'plan', listener: (value: never) => void): void;
+  /** The rejected plan of the scene on screen (the last solve returned a plan the verifier refused), or null. */
+  rejection(): PickmilpRejection | null;
+  /** Starts (true, the default) or ends the rejected-plan mode at the next frame; whether there is a rejected plan to inspect. */
+  inspectRejected(on?: boolean): boolean;
   /** Frames the app has painted. */
   frameCount(): number;
 }

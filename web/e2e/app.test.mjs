@@ -179,6 +179,35 @@ try {
   await page.waitForTimeout(2500);
   await page.screenshot({ path: join(out, 'swap-buffer.png') });
 
+  // The printed Hard model on the lift-through preset: its optimum lifts A through B. The
+  // refused plan is inspectable (banner, violations) but never a plan: solve() gives it without
+  // steps, plan() and planObject() stay null, the plan event stays silent.
+  const lift = await readFile(join(root, 'assets/scenes/lift-through.json'), 'utf8');
+  await page.evaluate((json) => window.pickmilp.loadScene(json), lift);
+  await appTakes(JSON.parse(lift).name);
+  const printed = await page.evaluate(async () => {
+    window.heard.plans = [];
+    window.pickmilp.on('plan', window.heardPlan);
+    const plan = JSON.parse(await window.pickmilp.solve({ solver: 'highs-wasm', printedHard: true, timeLimitSecs: 60 }));
+    return plan;
+  });
+  check(printed.verified === false && (printed.steps || []).length === 0,
+    `the printed Hard model's plan of lift-through is refused and handed out without steps (verified ${printed.verified}, ${(printed.steps || []).length} steps)`);
+  const rejectionBefore = await page.evaluate(() => window.pickmilp.rejection());
+  const inspectable = await page.evaluate(() => window.pickmilp.inspectRejected(true));
+  await page.waitForTimeout(1500);
+  const rejection = await page.evaluate(() => window.pickmilp.rejection());
+  const collision = (rejection && rejection.violations || []).find((v) => v.message.includes('A and B collide'));
+  check(rejectionBefore !== null && inspectable === true && rejection.inspecting === true && collision !== undefined
+    && collision.t !== null && collision.objects.join(',') === 'A,B',
+    `the rejected plan is inspected with its collision of A and B at its step (${collision && collision.message})`);
+  const handedOut = await page.evaluate(() => ({ plan: window.pickmilp.plan(), object: window.pickmilp.planObject(), events: window.heard.plans.length }));
+  check(handedOut.plan === null && handedOut.object === null && handedOut.events === 0,
+    `plan(), planObject() and the plan event never carry the rejected plan (${JSON.stringify(handedOut)})`);
+  await page.evaluate(() => window.pickmilp.off('plan', window.heardPlan));
+  await page.screenshot({ path: join(out, 'rejected-plan.png') });
+  await page.evaluate(() => window.pickmilp.inspectRejected(false));
+
   // HiGHS in WebAssembly, the browser's default solver, on the default two-delivery scene.
   const wall = await readFile(join(root, 'assets/scenes/two-deliveries-wall.json'), 'utf8');
   await page.evaluate((json) => window.pickmilp.loadScene(json), wall);

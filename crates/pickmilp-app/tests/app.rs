@@ -455,3 +455,73 @@ fn the_search_plot_shows_the_solvers_reports_and_stays_with_the_plan() {
         "the plot says how many reports it draws"
     );
 }
+
+#[test]
+fn the_printed_hard_models_rejected_plan_can_be_inspected_but_never_played_or_exported() {
+    let mut h = harness();
+    let lift = pickmilp::scene::presets::PRESETS
+        .iter()
+        .find(|(n, _)| *n == "lift-through")
+        .expect("bundled")
+        .1;
+    h.state_mut()
+        .import(lift, "lift-through")
+        .expect("valid preset");
+    h.state_mut().settings.solver = SolverKind::Highs;
+    h.state_mut().settings.model = pickmilp::Model::Hard;
+    h.state_mut().settings.printed_hard = true;
+    h.run_steps(2);
+    h.get_by_label("Solve").click();
+    h.run_steps(1);
+    wait_for_solve(&mut h, 120, "the printed Hard model solves the small scene");
+    h.run_steps(2);
+    // The outcome is refused, and nothing of it is a plan.
+    let shown = h.state().shown.as_ref().expect("the outcome is shown");
+    assert!(!shown.plan.verified);
+    assert!(
+        shown.plan.steps.is_empty(),
+        "the shown outcome has no steps"
+    );
+    assert!(h.state().current_plan().is_none());
+    assert!(
+        h.query_by_label_contains("REJECTED PLAN").is_none(),
+        "not until asked"
+    );
+    // Inspect it: the banner, the collision listed, the boxes of the collision in red.
+    h.get_by_label("Inspect the rejected plan").click();
+    h.run_steps(2);
+    let rejected = h.state().inspected().expect("inspecting").clone();
+    let collision = rejected
+        .violations
+        .iter()
+        .find(|v| v.message.contains("A and B collide"))
+        .expect("the verifier names the collision");
+    let t = collision.t.expect("at a step");
+    assert_eq!(
+        timeline::frame_at(&rejected.plan, h.state().playback.t_secs).map(|f| f.step),
+        Some(t),
+        "the playhead starts at the first violation"
+    );
+    assert_eq!(
+        h.query_all_by_label_contains("REJECTED PLAN").count(),
+        2,
+        "the banner over the view and over the timeline"
+    );
+    assert!(h
+        .query_by_label_contains(&format!("• t={t}: A and B collide"))
+        .is_some());
+    // Still nothing to play as a plan or to export, the picture of the view included.
+    assert!(h.state().current_plan().is_none());
+    h.get_by_label("Export").click();
+    h.run_steps(2);
+    assert!(!h.get_by_label("Save plan (JSON)…").is_enabled_state());
+    assert!(!h.get_by_label("Save trajectory (CSV)…").is_enabled_state());
+    assert!(!h
+        .get_by_label("Save picture of the view (SVG)…")
+        .is_enabled_state());
+    // An edit ends it: the rejected plan belongs to the scene it was solved for.
+    h.state_mut().scene.deliveries[1].start.y += 0.01;
+    h.run_steps(2);
+    assert!(h.state().inspected().is_none());
+    assert!(h.query_by_label_contains("REJECTED PLAN").is_none());
+}

@@ -9,7 +9,7 @@
 use glam::DVec3;
 
 use crate::geometry::{segment_penetration, Aabb};
-use crate::plan::{Action, Plan, PlanStep, PLAN_FORMAT};
+use crate::plan::{Action, ObjectRef, Plan, PlanStep, PLAN_FORMAT};
 use crate::scene::{grasp_offset_off, grasp_offset_on, Scene};
 
 /// How far (m) a position may be from where it should be and still count as there: solver
@@ -27,6 +27,9 @@ pub struct PlanViolation {
     pub t: Option<usize>,
     /// What is wrong.
     pub message: String,
+    /// The boxes it is about, where the check names them (the two boxes of a collision), so
+    /// that a viewer can draw them in red at that step.
+    pub objects: Vec<ObjectRef>,
 }
 
 impl std::fmt::Display for PlanViolation {
@@ -52,9 +55,17 @@ impl Verification {
     }
 
     fn push(&mut self, t: Option<usize>, message: String) {
+        self.push_about(t, Vec::new(), message);
+    }
+
+    fn push_about(&mut self, t: Option<usize>, objects: Vec<ObjectRef>, message: String) {
         // Keep reports readable: a broken plan can break the same rule at every step.
         if self.violations.len() < MAX_REPORTED {
-            self.violations.push(PlanViolation { t, message });
+            self.violations.push(PlanViolation {
+                t,
+                message,
+                objects,
+            });
         }
     }
 }
@@ -76,7 +87,7 @@ pub fn verify(scene: &Scene, plan: &Plan) -> Verification {
     check_rest(scene, &plan.steps, &mut out);
     check_targets_and_j_time(scene, plan, &mut out);
     for v in collisions(scene, &plan.steps) {
-        out.push(v.t, v.message);
+        out.push_about(v.t, v.objects, v.message);
     }
     out
 }
@@ -383,8 +394,9 @@ fn check_targets_and_j_time(scene: &Scene, plan: &Plan, out: &mut Verification) 
     }
 }
 
-/// A box in the world at one step: name, centre, half size.
+/// A box in the world at one step: which it is, name, centre, half size.
 struct Body<'a> {
+    object: ObjectRef,
     name: &'a str,
     center: DVec3,
     half: DVec3,
@@ -396,7 +408,9 @@ fn bodies<'a>(scene: &'a Scene, step: &PlanStep) -> Vec<Body<'a>> {
         .end_effectors
         .iter()
         .zip(&step.end_effectors)
-        .map(|(ee, s)| Body {
+        .enumerate()
+        .map(|(i, (ee, s))| Body {
+            object: ObjectRef::EndEffector(i),
             name: &ee.name,
             center: s.position,
             half: ee.half_size(),
@@ -405,12 +419,15 @@ fn bodies<'a>(scene: &'a Scene, step: &PlanStep) -> Vec<Body<'a>> {
         .deliveries
         .iter()
         .zip(&step.deliveries)
-        .map(|(d, &p)| Body {
+        .enumerate()
+        .map(|(j, (d, &p))| Body {
+            object: ObjectRef::Delivery(j),
             name: &d.name,
             center: p,
             half: d.half_size(),
         });
-    let obstacles = scene.obstacles.iter().map(|o| Body {
+    let obstacles = scene.obstacles.iter().enumerate().map(|(k, o)| Body {
+        object: ObjectRef::Obstacle(k),
         name: &o.name,
         center: o.center,
         half: 0.5 * o.size,
@@ -435,8 +452,9 @@ pub fn collisions(scene: &Scene, steps: &[PlanStep]) -> Vec<PlanViolation> {
                     from[a].half + from[b].half,
                 );
                 if depth > COLLISION_TOLERANCE_M {
-                    out.push(
+                    out.push_about(
                         Some(t),
+                        vec![from[a].object, from[b].object],
                         format!(
                             "{} and {} collide between t={t} and t={} ({:.4} m deep)",
                             from[a].name,

@@ -178,6 +178,16 @@ fn rejects_a_corner_cut_through_an_obstacle() {
     let m = messages(&s, &p);
     assert_eq!(m.len(), 1, "{m:?}");
     assert!(m[0].contains("g and post collide"), "{m:?}");
+    // It names the two boxes, for a viewer to draw them in red at that step.
+    let v = &verify(&s, &p).violations[0];
+    assert_eq!(v.t, Some(0));
+    assert_eq!(
+        v.objects,
+        vec![
+            pickmilp::plan::ObjectRef::EndEffector(0),
+            pickmilp::plan::ObjectRef::Obstacle(0)
+        ]
+    );
     // A parallel move beside the post is clear.
     let s2 = scene(
         json!([{"name": "A", "size": [0.05, 0.05, 0.05], "start": [0.7, 0.2, 0.025], "target": [0.7, 0.2, 0.025]}]),

@@ -15,6 +15,7 @@ use super::{CachedFormulation, PickApp, RightTab};
 use crate::document::{files, share, Item};
 use crate::ui::formulation_ui::{self, formulation_ui};
 use crate::ui::inspector::{inspector_ui, planning_ui, scene_list_ui};
+use crate::ui::rejected_ui::{rejected_banner_ui, violations_ui};
 use crate::ui::solve_ui::{plan_summary_ui, search_plot_ui, solve_settings_ui};
 use crate::ui::timeline::{self, timeline_ui};
 use crate::view3d::svg::view_svg;
@@ -22,6 +23,9 @@ use crate::view3d::{view_toolbar_ui, view_ui, Overlay};
 
 /// Widest a side panel gets (points): the 3D view keeps most of the window.
 const MAX_SIDE_PANEL_POINTS: f32 = 460.0;
+
+/// Height (points) of the rejected plan's list of reasons under its timeline.
+const REJECTED_REASONS_HEIGHT: f32 = 120.0;
 
 /// The picture's size (points) before the view has been drawn once.
 const DEFAULT_PICTURE_SIZE: glam::Vec2 = glam::Vec2::new(1200.0, 800.0);
@@ -66,7 +70,16 @@ impl PickApp {
                 }
                 ui.close();
             }
-            if ui.button("Save picture of the view (SVG)…").clicked() {
+            // A picture would carry a rejected trajectory out of the app.
+            let inspecting = self.inspected().is_some();
+            if ui
+                .add_enabled(
+                    !inspecting,
+                    egui::Button::new("Save picture of the view (SVG)…"),
+                )
+                .on_disabled_hover_text("Leave the rejected plan first: it is never exported")
+                .clicked()
+            {
                 let svg = self.view_picture();
                 self.rt
                     .files
@@ -220,6 +233,7 @@ impl PickApp {
                     ui.separator();
                     plan_summary_ui(ui, &shown.plan, shown.scene != self.scene);
                 }
+                self.rejected_controls_ui(ui);
             }
             RightTab::Formulation => {
                 let step = self
@@ -233,7 +247,43 @@ impl PickApp {
         });
     }
 
+    /// The Plan panel's way into and out of the rejected-plan mode.
+    fn rejected_controls_ui(&mut self, ui: &mut egui::Ui) {
+        if self.rejected_plan().is_none() {
+            return;
+        }
+        let inspecting = self.inspected().is_some();
+        let (text, hover) = if inspecting {
+            (
+                "Leave the rejected plan",
+                "Back to the scene; nothing of it is kept as a plan",
+            )
+        } else {
+            (
+                "Inspect the rejected plan",
+                "For teaching: draw the trajectory the verifier refused, with its violations in red at their steps. It stays marked as rejected and is never played as a plan, exported or handed out by the JS API.",
+            )
+        };
+        if ui.button(text).on_hover_text(hover).clicked() {
+            self.set_inspecting(!inspecting);
+        }
+    }
+
     fn bottom_ui(&mut self, ui: &mut egui::Ui) {
+        if let Some(rejected) = self.inspected().cloned() {
+            rejected_banner_ui(ui);
+            timeline_ui(ui, &rejected.plan, &self.scene, &mut self.playback);
+            let step = timeline::frame_at(&rejected.plan, self.playback.t_secs).map(|f| f.step);
+            egui::ScrollArea::vertical()
+                .max_height(REJECTED_REASONS_HEIGHT)
+                .show(ui, |ui| {
+                    if let Some(t) = violations_ui(ui, &rejected.violations, step) {
+                        self.playback.t_secs = t as f64 * rejected.plan.dt;
+                        self.playback.playing = false;
+                    }
+                });
+            return;
+        }
         let Some(plan) = self.current_plan().cloned() else {
             let text = match &self.shown {
                 Some(s) if s.plan.verified => {
@@ -251,6 +301,9 @@ impl PickApp {
     /// The 3D view with its toolbar, and everything it shows besides the scene.
     fn central_ui(&mut self, ui: &mut egui::Ui) -> bool {
         view_toolbar_ui(ui, &mut self.view, &self.scene);
+        if self.inspected().is_some() {
+            rejected_banner_ui(ui);
+        }
         let mut overlay = self.overlay_parts();
         overlay.formulation = built(&self.rt.formulation);
         let response = view_ui(
@@ -269,7 +322,8 @@ impl PickApp {
     /// adds them, borrowing only that field): the problem, the reasons, the plan under the
     /// playhead and its paths, the formulation panel's highlights.
     fn overlay_parts(&self) -> Overlay<'static> {
-        let plan = self.current_plan();
+        let inspected = self.inspected();
+        let plan = self.current_plan().or(inspected.map(|r| &r.plan));
         let frame = plan.and_then(|p| timeline::frame_at(p, self.playback.t_secs));
         let paths = plan
             .map(|p| gripper_paths(p, self.scene.end_effectors.len()))
@@ -278,9 +332,20 @@ impl PickApp {
             Some(g) => formulation_ui::highlight(g, &self.scene),
             None => (vec![], vec![]),
         };
+        let mut reason_items = self.reason_items();
+        // A rejected plan: the boxes of the violations at the step under the playhead, in red.
+        if let (Some(rejected), Some(f)) = (inspected, &frame) {
+            reason_items.extend(
+                rejected
+                    .violations
+                    .iter()
+                    .filter(|v| v.t == Some(f.step))
+                    .flat_map(|v| v.objects.iter().copied().map(Item::from_object)),
+            );
+        }
         Overlay {
             problem: self.problem(),
-            reason_items: self.reason_items(),
+            reason_items,
             formulation: None,
             frame,
             paths,

@@ -9,7 +9,8 @@
 //! solve, the 3D view, the panels) get what they need as arguments. Its parts, each an
 //! `impl PickApp`: `layout` (where the panels go and what they are given), `solve_flow` (a
 //! solve from Solve to its plan), `import` (scenes coming in, and the default one), `derived`
-//! (validation and the cached model), `shortcuts` (the keyboard).
+//! (validation and the cached model), `shortcuts` (the keyboard), `rejected` (a plan the
+//! verifier refused, inspected for teaching, never a plan).
 
 use eframe::egui;
 use pickmilp::formulation::Formulation;
@@ -20,10 +21,12 @@ use serde::{Deserialize, Serialize};
 mod derived;
 mod import;
 mod layout;
+mod rejected;
 mod shortcuts;
 mod solve_flow;
 
 pub use import::default_scene;
+pub use rejected::RejectedPlan;
 
 use crate::document::files::Files;
 use crate::document::{History, Item};
@@ -107,6 +110,11 @@ pub struct Runtime {
     pub finished: Vec<SolveResult>,
     /// Where the 3D view was drawn last frame (points).
     pub view_rect: Option<egui::Rect>,
+    /// The last solve's plan if the verifier refused it, kept for the rejected-plan mode
+    /// (`rejected`); never a plan on screen.
+    pub rejected: Option<RejectedPlan>,
+    /// Whether the rejected plan is being inspected.
+    pub inspecting: bool,
 }
 
 /// The PickMILP app.
@@ -208,7 +216,8 @@ impl PickApp {
         self.refresh_formulation(dragging);
 
         let dt = f64::from(ctx.input(|i| i.stable_dt)).min(MAX_FRAME_DT_SECS);
-        if let Some(duration) = self.current_plan().map(timeline::duration_secs) {
+        let playing = self.current_plan().or(self.inspected().map(|r| &r.plan));
+        if let Some(duration) = playing.map(timeline::duration_secs) {
             self.playback.advance(dt, duration);
             if self.playback.playing {
                 ctx.request_repaint();

@@ -3,7 +3,8 @@
 //!
 //! A verified plan that arrives while the solve goes on (the fast mode's constructive plan) is
 //! shown at once and replaced at the end. At the end a plan that failed verification loses its
-//! steps before it reaches the state: it is reported, never played. Every end, plan or not, is
+//! steps before it reaches the state: it is reported, never played (a copy with its steps is
+//! kept apart for the rejected-plan mode, `super::rejected`). Every end, plan or not, is
 //! queued in `Runtime::finished` for whoever asked (the web wrapper settles its promises from
 //! it).
 
@@ -41,6 +42,8 @@ impl PickApp {
         };
         let run = RunningSolve::start(ctx, request, &mut self.rt.workers)?;
         self.rt.solve = Some((run, scene));
+        self.rt.rejected = None;
+        self.rt.inspecting = false;
         Ok(())
     }
 
@@ -95,6 +98,8 @@ impl PickApp {
         match outcome {
             Outcome::Finished(JobEvent::Done { plan }) => {
                 let mut plan = *plan;
+                // Kept apart for the rejected-plan mode, before it loses its steps.
+                self.keep_rejected(&plan, &scene);
                 if !plan.verified {
                     // A trajectory the verifier rejected is never shown, played or handed out.
                     plan.steps.clear();
@@ -102,7 +107,7 @@ impl PickApp {
                 let text = match (plan.verified, plan.status) {
                     (true, s) => format!("solved: {} plan, verified", s.name()),
                     (false, s) if s.has_solution() => {
-                        "the solver's answer failed verification; it is not shown".into()
+                        "the solver's answer failed verification; it is not played (Plan panel: inspect it)".into()
                     }
                     (false, s) => format!("no plan ({})", s.name()),
                 };

@@ -226,7 +226,7 @@ fn table_one_ui(ui: &mut egui::Ui) {
 /// This project's readings of the paper, and whether a printed model switches each off.
 pub const DEPARTURES: [(&str, &str); 5] = [
     ("Eq. (7) as printed makes (9) equal −1 at the step before every grasp, so no grasp could start: we read the pick state as the first step of a grasp.", "in every model, not switchable"),
-    ("The printed Hard model links a delivery's regions to its gripper's only while carried; on the pick and place steps the delivery is then unconstrained and can pass through another box (tests/scenes/lift-through.json). We link pick, carry and place steps.", "switched off by \"Eqs. (31)–(32) as printed\""),
+    ("The printed Hard model links a delivery's regions to its gripper's only while carried; on the pick and place steps the delivery is then unconstrained and can pass through another box (the preset lift-through). We link pick, carry and place steps.", "switched off by \"Eqs. (31)–(32) as printed\""),
     ("Eqs. (31)–(32) as one-sided rows (y ≥ z + θ − 1): the same optimum with a third of the rows.", "switched off by \"Eqs. (31)–(32) as printed\""),
     ("J_route is scaled below one step of J_time, so that it cannot trade a later completion for a shorter route.", "switched off by \"Eqs. (31)–(33) as printed\""),
     ("Several grippers get collision pairs among themselves (the paper has one).", "in every model, not switchable"),

@@ -1,6 +1,6 @@
 //! The panels around the 3D view, each a function `*_ui` drawing into the `egui::Ui` it is
 //! given: the scene list and the inspector (left), the solve settings and verdict and the
-//! teaching panel (right), the timeline (bottom).
+//! teaching panel (right), the timeline (bottom), the rejected-plan mode's banner and reasons.
 //!
 //! A panel gets the state it shows and edits as arguments and reports what the user asked for
 //! in its return value; it owns nothing. The app decides where each panel goes and what
@@ -8,5 +8,6 @@
 
 pub mod formulation_ui;
 pub mod inspector;
+pub mod rejected_ui;
 pub mod solve_ui;
 pub mod timeline;

@@ -1,7 +1,8 @@
 //! The JS API on `window.pickmilp`: `version`, `loadScene(scene)` (JSON text or an object),
 //! `scene()` / `sceneObject()`, `solve(opts)` (a promise of the plan's JSON), `cancel()`,
 //! `plan()` / `planObject()`, `on(event, listener)` / `off(event, listener)` for `progress` and
-//! `plan` events, and `frameCount()`; documented for course pages in `docs/js-api.md`, typed in
+//! `plan` events, `rejection()` / `inspectRejected(on)` (the rejected-plan mode: the verifier's
+//! reasons only, never the refused trajectory), and `frameCount()`; documented for course pages in `docs/js-api.md`, typed in
 //! `web/pickmilp.d.ts`. Scenes and plans cross as JSON text everywhere, and as objects from the
 //! `*Object` functions and in the events' payloads.
 //!
@@ -25,6 +26,7 @@ use crate::solve::job::{self, SolveSettings, MAX_TIME_LIMIT_SECS};
 enum Command {
     Load(String),
     Cancel,
+    Inspect(bool),
     Solve {
         settings: SolveSettings,
         resolve: js_sys::Function,
@@ -48,6 +50,9 @@ struct Shared {
     plan_listeners: Vec<js_sys::Function>,
     /// The progress last told to the listeners.
     told_progress: Option<pickmilp::solver::Progress>,
+    /// `rejection()`: the rejected plan of the scene on screen, as JSON (its reasons, not its
+    /// steps), or none.
+    rejection_json: Option<String>,
 }
 
 /// The events `on(event, listener)` knows.
@@ -78,6 +83,9 @@ pub(super) fn before_frame(app: &mut PickApp, ctx: &egui::Context) {
                 let _ = app.import(&json, "the scene from JavaScript");
             }
             Command::Cancel => app.cancel_solve(),
+            Command::Inspect(on) => {
+                app.set_inspecting(on);
+            }
             Command::Solve {
                 settings,
                 resolve,
@@ -116,6 +124,7 @@ pub(super) fn after_frame(app: &mut PickApp) {
             }
         }
         s.frames = app.rt.frames;
+        s.rejection_json = rejection_json(app);
         tell_listeners(&mut s, app);
         for result in finished {
             let Some((resolve, reject)) = s.waiting.pop_front() else {
@@ -127,6 +136,32 @@ pub(super) fn after_frame(app: &mut PickApp) {
             };
         }
     });
+}
+
+/// The rejected plan of the scene on screen as `rejection()` reports it: whether it is being
+/// inspected and the verifier's violations (step, message, the boxes' names). Its steps are
+/// left out: a refused trajectory is never handed out.
+fn rejection_json(app: &PickApp) -> Option<String> {
+    let rejected = app.rejected_plan()?;
+    let violations: Vec<serde_json::Value> = rejected
+        .violations
+        .iter()
+        .map(|v| {
+            let objects: Vec<String> = v
+                .objects
+                .iter()
+                .map(|&o| crate::document::Item::from_object(o).name(&rejected.scene))
+                .collect();
+            serde_json::json!({"t": v.t, "message": v.message, "objects": objects})
+        })
+        .collect();
+    Some(
+        serde_json::json!({
+            "inspecting": app.inspected().is_some(),
+            "violations": violations,
+        })
+        .to_string(),
+    )
 }
 
 /// JSON text as a JavaScript object (`null` if it does not parse, which our own JSON always does).
@@ -253,6 +288,8 @@ fn install(ctx: &egui::Context) -> Result<(), JsValue> {
     set("planObject", &plan_object_fn())?;
     set("on", &listener_fn(true))?;
     set("off", &listener_fn(false))?;
+    set("rejection", &rejection_fn())?;
+    set("inspectRejected", &inspect_rejected_fn(ctx))?;
     set("frameCount", &frame_count_fn())?;
     js_sys::Reflect::set(&window, &JsValue::from_str("pickmilp"), &api)?;
     Ok(())
@@ -406,6 +443,37 @@ fn listener_fn(add: bool) -> JsValue {
             Ok(())
         },
     )
+    .into_js_value()
+}
+
+/// `rejection()`: the rejected plan of the scene on screen (`{inspecting, violations}`), or
+/// null when the last solve of this scene gave none.
+fn rejection_fn() -> JsValue {
+    Closure::<dyn Fn() -> JsValue>::new(|| {
+        SHARED.with(|s| {
+            s.borrow()
+                .rejection_json
+                .as_deref()
+                .map_or(JsValue::NULL, parsed)
+        })
+    })
+    .into_js_value()
+}
+
+/// `inspectRejected(on)`: starts (`true`, the default) or ends the rejected-plan mode at the
+/// app's next frame; returns whether there is a rejected plan of the scene on screen.
+fn inspect_rejected_fn(ctx: &egui::Context) -> JsValue {
+    let repaint = ctx.clone();
+    Closure::<dyn Fn(JsValue) -> bool>::new(move |on: JsValue| {
+        let on = on.as_bool().unwrap_or(true);
+        let there = SHARED.with(|s| {
+            let mut s = s.borrow_mut();
+            s.commands.push(Command::Inspect(on));
+            s.rejection_json.is_some()
+        });
+        repaint.request_repaint();
+        there
+    })
     .into_js_value()
 }
 

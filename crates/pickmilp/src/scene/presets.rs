@@ -31,6 +31,10 @@ pub const PRESETS: &[(&str, &str)] = &[
     ),
     ("swap", include_str!("../../../../assets/scenes/swap.json")),
     ("ring", include_str!("../../../../assets/scenes/ring.json")),
+    (
+        "lift-through",
+        include_str!("../../../../assets/scenes/lift-through.json"),
+    ),
 ];
 
 /// Name of the default scene.
