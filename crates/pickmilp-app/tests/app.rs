@@ -525,3 +525,238 @@ fn the_printed_hard_models_rejected_plan_can_be_inspected_but_never_played_or_ex
     assert!(h.state().inspected().is_none());
     assert!(h.query_by_label_contains("REJECTED PLAN").is_none());
 }
+
+#[test]
+fn compare_solves_every_model_in_turn_with_the_clis_numbers_and_plays_any_of_them() {
+    let mut h = harness();
+    let lift = pickmilp::scene::presets::PRESETS
+        .iter()
+        .find(|(n, _)| *n == "lift-through")
+        .expect("bundled")
+        .1;
+    h.state_mut()
+        .import(lift, "lift-through")
+        .expect("valid preset");
+    h.state_mut().settings.solver = SolverKind::Highs;
+    h.run_steps(2);
+    h.get_by_label("Compare").click();
+    h.run_steps(2);
+    h.get_by_label("also the Hard models as printed (Eqs. 31–33)")
+        .click();
+    h.run_steps(1);
+    h.get_by_label("Compare the models").click();
+    h.run_steps(1);
+    assert!(h.state().comparison().is_some_and(|c| c.running.is_some()));
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(300);
+    while !h.state().comparison().is_some_and(|c| c.is_done()) {
+        assert!(std::time::Instant::now() < deadline, "the comparison ends");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+        h.step();
+    }
+    h.run_steps(2);
+    let c = h.state().comparison().expect("kept").clone();
+    let labels: Vec<String> = c.entries.iter().map(|e| e.label()).collect();
+    assert_eq!(
+        labels,
+        [
+            "Baseline",
+            "Hard",
+            "Hard+Soft",
+            "Hard (as printed)",
+            "Hard+Soft (as printed)"
+        ]
+    );
+    // Each number is the one the CLI's solve gives (`pickmilp solve` runs this request).
+    for e in &c.entries {
+        let plan = e.outcome.clone().expect("solved").expect("the solve ran");
+        let direct =
+            pickmilp::solve(&c.scene, &e.settings.request(), &mut |_| {}).expect("the same solve");
+        let what = e.label();
+        assert_eq!(plan.stats.binaries, direct.stats.binaries, "{what}");
+        assert_eq!(plan.stats.constraints, direct.stats.constraints, "{what}");
+        assert_eq!(plan.status, direct.status, "{what}");
+        assert_eq!(plan.verified, direct.verified, "{what}");
+        assert_eq!(plan.j_time, direct.j_time, "{what}");
+        assert_eq!(
+            plan.objective.map(|o| (o * 1e6).round()),
+            direct.objective.map(|o| (o * 1e6).round()),
+            "{what}"
+        );
+        assert!(
+            h.query_all_by_label(&plan.stats.binaries.to_string())
+                .count()
+                > 0,
+            "{what}: its binaries are in the table"
+        );
+    }
+    // The Baseline has the most binaries, as in the paper; the printed Hard model's plan of
+    // this scene is refused.
+    let binaries = |i: usize| {
+        c.entries[i]
+            .outcome
+            .as_ref()
+            .and_then(|o| o.as_ref().ok())
+            .map(|p| p.stats.binaries)
+    };
+    assert!(
+        binaries(0) > binaries(1),
+        "{:?} vs {:?}",
+        binaries(0),
+        binaries(1)
+    );
+    assert!(c.entries[3].verified_plan().is_none());
+    assert!(h.query_all_by_label("REFUSED").count() >= 1);
+    // Every verified plan's paths are drawn; any can be played on the timeline.
+    let verified = c
+        .entries
+        .iter()
+        .filter(|e| e.verified_plan().is_some())
+        .count();
+    assert!(verified >= 3, "{verified}");
+    h.get_all_by_label("play")
+        .next()
+        .expect("a play button")
+        .click();
+    h.run_steps(2);
+    let playing = h.state().current_plan().expect("a plan on screen").clone();
+    assert_eq!(
+        Some(&playing),
+        c.entries[0].verified_plan(),
+        "the first row's plan"
+    );
+    assert!(h.query_by_label("playing").is_some());
+    // The refused one opens in the rejected-plan mode, never as a plan.
+    h.get_all_by_label("inspect")
+        .next()
+        .expect("an inspect button")
+        .click();
+    h.run_steps(2);
+    assert!(h.state().inspected().is_some());
+    h.get_by_label("Export").click();
+    h.run_steps(2);
+    assert!(
+        !h.get_by_label("Save plan (JSON)…").is_enabled_state(),
+        "nothing leaves while it is on screen"
+    );
+}
+
+/// Whether an image of `size` pixels, read by `pixel`, has at least `min` pixels within 12 of
+/// `rgb` inside `rect` (sampled every other pixel).
+fn has_colour(
+    size: (u32, u32),
+    pixel: impl Fn(u32, u32) -> [u8; 4],
+    rect: egui::Rect,
+    rgb: [u8; 3],
+    min: usize,
+) -> bool {
+    let mut n = 0;
+    for y in (rect.min.y.max(0.0) as u32..(rect.max.y as u32).min(size.1)).step_by(2) {
+        for x in (rect.min.x.max(0.0) as u32..(rect.max.x as u32).min(size.0)).step_by(2) {
+            let p = pixel(x, y);
+            if (0..3).all(|c| p[c].abs_diff(rgb[c]) <= 12) {
+                n += 1;
+            }
+        }
+    }
+    n >= min
+}
+
+/// The README's screenshots, one per view (written to `target/screenshots/`): the solved
+/// default scene with its timeline and search plot, the formulation, the comparison with its
+/// paths in the models' colours, and the printed Hard model's rejected plan under its banner.
+#[test]
+fn screenshots_of_every_view_show_what_each_view_is_about() {
+    let mut h = Harness::builder()
+        .with_size(SIZE)
+        .wgpu()
+        .build_eframe(|cc| PickApp::new(cc));
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/screenshots");
+    std::fs::create_dir_all(&dir).expect("screenshot folder");
+    h.state_mut().settings.solver = SolverKind::Highs;
+    h.run_steps(2);
+    h.get_by_label("Solve").click();
+    h.run_steps(1);
+    wait_for_solve(&mut h, 120, "the default scene solves");
+    h.state_mut().playback.playing = false;
+    h.state_mut().playback.t_secs = 3.0;
+    h.run_steps(3);
+    let plan_view = h.render().expect("renders");
+    plan_view.save(dir.join("plan.png")).expect("written");
+    let view = h.state().rt.view_rect.expect("view drawn");
+    assert!(
+        has_colour(
+            (plan_view.width(), plan_view.height()),
+            |x, y| plan_view.get_pixel(x, y).0,
+            view,
+            [30, 70, 200],
+            20
+        ),
+        "the plan's path is drawn"
+    );
+
+    h.get_by_label("Formulation").click();
+    h.run_steps(3);
+    h.render()
+        .expect("renders")
+        .save(dir.join("formulation.png"))
+        .expect("written");
+
+    let lift = pickmilp::scene::presets::PRESETS
+        .iter()
+        .find(|(n, _)| *n == "lift-through")
+        .expect("bundled")
+        .1;
+    h.state_mut()
+        .import(lift, "lift-through")
+        .expect("valid preset");
+    h.get_by_label("Compare").click();
+    h.run_steps(2);
+    h.get_by_label("also the Hard models as printed (Eqs. 31–33)")
+        .click();
+    h.run_steps(1);
+    h.get_by_label("Compare the models").click();
+    h.run_steps(1);
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(300);
+    while !h.state().comparison().is_some_and(|c| c.is_done()) {
+        assert!(std::time::Instant::now() < deadline, "the comparison ends");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+        h.step();
+    }
+    h.run_steps(3);
+    let compare_view = h.render().expect("renders");
+    compare_view.save(dir.join("compare.png")).expect("written");
+    let view = h.state().rt.view_rect.expect("view drawn");
+    let [r, g, b, _] = pickmilp_app::ui::compare_ui::model_color(2).to_array();
+    assert!(
+        has_colour(
+            (compare_view.width(), compare_view.height()),
+            |x, y| compare_view.get_pixel(x, y).0,
+            view,
+            [r, g, b],
+            5
+        ),
+        "Hard+Soft's path in its colour"
+    );
+
+    h.get_all_by_label("inspect")
+        .next()
+        .expect("the refused plan")
+        .click();
+    h.run_steps(3);
+    let rejected_view = h.render().expect("renders");
+    rejected_view
+        .save(dir.join("rejected.png"))
+        .expect("written");
+    let whole = egui::Rect::from_min_size(egui::Pos2::ZERO, SIZE);
+    assert!(
+        has_colour(
+            (rejected_view.width(), rejected_view.height()),
+            |x, y| rejected_view.get_pixel(x, y).0,
+            whole,
+            [200, 20, 20],
+            200
+        ),
+        "the red banner"
+    );
+    eprintln!("screenshots: {}", dir.display());
+}

@@ -13,6 +13,7 @@ use pickmilp::Plan;
 
 use super::{CachedFormulation, PickApp, RightTab};
 use crate::document::{files, share, Item};
+use crate::ui::compare_ui::{compare_ui, model_color};
 use crate::ui::formulation_ui::{self, formulation_ui};
 use crate::ui::inspector::{inspector_ui, planning_ui, scene_list_ui};
 use crate::ui::rejected_ui::{rejected_banner_ui, violations_ui};
@@ -57,7 +58,8 @@ impl PickApp {
     /// of the scene on screen (`current_plan`); with none, the items are greyed out.
     fn plan_menu_ui(&mut self, ui: &mut egui::Ui) {
         let stem = files::file_stem(&self.scene.name);
-        let has_plan = self.current_plan().is_some();
+        // Nothing leaves while a rejected plan is on screen, lest it be mistaken for the plan.
+        let has_plan = self.current_plan().is_some() && self.inspected().is_none();
         ui.menu_button("Export", |ui| {
             if ui
                 .add_enabled(has_plan, egui::Button::new("Save plan (JSON)…"))
@@ -204,6 +206,7 @@ impl PickApp {
         ui.horizontal(|ui| {
             ui.selectable_value(&mut self.right_tab, RightTab::Solve, "Plan");
             ui.selectable_value(&mut self.right_tab, RightTab::Formulation, "Formulation");
+            ui.selectable_value(&mut self.right_tab, RightTab::Compare, "Compare");
         });
         ui.separator();
         egui::ScrollArea::vertical().show(ui, |ui| match self.right_tab {
@@ -235,6 +238,7 @@ impl PickApp {
                 }
                 self.rejected_controls_ui(ui);
             }
+            RightTab::Compare => self.compare_tab_ui(ui),
             RightTab::Formulation => {
                 let step = self
                     .current_plan()
@@ -245,6 +249,39 @@ impl PickApp {
                 self.rt.highlight = response.hovered;
             }
         });
+    }
+
+    /// The Compare tab, and what its buttons ask for.
+    fn compare_tab_ui(&mut self, ui: &mut egui::Ui) {
+        let busy = self.rt.solve.is_some() && !self.comparing();
+        let valid = self.rt.error.is_none();
+        let shown = self.current_plan().cloned();
+        let comparison = self.comparison().cloned();
+        let actions = compare_ui(
+            ui,
+            comparison.as_ref(),
+            &mut self.compare_printed,
+            busy,
+            valid,
+            shown.as_ref(),
+        );
+        if actions.start {
+            if let Err(e) = self.start_comparison(ui.ctx(), self.compare_printed) {
+                self.notify(e, true);
+            }
+        }
+        if actions.cancel {
+            if let Some(c) = &mut self.rt.comparison {
+                c.cancelled = true;
+            }
+            self.cancel_solve();
+        }
+        if let Some(i) = actions.show {
+            self.show_compared(i);
+        }
+        if let Some(i) = actions.inspect {
+            self.inspect_compared(i);
+        }
     }
 
     /// The Plan panel's way into and out of the rejected-plan mode.
@@ -323,7 +360,7 @@ impl PickApp {
     /// playhead and its paths, the formulation panel's highlights.
     fn overlay_parts(&self) -> Overlay<'static> {
         let inspected = self.inspected();
-        let plan = self.current_plan().or(inspected.map(|r| &r.plan));
+        let plan = inspected.map(|r| &r.plan).or(self.current_plan());
         let frame = plan.and_then(|p| timeline::frame_at(p, self.playback.t_secs));
         let paths = plan
             .map(|p| gripper_paths(p, self.scene.end_effectors.len()))
@@ -332,6 +369,22 @@ impl PickApp {
             Some(g) => formulation_ui::highlight(g, &self.scene),
             None => (vec![], vec![]),
         };
+        // A comparison: every verified plan's paths in its model's colour.
+        let compared_paths = self
+            .comparison()
+            .map(|c| {
+                c.entries
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(i, e)| e.verified_plan().map(|p| (i, p)))
+                    .flat_map(|(i, p)| {
+                        gripper_paths(p, self.scene.end_effectors.len())
+                            .into_iter()
+                            .map(move |path| (model_color(i), path))
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
         let mut reason_items = self.reason_items();
         // A rejected plan: the boxes of the violations at the step under the playhead, in red.
         if let (Some(rejected), Some(f)) = (inspected, &frame) {
@@ -349,6 +402,7 @@ impl PickApp {
             formulation: None,
             frame,
             paths,
+            compared_paths,
             highlight_items,
             highlight_pairs,
             wgpu: self.rt.wgpu,

@@ -10,7 +10,8 @@
 //! `impl PickApp`: `layout` (where the panels go and what they are given), `solve_flow` (a
 //! solve from Solve to its plan), `import` (scenes coming in, and the default one), `derived`
 //! (validation and the cached model), `shortcuts` (the keyboard), `rejected` (a plan the
-//! verifier refused, inspected for teaching, never a plan).
+//! verifier refused, inspected for teaching, never a plan), `compare` (the models solved one
+//! after another, side by side).
 
 use eframe::egui;
 use pickmilp::formulation::Formulation;
@@ -18,6 +19,7 @@ use pickmilp::milp::Group;
 use pickmilp::{ModelOptions, Plan, Scene, SceneError};
 use serde::{Deserialize, Serialize};
 
+mod compare;
 mod derived;
 mod import;
 mod layout;
@@ -25,6 +27,7 @@ mod rejected;
 mod shortcuts;
 mod solve_flow;
 
+pub use compare::{CompareEntry, Comparison};
 pub use import::default_scene;
 pub use rejected::RejectedPlan;
 
@@ -51,6 +54,8 @@ pub enum RightTab {
     Solve,
     /// The teaching panel.
     Formulation,
+    /// The models side by side.
+    Compare,
 }
 
 /// A plan and the scene it was solved for (to tell when it is stale).
@@ -115,6 +120,8 @@ pub struct Runtime {
     pub rejected: Option<RejectedPlan>,
     /// Whether the rejected plan is being inspected.
     pub inspecting: bool,
+    /// The last comparison of the models (`compare`).
+    pub comparison: Option<Comparison>,
 }
 
 /// The PickMILP app.
@@ -133,6 +140,8 @@ pub struct PickApp {
     pub playback: Playback,
     /// The right panel's tab.
     pub right_tab: RightTab,
+    /// The Compare tab's choice: the Hard models as printed too.
+    pub compare_printed: bool,
     /// The plan on screen.
     pub shown: Option<ShownPlan>,
     /// Runtime-only state.
@@ -156,6 +165,7 @@ impl Default for PickApp {
             selection: None,
             playback: Playback::default(),
             right_tab: RightTab::Solve,
+            compare_printed: false,
             shown: None,
             rt: Runtime::default(),
         }
@@ -199,7 +209,7 @@ impl PickApp {
     pub fn frame_ui(&mut self, ui: &mut egui::Ui) {
         self.rt.frames += 1;
         let ctx = ui.ctx().clone();
-        self.poll_solve();
+        self.poll_solve(&ctx);
         self.file_events(&ctx);
         self.shortcuts(&ctx);
         if let Some(s) = self.selection {
@@ -216,7 +226,7 @@ impl PickApp {
         self.refresh_formulation(dragging);
 
         let dt = f64::from(ctx.input(|i| i.stable_dt)).min(MAX_FRAME_DT_SECS);
-        let playing = self.current_plan().or(self.inspected().map(|r| &r.plan));
+        let playing = self.inspected().map(|r| &r.plan).or(self.current_plan());
         if let Some(duration) = playing.map(timeline::duration_secs) {
             self.playback.advance(dt, duration);
             if self.playback.playing {

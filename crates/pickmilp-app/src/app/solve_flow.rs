@@ -56,11 +56,21 @@ impl PickApp {
 
     /// Takes the running solve's news: shows a verified plan found on the way, and at the end
     /// shows the outcome and queues it for its requester.
-    pub(super) fn poll_solve(&mut self) {
+    pub(super) fn poll_solve(&mut self, ctx: &egui::Context) {
+        let comparing = self.comparing();
         let Some((run, _)) = &mut self.rt.solve else {
             return;
         };
         let outcome = run.poll(&mut self.rt.workers);
+        if comparing {
+            // One of the comparison's solves: its plans go to the comparison, not the screen.
+            run.incumbent = None;
+            if let Some(outcome) = outcome {
+                self.rt.solve = None;
+                self.end_comparison_solve(ctx, outcome);
+            }
+            return;
+        }
         if let Some(plan) = run.incumbent.take().filter(|p| p.verified) {
             // A verified plan while the solve goes on: show it now, replace it at the end.
             let scene = self

@@ -27,6 +27,9 @@ pub struct SolveSettings {
     pub fast: bool,
     /// Wall-clock limit of the solve (s).
     pub time_limit_secs: f64,
+    /// Also report the size of the presolved model (HiGHS natively; a second presolve after
+    /// the timed solve, so the time is unchanged). The Compare view asks for it.
+    pub report_presolved_size: bool,
 }
 
 impl Default for SolveSettings {
@@ -37,6 +40,7 @@ impl Default for SolveSettings {
             solver: default_solver(),
             fast: true,
             time_limit_secs: DEFAULT_TIME_LIMIT_SECS,
+            report_presolved_size: false,
         }
     }
 }
@@ -82,6 +86,7 @@ impl SolveSettings {
             options: SolveOptions {
                 time_limit_secs: Some(self.time_limit_secs.clamp(0.1, MAX_TIME_LIMIT_SECS)),
                 threads: 1,
+                report_presolved_size: self.report_presolved_size,
                 ..SolveOptions::default()
             },
             constructive_start: fast,

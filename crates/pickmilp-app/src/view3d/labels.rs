@@ -15,8 +15,9 @@ use crate::document::Item;
 
 /// Each gripper's path through the plan's steps, a dot at each step.
 pub(super) fn draw_paths(painter: &egui::Painter, projection: &Projection, overlay: &Overlay<'_>) {
-    let color = PATH_COLOR;
-    for path in &overlay.paths {
+    let compared = overlay.compared_paths.iter().map(|(c, p)| (*c, p));
+    let own = overlay.paths.iter().map(|p| (PATH_COLOR, p));
+    for (color, path) in compared.chain(own) {
         let points: Vec<egui::Pos2> = path
             .iter()
             .filter_map(|p| projection.to_screen(p.as_vec3()))

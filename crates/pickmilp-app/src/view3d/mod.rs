@@ -94,6 +94,8 @@ pub struct Overlay<'a> {
     pub frame: Option<Frame>,
     /// Each gripper's path through the plan's steps.
     pub paths: Vec<Vec<DVec3>>,
+    /// The paths of the compared models' plans, each in its model's colour.
+    pub compared_paths: Vec<(egui::Color32, Vec<DVec3>)>,
     /// Boxes the formulation panel points at.
     pub highlight_items: Vec<Item>,
     /// Pair kinds whose regions the formulation panel points at.

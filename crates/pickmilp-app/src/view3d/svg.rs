@@ -94,9 +94,12 @@ pub fn view_svg(scene: &Scene, options: &ViewOptions, overlay: &Overlay<'_>, siz
     svg
 }
 
-/// Each gripper's path as a polyline with a dot at each step.
+/// Each gripper's path as a polyline with a dot at each step (the compared models' paths first,
+/// each in its model's colour).
 fn paths(svg: &mut String, projection: &Projection, overlay: &Overlay<'_>) {
-    for path in &overlay.paths {
+    let compared = overlay.compared_paths.iter().map(|(c, p)| (*c, p));
+    let own = overlay.paths.iter().map(|p| (PATH_COLOR, p));
+    for (color, path) in compared.chain(own) {
         let points: Vec<Vec2> = path
             .iter()
             .filter_map(|p| projection.to_screen(p.as_vec3()))
@@ -106,7 +109,7 @@ fn paths(svg: &mut String, projection: &Projection, overlay: &Overlay<'_>) {
             svg,
             r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="2"/>"#,
             points_attr(&points),
-            hex(PATH_COLOR)
+            hex(color)
         );
         for p in points {
             let _ = writeln!(
@@ -114,7 +117,7 @@ fn paths(svg: &mut String, projection: &Projection, overlay: &Overlay<'_>) {
                 r#"<circle cx="{:.2}" cy="{:.2}" r="2.5" fill="{}"/>"#,
                 p.x,
                 p.y,
-                hex(PATH_COLOR)
+                hex(color)
             );
         }
     }
@@ -165,6 +168,7 @@ mod tests {
             reason_items: vec![],
             formulation: None,
             frame: None,
+            compared_paths: vec![],
             paths: vec![vec![
                 glam::DVec3::new(0.1, 0.0, 0.2),
                 glam::DVec3::new(0.3, 0.0, 0.2),

@@ -1,0 +1,238 @@
+//! The Compare view: the paper's argument in one button. The scene on screen is solved with
+//! the Baseline, Hard and Hard+Soft (and, when asked, the Hard models as printed), one after
+//! another in the solve worker, with the panel's solver, fast mode and time limit; the table
+//! and the charts set their sizes, times and objectives side by side, each verified plan's
+//! paths are drawn in the 3D view in the model's colour, and any of them can be played.
+//!
+//! Each solve is exactly the one `pickmilp solve SCENE --model M [--printed-hard] [--plain]`
+//! makes (`SolveSettings::request`), so the numbers are the CLI's (the browser test checks
+//! it). A refused plan (the printed Hard model's) stays a rejected plan: listed with its
+//! verdict, inspectable in the rejected-plan mode, never played or shown as a plan.
+
+use eframe::egui;
+use pickmilp::{Model, Plan, Scene};
+
+use super::{PickApp, ShownPlan};
+use crate::solve::job::{JobEvent, JobRequest, SolveSettings};
+use crate::solve::runner::{Outcome, RunningSolve};
+
+/// One model of a comparison and, once its solve ended, what it gave.
+#[derive(Clone, Debug)]
+pub struct CompareEntry {
+    /// How it is solved.
+    pub settings: SolveSettings,
+    /// The outcome as the core returned it (a refused plan keeps its steps here, for the
+    /// rejected-plan mode only), or why the solve did not end with one.
+    pub outcome: Option<Result<Plan, String>>,
+}
+
+impl CompareEntry {
+    /// The model's name in the table, e.g. `Hard (as printed)`.
+    pub fn label(&self) -> String {
+        model_label(self.settings.model, self.settings.printed_hard)
+    }
+
+    /// The outcome's plan if the verifier accepted it.
+    pub fn verified_plan(&self) -> Option<&Plan> {
+        match &self.outcome {
+            Some(Ok(plan)) if plan.verified => Some(plan),
+            _ => None,
+        }
+    }
+}
+
+/// The table's name of a model.
+pub fn model_label(model: Model, printed: bool) -> String {
+    let name = match model {
+        Model::Baseline => "Baseline",
+        Model::Hard => "Hard",
+        Model::HardSoft => "Hard+Soft",
+    };
+    if printed && model != Model::Baseline {
+        format!("{name} (as printed)")
+    } else {
+        name.to_string()
+    }
+}
+
+/// A comparison of the models on one scene.
+#[derive(Clone, Debug)]
+pub struct Comparison {
+    /// The scene compared (an edit makes the comparison stale, as it does a plan).
+    pub scene: Scene,
+    /// The models, in the order they are solved.
+    pub entries: Vec<CompareEntry>,
+    /// The entry being solved.
+    pub running: Option<usize>,
+    /// Whether the user cancelled it (the entries not solved stay empty).
+    pub cancelled: bool,
+}
+
+impl Comparison {
+    /// The models to compare with `base`'s solver, fast mode and time limit: the three
+    /// models as this project builds them, then, if `printed`, the Hard models as printed.
+    pub fn new(scene: Scene, base: &SolveSettings, printed: bool) -> Comparison {
+        let mut kinds = vec![
+            (Model::Baseline, false),
+            (Model::Hard, false),
+            (Model::HardSoft, false),
+        ];
+        if printed {
+            kinds.extend([(Model::Hard, true), (Model::HardSoft, true)]);
+        }
+        let entries = kinds
+            .into_iter()
+            .map(|(model, printed_hard)| CompareEntry {
+                settings: SolveSettings {
+                    model,
+                    printed_hard,
+                    report_presolved_size: true,
+                    ..base.clone()
+                },
+                outcome: None,
+            })
+            .collect();
+        Comparison {
+            scene,
+            entries,
+            running: None,
+            cancelled: false,
+        }
+    }
+
+    /// Whether every entry has its outcome, or the comparison was cancelled.
+    pub fn is_done(&self) -> bool {
+        self.running.is_none()
+            && (self.cancelled || self.entries.iter().all(|e| e.outcome.is_some()))
+    }
+}
+
+impl PickApp {
+    /// Starts comparing the models on the working scene (the Compare tab and the JS API).
+    pub fn start_comparison(&mut self, ctx: &egui::Context, printed: bool) -> Result<(), String> {
+        if self.rt.solve.is_some() {
+            return Err("a solve is already running".into());
+        }
+        self.revalidate();
+        if let Some(e) = &self.rt.error {
+            return Err(format!("the scene is invalid: {e}"));
+        }
+        self.rt.comparison = Some(Comparison::new(self.scene.clone(), &self.settings, printed));
+        self.next_comparison_solve(ctx)
+    }
+
+    /// The comparison of the scene on screen, if there is one.
+    pub fn comparison(&self) -> Option<&Comparison> {
+        self.rt
+            .comparison
+            .as_ref()
+            .filter(|c| c.scene == self.scene)
+    }
+
+    /// Starts the first entry without an outcome; ends the comparison when there is none.
+    fn next_comparison_solve(&mut self, ctx: &egui::Context) -> Result<(), String> {
+        let Some(c) = &mut self.rt.comparison else {
+            return Ok(());
+        };
+        let Some(i) = (!c.cancelled)
+            .then(|| c.entries.iter().position(|e| e.outcome.is_none()))
+            .flatten()
+        else {
+            c.running = None;
+            let text = format!(
+                "comparison done: {} models solved",
+                c.entries.iter().filter(|e| e.outcome.is_some()).count()
+            );
+            self.notify(text, false);
+            return Ok(());
+        };
+        let request = JobRequest {
+            scene_json: c.scene.to_json(),
+            settings: c.entries[i].settings.clone(),
+        };
+        let scene = c.scene.clone();
+        match RunningSolve::start(ctx, request, &mut self.rt.workers) {
+            Ok(run) => {
+                c.running = Some(i);
+                self.rt.solve = Some((run, scene));
+                Ok(())
+            }
+            Err(e) => {
+                c.running = None;
+                c.entries[i].outcome = Some(Err(e.clone()));
+                Err(e)
+            }
+        }
+    }
+
+    /// Whether the running solve belongs to the comparison.
+    pub(super) fn comparing(&self) -> bool {
+        self.rt
+            .comparison
+            .as_ref()
+            .is_some_and(|c| c.running.is_some())
+    }
+
+    /// The end of one of the comparison's solves: its outcome is kept and the next starts.
+    pub(super) fn end_comparison_solve(&mut self, ctx: &egui::Context, outcome: Outcome) {
+        let Some(c) = &mut self.rt.comparison else {
+            return;
+        };
+        let Some(i) = c.running.take() else {
+            return;
+        };
+        let result = match outcome {
+            Outcome::Finished(JobEvent::Done { plan }) => Ok(*plan),
+            Outcome::Finished(JobEvent::Failed { message }) => Err(message),
+            Outcome::Finished(JobEvent::Progress(_) | JobEvent::Incumbent { .. })
+            | Outcome::Cancelled => {
+                c.cancelled = true;
+                Err("cancelled".to_string())
+            }
+        };
+        if matches!(&result, Ok(plan) if plan.status == pickmilp::SolveStatus::Cancelled) {
+            c.cancelled = true;
+        }
+        c.entries[i].outcome = Some(result);
+        if let Err(e) = self.next_comparison_solve(ctx) {
+            self.notify(format!("the comparison stopped: {e}"), true);
+        }
+    }
+
+    /// Plays entry `i`'s verified plan: it becomes the plan on screen (the timeline's switch
+    /// between the models). Returns whether it had one.
+    pub fn show_compared(&mut self, i: usize) -> bool {
+        let Some(c) = self.comparison() else {
+            return false;
+        };
+        let Some(plan) = c.entries.get(i).and_then(CompareEntry::verified_plan) else {
+            return false;
+        };
+        self.shown = Some(ShownPlan {
+            plan: plan.clone(),
+            scene: c.scene.clone(),
+            search: Vec::new(),
+        });
+        self.rt.inspecting = false;
+        self.playback.t_secs = 0.0;
+        self.playback.playing = true;
+        true
+    }
+
+    /// Inspects entry `i`'s refused plan in the rejected-plan mode.
+    pub fn inspect_compared(&mut self, i: usize) -> bool {
+        let Some(plan) = self
+            .comparison()
+            .and_then(|c| c.entries.get(i))
+            .and_then(|e| match &e.outcome {
+                Some(Ok(plan)) if !plan.verified && !plan.steps.is_empty() => Some(plan.clone()),
+                _ => None,
+            })
+        else {
+            return false;
+        };
+        let scene = self.scene.clone();
+        self.keep_rejected(&plan, &scene);
+        self.set_inspecting(true)
+    }
+}
