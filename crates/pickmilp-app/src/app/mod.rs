@@ -27,12 +27,12 @@ mod rejected;
 mod shortcuts;
 mod solve_flow;
 
-pub use compare::{CompareEntry, Comparison};
 pub use import::default_scene;
 pub use rejected::RejectedPlan;
 
 use crate::document::files::Files;
 use crate::document::{History, Item};
+use crate::solve::compare::Comparison;
 use crate::solve::job::{self, SolveSettings};
 use crate::solve::runner::{RunningSolve, WorkerPool};
 use crate::ui::timeline::{self, Playback};

@@ -4,7 +4,7 @@
 use eframe::egui::{self, Color32, RichText};
 use pickmilp::Plan;
 
-use crate::app::{CompareEntry, Comparison};
+use crate::solve::compare::{CompareEntry, Comparison};
 
 /// One colour per model of a comparison, in its order (table swatch, bars, paths in 3D).
 pub const MODEL_COLORS: [Color32; 5] = [
