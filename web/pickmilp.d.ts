@@ -73,6 +73,26 @@ export interface PickmilpProgress {
   nodes: number | null;
 }
 
+/** One model's row of `compare()`: the outcome's numbers, or why the solve did not run. */
+export interface PickmilpCompareRow {
+  model: 'baseline' | 'hard' | 'hard-soft';
+  printedHard: boolean;
+  label: string;
+  status?: string;
+  verified?: boolean;
+  binaries?: number;
+  rows?: number;
+  binariesPresolved?: number | null;
+  nodes?: number | null;
+  lpIterations?: number | null;
+  seconds?: number;
+  jTime?: number | null;
+  jDist?: number | null;
+  jRoute?: number | null;
+  objective?: number | null;
+  error?: string;
+}
+
 /** One thing the verifier found wrong with a refused plan. */
 export interface PickmilpViolation {
   /** The step (the first of the segment, for a collision), or null. */
@@ -111,6 +131,8 @@ export interface PickmilpApi {
   on(event: 'plan', listener: (plan: PickmilpPlan) => void): void;
   /** Removes a listener added with `on`. */
   off(event: 'progress' | 'plan', listener: (value: never) => void): void;
+  /** Solves the scene with every model in turn (and the Hard models as printed with `printedHard: true`); resolves with one row per model. */
+  compare(options?: Omit<PickmilpSolveOptions, 'model'>): Promise<PickmilpCompareRow[]>;
   /** The rejected plan of the scene on screen (the last solve returned a plan the verifier refused), or null. */
   rejection(): PickmilpRejection | null;
   /** Starts (true, the default) or ends the rejected-plan mode at the next frame; whether there is a rejected plan to inspect. */

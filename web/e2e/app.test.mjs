@@ -7,11 +7,14 @@
 // scene), the page keeps animating while a long solve runs in the worker, a malformed scene
 // throws without killing the page,
 // a reload restores the work and share links open their scene, and examples/embed.html drives
-// the app from a page of its own. Screenshots go to OUT for a human to look at.
+// the app from a page of its own; the printed Hard model's refused plan is inspectable but
+// never handed out, and compare()'s numbers equal the CLI's (PICKMILP_CLI, by default
+// target/debug/pickmilp). Screenshots go to OUT for a human to look at.
 //
 // usage: node web/e2e/app.test.mjs DIST OUT [SCENE...]
 
 import { readFile, mkdir, writeFile } from 'node:fs/promises';
+import { spawnSync } from 'node:child_process';
 import { join, resolve } from 'node:path';
 import { PNG } from 'pngjs';
 import { serve, launch, openApp } from './browser.mjs';
@@ -207,6 +210,34 @@ try {
   await page.evaluate(() => window.pickmilp.off('plan', window.heardPlan));
   await page.screenshot({ path: join(out, 'rejected-plan.png') });
   await page.evaluate(() => window.pickmilp.inspectRejected(false));
+
+  // The Compare view through compare(): the three models and the printed Hard models in turn,
+  // each row's numbers those of the CLI's solve of the same scene (native HiGHS, the same
+  // model as built: sizes equal, the same verdict and the same J_time).
+  const rows = await page.evaluate(async () => window.pickmilp.compare({ solver: 'highs-wasm', printedHard: true, timeLimitSecs: 60 }));
+  check(Array.isArray(rows) && rows.map((r) => r.label).join(',') === 'Baseline,Hard,Hard+Soft,Hard (as printed),Hard+Soft (as printed)',
+    `compare() solves the five models in turn (${(rows || []).map((r) => r.label).join(', ')})`);
+  const cli = process.env.PICKMILP_CLI || join(root, 'target/debug/pickmilp');
+  const liftFile = join(root, 'assets/scenes/lift-through.json');
+  const mismatches = [];
+  for (const row of rows || []) {
+    const planFile = join(out, `compare-${row.model}${row.printedHard ? '-printed' : ''}.json`);
+    const args = ['solve', liftFile, '--model', row.model, '--solver', 'highs', '--time-limit', '60', '--out', planFile];
+    if (row.printedHard) args.push('--printed-hard');
+    const ran = spawnSync(cli, args, { encoding: 'utf8' });
+    if (ran.error) { mismatches.push(`${row.label}: cannot run ${cli}: ${ran.error.message}`); continue; }
+    if (ran.status === 5) {
+      if (row.verified !== false) mismatches.push(`${row.label}: the CLI refused the plan, the app did not`);
+      continue;
+    }
+    if (ran.status !== 0) { mismatches.push(`${row.label}: the CLI exited ${ran.status}`); continue; }
+    const plan = JSON.parse(await readFile(planFile, 'utf8'));
+    const same = plan.stats.binaries === row.binaries && plan.stats.constraints === row.rows
+      && plan.verified === row.verified && Math.abs(plan.j_time - row.jTime) < 1e-6;
+    if (!same) mismatches.push(`${row.label}: app ${row.binaries}/${row.rows}/${row.jTime}, CLI ${plan.stats.binaries}/${plan.stats.constraints}/${plan.j_time}`);
+  }
+  check((rows || []).length === 5 && mismatches.length === 0, `the comparison's numbers are the CLI's (${mismatches.join('; ') || 'binaries, rows, verdict and J_time of every model'})`);
+  await page.screenshot({ path: join(out, 'compare.png') });
 
   // HiGHS in WebAssembly, the browser's default solver, on the default two-delivery scene.
   const wall = await readFile(join(root, 'assets/scenes/two-deliveries-wall.json'), 'utf8');

@@ -148,9 +148,19 @@ pub fn e2e(dist: &str, corpus: &[String]) -> Result {
     if !has_program("chromium") {
         return Err("chromium is missing; run: sudo apt-get install -y chromium".into());
     }
+    // The browser test compares the Compare view's numbers with the CLI's.
+    run("cargo", &["build", "--quiet", "-p", "pickmilp-cli"])?;
     let mut args = vec!["web/e2e/app.test.mjs", dist, E2E_OUT];
     args.extend(corpus.iter().map(String::as_str));
-    run("node", &args)?;
+    eprintln!("+ node {}", args.join(" "));
+    let status = Command::new("node")
+        .args(&args)
+        .env("PICKMILP_CLI", "target/debug/pickmilp")
+        .status()
+        .map_err(|e| format!("cannot run node: {e}"))?;
+    if !status.success() {
+        return Err(format!("the browser test failed ({status})"));
+    }
     let shots = output("ls", &[E2E_OUT]).unwrap_or_default();
     eprintln!(
         "e2e: screenshots in {E2E_OUT}: {}",

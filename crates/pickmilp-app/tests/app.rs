@@ -78,6 +78,47 @@ fn three_deliveries_as_built() -> Harness<'static, PickApp> {
     h
 }
 
+/// A bundled scene's JSON.
+fn preset(name: &str) -> &'static str {
+    pickmilp::scene::presets::PRESETS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .expect("bundled")
+        .1
+}
+
+/// The app `h` on the preset lift-through (the printed Hard model lifts A through B), set to
+/// solve with HiGHS.
+fn lift_through(mut h: Harness<'static, PickApp>) -> Harness<'static, PickApp> {
+    h.state_mut()
+        .import(preset("lift-through"), "lift-through")
+        .expect("valid preset");
+    h.state_mut().settings.solver = SolverKind::Highs;
+    h.run_steps(2);
+    h
+}
+
+/// Opens the Compare tab, ticks the printed Hard models and presses "Compare the models".
+fn start_comparison_with_printed(h: &mut Harness<'_, PickApp>) {
+    h.get_by_label("Compare").click();
+    h.run_steps(2);
+    h.get_by_label("also the Hard models as printed (Eqs. 31–33)")
+        .click();
+    h.run_steps(1);
+    h.get_by_label("Compare the models").click();
+    h.run_steps(1);
+}
+
+/// Steps the app until its comparison has ended (five solves of a small scene).
+fn wait_for_comparison(h: &mut Harness<'_, PickApp>) {
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(300);
+    while !h.state().comparison().is_some_and(|c| c.is_done()) {
+        assert!(std::time::Instant::now() < deadline, "the comparison ends");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+        h.step();
+    }
+}
+
 /// Steps the app until its solve has ended, failing with `what` after `secs` seconds.
 fn wait_for_solve(h: &mut Harness<'_, PickApp>, secs: u64, what: &str) {
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(secs);
@@ -458,16 +499,7 @@ fn the_search_plot_shows_the_solvers_reports_and_stays_with_the_plan() {
 
 #[test]
 fn the_printed_hard_models_rejected_plan_can_be_inspected_but_never_played_or_exported() {
-    let mut h = harness();
-    let lift = pickmilp::scene::presets::PRESETS
-        .iter()
-        .find(|(n, _)| *n == "lift-through")
-        .expect("bundled")
-        .1;
-    h.state_mut()
-        .import(lift, "lift-through")
-        .expect("valid preset");
-    h.state_mut().settings.solver = SolverKind::Highs;
+    let mut h = lift_through(harness());
     h.state_mut().settings.model = pickmilp::Model::Hard;
     h.state_mut().settings.printed_hard = true;
     h.run_steps(2);
@@ -528,31 +560,10 @@ fn the_printed_hard_models_rejected_plan_can_be_inspected_but_never_played_or_ex
 
 #[test]
 fn compare_solves_every_model_in_turn_with_the_clis_numbers_and_plays_any_of_them() {
-    let mut h = harness();
-    let lift = pickmilp::scene::presets::PRESETS
-        .iter()
-        .find(|(n, _)| *n == "lift-through")
-        .expect("bundled")
-        .1;
-    h.state_mut()
-        .import(lift, "lift-through")
-        .expect("valid preset");
-    h.state_mut().settings.solver = SolverKind::Highs;
-    h.run_steps(2);
-    h.get_by_label("Compare").click();
-    h.run_steps(2);
-    h.get_by_label("also the Hard models as printed (Eqs. 31–33)")
-        .click();
-    h.run_steps(1);
-    h.get_by_label("Compare the models").click();
-    h.run_steps(1);
+    let mut h = lift_through(harness());
+    start_comparison_with_printed(&mut h);
     assert!(h.state().comparison().is_some_and(|c| c.running.is_some()));
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(300);
-    while !h.state().comparison().is_some_and(|c| c.is_done()) {
-        assert!(std::time::Instant::now() < deadline, "the comparison ends");
-        std::thread::sleep(std::time::Duration::from_millis(50));
-        h.step();
-    }
+    wait_for_comparison(&mut h);
     h.run_steps(2);
     let c = h.state().comparison().expect("kept").clone();
     let labels: Vec<String> = c.entries.iter().map(|e| e.label()).collect();
@@ -701,27 +712,9 @@ fn screenshots_of_every_view_show_what_each_view_is_about() {
         .save(dir.join("formulation.png"))
         .expect("written");
 
-    let lift = pickmilp::scene::presets::PRESETS
-        .iter()
-        .find(|(n, _)| *n == "lift-through")
-        .expect("bundled")
-        .1;
-    h.state_mut()
-        .import(lift, "lift-through")
-        .expect("valid preset");
-    h.get_by_label("Compare").click();
-    h.run_steps(2);
-    h.get_by_label("also the Hard models as printed (Eqs. 31–33)")
-        .click();
-    h.run_steps(1);
-    h.get_by_label("Compare the models").click();
-    h.run_steps(1);
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(300);
-    while !h.state().comparison().is_some_and(|c| c.is_done()) {
-        assert!(std::time::Instant::now() < deadline, "the comparison ends");
-        std::thread::sleep(std::time::Duration::from_millis(50));
-        h.step();
-    }
+    let mut h = lift_through(h);
+    start_comparison_with_printed(&mut h);
+    wait_for_comparison(&mut h);
     h.run_steps(3);
     let compare_view = h.render().expect("renders");
     compare_view.save(dir.join("compare.png")).expect("written");

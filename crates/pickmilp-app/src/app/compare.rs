@@ -19,6 +19,17 @@ use crate::solve::runner::{Outcome, RunningSolve};
 impl PickApp {
     /// Starts comparing the models on the working scene (the Compare tab and the JS API).
     pub fn start_comparison(&mut self, ctx: &egui::Context, printed: bool) -> Result<(), String> {
+        self.start_comparison_with(ctx, self.settings.clone(), printed)
+    }
+
+    /// Starts comparing the models on the working scene with `base`'s solver, fast mode and
+    /// time limit (the JS API's `compare()` brings its own).
+    pub fn start_comparison_with(
+        &mut self,
+        ctx: &egui::Context,
+        base: crate::solve::job::SolveSettings,
+        printed: bool,
+    ) -> Result<(), String> {
         if self.rt.solve.is_some() {
             return Err("a solve is already running".into());
         }
@@ -26,7 +37,7 @@ impl PickApp {
         if let Some(e) = &self.rt.error {
             return Err(format!("the scene is invalid: {e}"));
         }
-        self.rt.comparison = Some(Comparison::new(self.scene.clone(), &self.settings, printed));
+        self.rt.comparison = Some(Comparison::new(self.scene.clone(), &base, printed));
         self.next_comparison_solve(ctx)
     }
 

@@ -1,7 +1,7 @@
 //! The JS API on `window.pickmilp`: `version`, `loadScene(scene)` (JSON text or an object),
 //! `scene()` / `sceneObject()`, `solve(opts)` (a promise of the plan's JSON), `cancel()`,
 //! `plan()` / `planObject()`, `on(event, listener)` / `off(event, listener)` for `progress` and
-//! `plan` events, `rejection()` / `inspectRejected(on)` (the rejected-plan mode: the verifier's
+//! `plan` events, `compare(opts)` (a promise of the Compare tab's rows), `rejection()` / `inspectRejected(on)` (the rejected-plan mode: the verifier's
 //! reasons only, never the refused trajectory), and `frameCount()`; documented for course pages in `docs/js-api.md`, typed in
 //! `web/pickmilp.d.ts`. Scenes and plans cross as JSON text everywhere, and as objects from the
 //! `*Object` functions and in the events' payloads.
@@ -27,6 +27,12 @@ enum Command {
     Load(String),
     Cancel,
     Inspect(bool),
+    Compare {
+        settings: SolveSettings,
+        printed: bool,
+        resolve: js_sys::Function,
+        reject: js_sys::Function,
+    },
     Solve {
         settings: SolveSettings,
         resolve: js_sys::Function,
@@ -53,6 +59,8 @@ struct Shared {
     /// `rejection()`: the rejected plan of the scene on screen, as JSON (its reasons, not its
     /// steps), or none.
     rejection_json: Option<String>,
+    /// The promise of a running `compare()`.
+    compare_waiting: Option<(js_sys::Function, js_sys::Function)>,
 }
 
 /// The events `on(event, listener)` knows.
@@ -86,6 +94,17 @@ pub(super) fn before_frame(app: &mut PickApp, ctx: &egui::Context) {
             Command::Inspect(on) => {
                 app.set_inspecting(on);
             }
+            Command::Compare {
+                settings,
+                printed,
+                resolve,
+                reject,
+            } => match app.start_comparison_with(ctx, settings, printed) {
+                Ok(()) => SHARED.with(|s| s.borrow_mut().compare_waiting = Some((resolve, reject))),
+                Err(e) => {
+                    let _ = reject.call1(&JsValue::NULL, &js_error(&format!("compare: {e}")));
+                }
+            },
             Command::Solve {
                 settings,
                 resolve,
@@ -125,6 +144,11 @@ pub(super) fn after_frame(app: &mut PickApp) {
         }
         s.frames = app.rt.frames;
         s.rejection_json = rejection_json(app);
+        if let Some(c) = app.rt.comparison.as_ref().filter(|c| c.is_done()) {
+            if let Some((resolve, _)) = s.compare_waiting.take() {
+                let _ = resolve.call1(&JsValue::NULL, &parsed(&comparison_json(c)));
+            }
+        }
         tell_listeners(&mut s, app);
         for result in finished {
             let Some((resolve, reject)) = s.waiting.pop_front() else {
@@ -162,6 +186,38 @@ fn rejection_json(app: &PickApp) -> Option<String> {
         })
         .to_string(),
     )
+}
+
+/// A comparison's rows as `compare()` resolves with them: per model its name, whether it is
+/// the printed Hard model, and the outcome's status, verdict, sizes, effort, time and
+/// objectives (`error` instead when the solve did not run). Never a refused plan's steps.
+fn comparison_json(c: &crate::solve::compare::Comparison) -> String {
+    let rows: Vec<serde_json::Value> = c
+        .entries
+        .iter()
+        .map(|e| {
+            let head = (e.settings.model.name(), e.settings.printed_hard);
+            match &e.outcome {
+                Some(Ok(p)) => serde_json::json!({
+                    "model": head.0, "printedHard": head.1, "label": e.label(),
+                    "status": p.status.name(), "verified": p.verified,
+                    "binaries": p.stats.binaries, "rows": p.stats.constraints,
+                    "binariesPresolved": p.stats.binaries_presolved, "nodes": p.stats.nodes,
+                    "lpIterations": p.stats.lp_iterations, "seconds": p.stats.seconds,
+                    "jTime": p.j_time, "jDist": p.j_dist, "jRoute": p.j_route,
+                    "objective": p.objective,
+                }),
+                Some(Err(why)) => serde_json::json!({
+                    "model": head.0, "printedHard": head.1, "label": e.label(), "error": why,
+                }),
+                None => serde_json::json!({
+                    "model": head.0, "printedHard": head.1, "label": e.label(),
+                    "error": "not solved (cancelled)",
+                }),
+            }
+        })
+        .collect();
+    serde_json::Value::Array(rows).to_string()
 }
 
 /// JSON text as a JavaScript object (`null` if it does not parse, which our own JSON always does).
@@ -288,6 +344,7 @@ fn install(ctx: &egui::Context) -> Result<(), JsValue> {
     set("planObject", &plan_object_fn())?;
     set("on", &listener_fn(true))?;
     set("off", &listener_fn(false))?;
+    set("compare", &compare_fn(ctx))?;
     set("rejection", &rejection_fn())?;
     set("inspectRejected", &inspect_rejected_fn(ctx))?;
     set("frameCount", &frame_count_fn())?;
@@ -444,6 +501,62 @@ fn listener_fn(add: bool) -> JsValue {
         },
     )
     .into_js_value()
+}
+
+/// The options `compare(opts)` reads: those of `solve()` but the model (it solves them all).
+const COMPARE_OPTIONS: &[&str] = &["solver", "timeLimitSecs", "printedHard", "fast"];
+
+/// `compare(opts)`: a promise of the Compare tab's rows for the scene on screen, the three
+/// models (and with `printedHard: true` the Hard models as printed) solved one after another;
+/// options it cannot read reject at once.
+fn compare_fn(ctx: &egui::Context) -> JsValue {
+    let repaint = ctx.clone();
+    Closure::<dyn Fn(JsValue) -> js_sys::Promise>::new(move |opts: JsValue| {
+        let parsed = compare_settings(&opts);
+        let repaint = repaint.clone();
+        js_sys::Promise::new(&mut move |resolve, reject| match &parsed {
+            Ok((settings, printed)) => {
+                SHARED.with(|s| {
+                    s.borrow_mut().commands.push(Command::Compare {
+                        settings: settings.clone(),
+                        printed: *printed,
+                        resolve,
+                        reject,
+                    })
+                });
+                repaint.request_repaint();
+            }
+            Err(e) => {
+                let _ = reject.call1(&JsValue::NULL, &js_error(e));
+            }
+        })
+    })
+    .into_js_value()
+}
+
+/// The settings of `compare(opts)` and whether to add the printed Hard models.
+fn compare_settings(opts: &JsValue) -> Result<(SolveSettings, bool), String> {
+    if opts.is_object() {
+        for key in js_sys::Object::keys(&js_sys::Object::from(opts.clone())).iter() {
+            let key = key.as_string().unwrap_or_default();
+            if !COMPARE_OPTIONS.contains(&key.as_str()) {
+                return Err(format!(
+                    "compare(opts): unknown option '{key}' (the options are {})",
+                    COMPARE_OPTIONS.join(", ")
+                ));
+            }
+        }
+    }
+    let settings = settings_from(opts, &SolveSettings::default())
+        .map_err(|e| e.replacen("solve(opts)", "compare(opts)", 1))?;
+    let printed = settings.printed_hard;
+    Ok((
+        SolveSettings {
+            printed_hard: false,
+            ..settings
+        },
+        printed,
+    ))
 }
 
 /// `rejection()`: the rejected plan of the scene on screen (`{inspecting, violations}`), or

@@ -426,11 +426,15 @@ fn write_reductions(md: &mut String, group: &Group<'_>) -> Vec<figures::VersusPa
             .iter()
             .find(|p| p.deliveries == d && p.model == m)
             .map_or((None, None, None), |p| (p.binaries, p.time, p.iterations));
-        versus.push(figures::VersusPaper {
-            label: format!("{d}: {}", label(m, v)),
-            ours: ours.1,
-            paper: paper.1,
-        });
+        // The paper's claims are about the models as built: the main figure sets those side by
+        // side (the fast mode's times, hundreds of times shorter, are in the boxplots).
+        if v == "fixed" || v == "printed" {
+            versus.push(figures::VersusPaper {
+                label: format!("{d}: {}", label(m, v)),
+                ours: ours.1,
+                paper: paper.1,
+            });
+        }
         let p = |x: Option<f64>| fmt(x, 0) + if x.is_some() { " %" } else { "" };
         let _ = writeln!(
             md,
