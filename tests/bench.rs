@@ -255,6 +255,16 @@ const SHARD_RUN: &[&str] = &[
     "30",
 ];
 
+/// Asserts that a command exited 0, showing its errors otherwise.
+fn succeeded(o: &Output) {
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
 fn scripts() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scripts")
 }
@@ -333,22 +343,12 @@ fn the_gnu_parallel_recipe_merged_equals_a_single_run_and_the_slurm_script_runs_
     let mut args = vec!["2", out_s];
     args.extend_from_slice(SHARD_RUN);
     let o = script("parallel-bench.sh", &args, &[("PARALLEL_ARGS", "--jobs 2")]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    succeeded(&o);
     let single = out.join("single");
     let mut args = SHARD_RUN.to_vec();
     args.extend(["--out", single.to_str().unwrap_or_default()]);
     let o = pickmilp(&[&["bench"], args.as_slice()].concat());
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    succeeded(&o);
 
     let merged = out.join("merged");
     let expected = rows_without_timing(&single.join("results.csv"));
@@ -387,12 +387,7 @@ fn the_gnu_parallel_recipe_merged_equals_a_single_run_and_the_slurm_script_runs_
             ("SLURM_ARRAY_TASK_COUNT", "2"),
         ],
     );
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    succeeded(&o);
     assert_eq!(
         rows_without_timing(&slurm.join("shard-1/results.csv")),
         rows_without_timing(&out.join("shard-1/results.csv"))
@@ -457,12 +452,7 @@ fn the_gnu_parallel_recipe_merged_equals_a_single_run_and_the_slurm_script_runs_
         other.to_str().unwrap_or_default(),
     ]);
     let o = pickmilp(&[&["bench"], args.as_slice()].concat());
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    succeeded(&o);
     assert!(merge("m6", &[shard(0), other]).contains("different settings (seed: 1 → 2)"));
     // A shard directory is not resumed with another shard or other settings.
     let shard_1 = shard(1);
