@@ -400,8 +400,8 @@ mod tests {
                 );
             }
         }
-        // The split is a function of the keys: the same on every machine. These are the
-        // hash's own values (FNV-1a of the key), checked once by hand.
+        // The split is a function of the keys, by a hash that is the same on every machine:
+        // these are FNV-1a's published 64-bit test vectors.
         assert_eq!(fnv1a(""), 0xcbf2_9ce4_8422_2325);
         assert_eq!(fnv1a("a"), 0xaf63_dc4c_8601_ec8c);
         // Every model turns up in both halves of a two-way split.
