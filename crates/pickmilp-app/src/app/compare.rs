@@ -30,13 +30,7 @@ impl PickApp {
         base: crate::solve::job::SolveSettings,
         printed: bool,
     ) -> Result<(), String> {
-        if self.rt.solve.is_some() {
-            return Err("a solve is already running".into());
-        }
-        self.revalidate();
-        if let Some(e) = &self.rt.error {
-            return Err(format!("the scene is invalid: {e}"));
-        }
+        self.can_solve(base.solver)?;
         self.rt.comparison = Some(Comparison::new(self.scene.clone(), &base, printed));
         self.next_comparison_solve(ctx)
     }

@@ -22,19 +22,7 @@ impl PickApp {
         ctx: &egui::Context,
         settings: SolveSettings,
     ) -> Result<(), String> {
-        if self.rt.solve.is_some() {
-            return Err("a solve is already running".into());
-        }
-        self.revalidate();
-        if let Some(e) = &self.rt.error {
-            return Err(format!("the scene is invalid: {e}"));
-        }
-        if !job::solver_available(settings.solver) {
-            return Err(format!(
-                "the solver {} is not part of this build",
-                settings.solver.name()
-            ));
-        }
+        self.can_solve(settings.solver)?;
         let scene = self.scene.clone();
         let request = JobRequest {
             scene_json: scene.to_json(),
@@ -44,6 +32,25 @@ impl PickApp {
         self.rt.solve = Some((run, scene));
         self.rt.rejected = None;
         self.rt.inspecting = false;
+        Ok(())
+    }
+
+    /// Whether a solve with `solver` can start now: none running, the working scene valid, the
+    /// backend part of this build (a single solve and a comparison alike).
+    pub(super) fn can_solve(&mut self, solver: pickmilp::SolverKind) -> Result<(), String> {
+        if self.rt.solve.is_some() {
+            return Err("a solve is already running".into());
+        }
+        self.revalidate();
+        if let Some(e) = &self.rt.error {
+            return Err(format!("the scene is invalid: {e}"));
+        }
+        if !job::solver_available(solver) {
+            return Err(format!(
+                "the solver {} is not part of this build",
+                solver.name()
+            ));
+        }
         Ok(())
     }
 

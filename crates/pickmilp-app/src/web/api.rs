@@ -402,24 +402,37 @@ fn solve_fn(ctx: &egui::Context) -> JsValue {
     Closure::<dyn Fn(JsValue) -> js_sys::Promise>::new(move |opts: JsValue| {
         // The documented defaults (`docs/js-api.md`), not whatever the panel shows.
         let parsed = settings_from(&opts, &SolveSettings::default());
-        let repaint = repaint.clone();
-        js_sys::Promise::new(&mut move |resolve, reject| match &parsed {
-            Ok(settings) => {
-                SHARED.with(|s| {
-                    s.borrow_mut().commands.push(Command::Solve {
-                        settings: settings.clone(),
-                        resolve,
-                        reject,
-                    })
-                });
-                repaint.request_repaint();
-            }
-            Err(e) => {
-                let _ = reject.call1(&JsValue::NULL, &js_error(e));
+        queued_promise(&parsed, &repaint, |settings, resolve, reject| {
+            Command::Solve {
+                settings,
+                resolve,
+                reject,
             }
         })
     })
     .into_js_value()
+}
+
+/// A promise whose command (made by `command` from `parsed`'s value and the promise's
+/// functions) is queued for the app's next frame, or that rejects at once with `parsed`'s error.
+fn queued_promise<T: Clone>(
+    parsed: &Result<T, String>,
+    repaint: &egui::Context,
+    command: impl Fn(T, js_sys::Function, js_sys::Function) -> Command,
+) -> js_sys::Promise {
+    js_sys::Promise::new(&mut |resolve, reject| match parsed {
+        Ok(value) => {
+            SHARED.with(|s| {
+                s.borrow_mut()
+                    .commands
+                    .push(command(value.clone(), resolve, reject))
+            });
+            repaint.request_repaint();
+        }
+        Err(e) => {
+            let _ = reject.call1(&JsValue::NULL, &js_error(e));
+        }
+    })
 }
 
 /// `cancel()`: stops the running solve, if any, at the app's next frame; its `solve()`
@@ -513,21 +526,12 @@ fn compare_fn(ctx: &egui::Context) -> JsValue {
     let repaint = ctx.clone();
     Closure::<dyn Fn(JsValue) -> js_sys::Promise>::new(move |opts: JsValue| {
         let parsed = compare_settings(&opts);
-        let repaint = repaint.clone();
-        js_sys::Promise::new(&mut move |resolve, reject| match &parsed {
-            Ok((settings, printed)) => {
-                SHARED.with(|s| {
-                    s.borrow_mut().commands.push(Command::Compare {
-                        settings: settings.clone(),
-                        printed: *printed,
-                        resolve,
-                        reject,
-                    })
-                });
-                repaint.request_repaint();
-            }
-            Err(e) => {
-                let _ = reject.call1(&JsValue::NULL, &js_error(e));
+        queued_promise(&parsed, &repaint, |(settings, printed), resolve, reject| {
+            Command::Compare {
+                settings,
+                printed,
+                resolve,
+                reject,
             }
         })
     })
