@@ -1,6 +1,6 @@
 // Browser end-to-end test of the web app, run by `cargo xtask test` (and `cargo xtask e2e`).
 //
-// Serves DIST (the trunk build) on a free port, opens it in Debian's Chromium through
+// Serves DIST (the web build) on a free port, opens it in Debian's Chromium through
 // playwright-core (never a downloaded browser), and checks what a user and a course page rely
 // on: the page loads without console errors, the canvas is drawn, window.pickmilp loads a
 // scene and solves it to a verified plan (microlp, and HiGHS in WebAssembly on the default

@@ -1,4 +1,4 @@
-// Shared by the browser test and the browser benchmark: a static server for a trunk build and
+// Shared by the browser test and the browser benchmark: a static server for the web build and
 // Debian's Chromium through playwright-core (never a downloaded browser), fresh profile each run.
 
 import { createServer } from 'node:http';

@@ -8,7 +8,9 @@
 
 use std::process::{Command, ExitCode};
 
+mod bundle;
 mod layering;
+mod serve;
 mod web;
 
 /// Crates the core library must never depend on: it knows no UI.
@@ -41,13 +43,13 @@ fn main() -> ExitCode {
             .and_then(|()| web::serve()),
         Some("dist") => setup()
             .and_then(|()| web::setup())
-            .and_then(|()| web::build(true, "dist")),
+            .and_then(|()| bundle::build(true, "dist")),
         Some("layering") => check_layering(),
         Some("fuzz") => fuzz(&args[1..]),
         Some("differential") => differential(&args[1..]),
         Some("e2e") => setup()
             .and_then(|()| web::setup())
-            .and_then(|()| web::build(false, web::E2E_DIST))
+            .and_then(|()| bundle::build(false, web::E2E_DIST))
             .and_then(|()| web::e2e(web::E2E_DIST, &args[1..])),
         _ => {
             eprintln!("usage: cargo xtask <serve|dist|solve|test|e2e|differential|layering|fuzz|setup>\n  serve         build the web app and serve it on http://127.0.0.1:8080\n  dist          write the release web build to dist/\n  solve [ARGS]  install what is missing, then `pickmilp solve ARGS` (release build)\n  test          every check CI runs (fmt, clippy native and wasm32, layering, tests, browser test)\n  e2e [FILES]   the browser test alone (FILES: extra scenes to load through the JS API)\n  differential [CASES [SEED]]\n                the default mode against the model as built on CASES generated scenes\n                (default 1000, seed 1; release build); results and disagreements in\n                target/differential/\n  fuzz [SECS]   run each fuzz target for SECS seconds (default 60; nightly + cargo-fuzz)\n  layering      the core knows no UI crate, and each crate's modules keep their layers
@@ -351,7 +353,7 @@ fn test() -> Result {
     check_layering()?;
     run("cargo", &["test", "--workspace"])?;
     web::setup()?;
-    web::build(false, web::E2E_DIST)?;
+    bundle::build(false, web::E2E_DIST)?;
     web::e2e(web::E2E_DIST, &[])?;
     Ok(())
 }

@@ -1,4 +1,5 @@
-//! The app's entry point: a native window, or (built by trunk) the web page's canvas.
+//! The app's entry point: a native window, or (in the web build, `cargo xtask serve`) the web
+//! page's canvas.
 
 #[cfg(not(target_arch = "wasm32"))]
 fn main() -> eframe::Result {

@@ -198,7 +198,7 @@ mod imp {
 
     use crate::solve::job::{JobEvent, JobRequest};
 
-    /// Script trunk writes for the worker binary (`data-loader-shim`, no file hashes).
+    /// The script the web build writes to load the worker binary (`xtask/src/bundle.rs`).
     const WORKER_SCRIPT: &str = "./pickmilp-worker_loader.js";
 
     /// Messages from the worker, shared with its `onmessage` handler.

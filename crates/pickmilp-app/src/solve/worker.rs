@@ -1,8 +1,9 @@
 //! The browser's solve worker: receives a [`super::job::JobRequest`] as JSON, runs it with
 //! [`super::job::run`] and posts [`super::job::JobEvent`]s back as JSON, progress included.
-//! Built by trunk from `src/bin/worker.rs` as a Web Worker, so that the page keeps painting
-//! while the solver works. At start it loads HiGHS compiled to WebAssembly (`highs.js`, copied
-//! next to the page from npm's `highs`) for the `highs-wasm` solver; microlp needs nothing.
+//! Built from `src/bin/worker.rs` as a Web Worker (`xtask/src/bundle.rs`), so that the page
+//! keeps painting while the solver works. At start it loads HiGHS compiled to WebAssembly
+//! (`highs.js`, copied next to the page from npm's `highs`) for the `highs-wasm` solver;
+//! microlp needs nothing.
 
 /// The first message a worker posts: it is listening.
 pub const READY_MESSAGE: &str = "pickmilp-worker-ready";
