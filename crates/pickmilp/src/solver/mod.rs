@@ -384,7 +384,10 @@ const OBJECTIVE_MISMATCH: f64 = 1e-7;
 /// not have); it then prunes with that value and claims as optimal a start that is not. The
 /// symptom is always visible: the objective it reports is not the objective of the values it
 /// returns. When that happens the answer is dropped and the model solved again without the
-/// start, in the time that is left.
+/// start, in the time that is left; when too little is left for that (less than the first
+/// solve took to its first report, which is HiGHS's presolve: it does not stop for the time
+/// limit there, so a retry would only overrun it), the first solve's values are kept with
+/// their own objective and no claim of optimality.
 pub fn solve_checked(
     backend: &dyn MilpSolver,
     milp: &Milp,
@@ -392,7 +395,11 @@ pub fn solve_checked(
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<MilpSolution, SolverError> {
     let started = web_time::Instant::now();
-    let first = backend.solve(milp, options, progress)?;
+    let mut first_report_secs = None;
+    let first = backend.solve(milp, options, &mut |p| {
+        first_report_secs.get_or_insert(p.seconds);
+        progress(p);
+    })?;
     let misvalued = match (&first.values, first.objective, &options.mip_start) {
         (Some(x), Some(reported), Some(_)) if first.status.has_solution() => {
             let actual = milp.objective_value(x);
@@ -403,26 +410,61 @@ pub fn solve_checked(
     if !misvalued {
         return Ok(first);
     }
-    let elapsed = started.elapsed().as_secs_f64();
-    let retry_options = SolveOptions {
-        mip_start: None,
-        time_limit_secs: options
-            .time_limit_secs
-            .map(|limit| (limit - elapsed).max(MIN_RETRY_SECS)),
-        ..options.clone()
-    };
-    let mut retry = backend.solve(milp, &retry_options, progress)?;
-    retry.stats.seconds += elapsed;
-    retry.message = Some(format!(
-        "{} misvalued the MIP start (reported objective {:.9}, the start's is {:.9}) and was run again without it",
+    // The backend's own clock counts too: it may have started before ours.
+    let elapsed = started.elapsed().as_secs_f64().max(first.stats.seconds);
+    let remaining = options.time_limit_secs.map(|limit| limit - elapsed);
+    let needed = first_report_secs.unwrap_or(0.0).max(MIN_RETRY_SECS);
+    let misvalued_note = format!(
+        "{} misvalued the MIP start (reported objective {:.9}, the start's is {:.9})",
         backend.version(),
         first.objective.unwrap_or(f64::NAN),
-        first.values.as_ref().map_or(f64::NAN, |x| milp.objective_value(x)),
-    ));
+        first
+            .values
+            .as_ref()
+            .map_or(f64::NAN, |x| milp.objective_value(x)),
+    );
+    if let Some(left) = remaining.filter(|&left| left < needed) {
+        return Ok(distrusted(first, milp, elapsed, format!(
+            "{misvalued_note}; {:.2} s of the time limit were left, too few to solve again (its first report took {needed:.2} s), so this is its plan with its own objective, not proven optimal",
+            left.max(0.0)
+        )));
+    }
+    let retry_options = SolveOptions {
+        mip_start: None,
+        time_limit_secs: remaining,
+        ..options.clone()
+    };
+    let mut retry = backend.solve(milp, &retry_options, &mut |p| {
+        progress(&Progress {
+            seconds: p.seconds + elapsed,
+            ..*p
+        });
+    })?;
+    retry.stats.seconds += elapsed;
+    retry.message = Some(format!("{misvalued_note} and was run again without it"));
     Ok(retry)
 }
 
-/// The least time (s) a retry of [`solve_checked`] is given when the limit has nearly passed.
+/// A misvalued answer kept for want of time: its values (which the caller still checks
+/// against the rows), their own objective, and neither a claim of optimality nor a gap (the
+/// backend pruned with the wrong value).
+fn distrusted(first: MilpSolution, milp: &Milp, elapsed: f64, message: String) -> MilpSolution {
+    let objective = first.values.as_ref().map(|x| milp.objective_value(x));
+    MilpSolution {
+        status: SolveStatus::Feasible,
+        objective,
+        stats: SolveStats {
+            seconds: elapsed,
+            mip_gap: None,
+            ..first.stats
+        },
+        message: Some(message),
+        ..first
+    }
+}
+
+/// The least time (s) left of the limit for which [`solve_checked`] solves again after a
+/// misvalued start; with less, the first answer is kept without its claim.
 const MIN_RETRY_SECS: f64 = 0.1;
 
 /// Checks the options every backend shares (also for backends outside this crate).
@@ -454,8 +496,12 @@ mod tests {
     use crate::milp::{ColumnKind, Group, Sense};
 
     /// A backend that returns the MIP start it is given with a made-up objective, as HiGHS
-    /// did on a misvalued start, and solves honestly without one.
-    struct Misvaluing;
+    /// did on a misvalued start, and solves honestly without one. Its clock says
+    /// `claimed_secs` for the misvalued solve and `first_report_secs` for its first report.
+    struct Misvaluing {
+        claimed_secs: f64,
+        first_report_secs: f64,
+    }
 
     impl MilpSolver for Misvaluing {
         fn kind(&self) -> SolverKind {
@@ -470,15 +516,31 @@ mod tests {
             options: &SolveOptions,
             progress: &mut dyn FnMut(&Progress),
         ) -> Result<MilpSolution, SolverError> {
+            let report = |seconds| Progress {
+                seconds,
+                primal_bound: None,
+                dual_bound: None,
+                nodes: None,
+            };
             match &options.mip_start {
-                Some(start) => Ok(MilpSolution {
-                    status: SolveStatus::Optimal,
-                    values: Some(start.clone()),
-                    objective: Some(milp.objective_value(start) - 0.5),
-                    stats: SolveStats::for_model(milp),
-                    message: None,
-                }),
-                None => MicrolpSolver.solve(milp, options, progress),
+                Some(start) => {
+                    progress(&report(self.first_report_secs));
+                    Ok(MilpSolution {
+                        status: SolveStatus::Optimal,
+                        values: Some(start.clone()),
+                        objective: Some(milp.objective_value(start) - 0.5),
+                        stats: SolveStats {
+                            seconds: self.claimed_secs,
+                            mip_gap: Some(0.0),
+                            ..SolveStats::for_model(milp)
+                        },
+                        message: None,
+                    })
+                }
+                None => {
+                    progress(&report(0.0));
+                    MicrolpSolver.solve(milp, options, progress)
+                }
             }
         }
     }
@@ -514,10 +576,39 @@ mod tests {
             mip_start: Some(vec![1.0, 1.0]),
             ..SolveOptions::default()
         };
-        let solution = solve_checked(&Misvaluing, &milp, &options, &mut |_| {}).expect("runs");
+        let quick = Misvaluing {
+            claimed_secs: 5.0,
+            first_report_secs: 1.0,
+        };
+        let solution = solve_checked(&quick, &milp, &options, &mut |_| {}).expect("runs");
         assert_eq!(solution.status, SolveStatus::Optimal);
         assert_eq!(solution.objective, Some(1.0));
         assert!(solution.message.is_some_and(|m| m.contains("misvalued")));
+        // With a limit, the retry gets what is left, and its reports count from the start.
+        let limited = SolveOptions {
+            time_limit_secs: Some(10.0),
+            ..options.clone()
+        };
+        let mut reports = Vec::new();
+        let solution =
+            solve_checked(&quick, &milp, &limited, &mut |p| reports.push(p.seconds)).expect("runs");
+        assert_eq!(solution.status, SolveStatus::Optimal);
+        assert_eq!(reports.first(), Some(&1.0));
+        assert!(reports[1..].iter().all(|&s| s >= 5.0), "{reports:?}");
+        // Too little time left to solve again: the first values, their own objective, no
+        // claim of optimality, and the limit kept.
+        let late = Misvaluing {
+            claimed_secs: 9.5,
+            first_report_secs: 1.0,
+        };
+        let kept = solve_checked(&late, &milp, &limited, &mut |_| {}).expect("runs");
+        assert_eq!(kept.status, SolveStatus::Feasible);
+        assert_eq!(kept.values, Some(vec![1.0, 1.0]));
+        assert_eq!(kept.objective, Some(2.0));
+        assert_eq!(kept.stats.mip_gap, None);
+        assert!(kept
+            .message
+            .is_some_and(|m| m.contains("misvalued") && m.contains("too few to solve again")));
         // An honest answer is kept as it is.
         let honest = solve_checked(&MicrolpSolver, &milp, &options, &mut |_| {}).expect("runs");
         assert!(honest.message.is_none());
