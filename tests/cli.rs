@@ -225,6 +225,12 @@ fn infeasible_exits_3_and_time_limit_exits_4() {
     assert_eq!(code(&out), 0, "{}", stderr(&out));
     let written = std::fs::read_to_string(&plan).expect("written");
     assert!(written.contains("\"verified\": true"), "{written}");
+    // It says why it is not proven optimal, and never blames a time limit it was not given.
+    assert!(
+        stderr(&out).contains("not proven optimal") && !stderr(&out).contains("time limit"),
+        "{}",
+        stderr(&out)
+    );
 }
 
 #[test]

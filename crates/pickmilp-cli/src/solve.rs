@@ -225,8 +225,11 @@ fn summary(scene: &Scene, plan: &Plan) {
             plan.j_dist.map_or("?".into(), |o| format!("{o:.6}")),
             plan.j_route.map_or("?".into(), |o| format!("{o:.6}")),
         );
+        if let Some(message) = &plan.message {
+            eprintln!("note: {message}");
+        }
         if plan.status == SolveStatus::Feasible {
-            eprintln!("note: the time limit passed before optimality was proven; this plan is feasible, not proven optimal");
+            eprintln!("note: the solve stopped (at its time or node limit, or cancelled) before optimality was proven; this plan is feasible, not proven optimal");
         }
     }
 }
