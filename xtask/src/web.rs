@@ -45,20 +45,11 @@ pub fn e2e(dist: &str, corpus: &[String]) -> Result {
     if !has_program("chromium") {
         return Err("chromium is missing; run: sudo apt-get install -y chromium".into());
     }
-    // The browser test compares the Compare view's numbers with the CLI's. The `test` profile
-    // is the one `cargo test --workspace` has just built it with (same `target/debug/`), so in
-    // `cargo xtask test` this builds nothing; a dev build would compile HiGHS once more.
-    run(
-        "cargo",
-        &[
-            "build",
-            "--quiet",
-            "--profile",
-            "test",
-            "-p",
-            "pickmilp-cli",
-        ],
-    )?;
+    // The browser test compares the Compare view's numbers with the CLI's: the CLI the
+    // workspace's tests are built with (`target/debug/pickmilp`, the test profile). In `cargo
+    // xtask test` this builds nothing, as `cargo test --workspace` has just built it; `cargo
+    // build -p pickmilp-cli` would resolve other features and compile HiGHS once more.
+    run("cargo", &["test", "--workspace", "--no-run", "--quiet"])?;
     let mut args = vec!["web/e2e/app.test.mjs", dist, E2E_OUT];
     args.extend(corpus.iter().map(String::as_str));
     eprintln!("+ node {}", args.join(" "));
