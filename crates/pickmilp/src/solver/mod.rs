@@ -400,16 +400,18 @@ pub fn solve_checked(
         first_report_secs.get_or_insert(p.seconds);
         progress(p);
     })?;
+    // The objective of the returned values, when the backend reported another for them.
     let misvalued = match (&first.values, first.objective, &options.mip_start) {
         (Some(x), Some(reported), Some(_)) if first.status.has_solution() => {
             let actual = milp.objective_value(x);
-            (reported - actual).abs() > OBJECTIVE_MISMATCH * (1.0 + actual.abs())
+            ((reported - actual).abs() > OBJECTIVE_MISMATCH * (1.0 + actual.abs()))
+                .then_some(actual)
         }
-        _ => false,
+        _ => None,
     };
-    if !misvalued {
+    let Some(actual) = misvalued else {
         return Ok(first);
-    }
+    };
     // The backend's own clock counts too: it may have started before ours.
     let elapsed = started.elapsed().as_secs_f64().max(first.stats.seconds);
     let remaining = options.time_limit_secs.map(|limit| limit - elapsed);
@@ -418,13 +420,10 @@ pub fn solve_checked(
         "{} misvalued the MIP start (reported objective {:.9}, the start's is {:.9})",
         backend.version(),
         first.objective.unwrap_or(f64::NAN),
-        first
-            .values
-            .as_ref()
-            .map_or(f64::NAN, |x| milp.objective_value(x)),
+        actual,
     );
     if let Some(left) = remaining.filter(|&left| left < needed) {
-        return Ok(distrusted(first, milp, elapsed, format!(
+        return Ok(distrusted(first, actual, elapsed, format!(
             "{misvalued_note}; {:.2} s of the time limit were left, too few to solve again (its first report took {needed:.2} s), so this is its plan with its own objective, not proven optimal",
             left.max(0.0)
         )));
@@ -448,11 +447,10 @@ pub fn solve_checked(
 /// A misvalued answer kept for want of time: its values (which the caller still checks
 /// against the rows), their own objective, and neither a claim of optimality nor a gap (the
 /// backend pruned with the wrong value).
-fn distrusted(first: MilpSolution, milp: &Milp, elapsed: f64, message: String) -> MilpSolution {
-    let objective = first.values.as_ref().map(|x| milp.objective_value(x));
+fn distrusted(first: MilpSolution, actual: f64, elapsed: f64, message: String) -> MilpSolution {
     MilpSolution {
         status: SolveStatus::Feasible,
-        objective,
+        objective: Some(actual),
         stats: SolveStats {
             seconds: elapsed,
             mip_gap: None,
