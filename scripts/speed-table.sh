@@ -3,14 +3,17 @@
 # `pickmilp bench` (seed 1), then solves each instance alone, one at a time, in the default mode
 # (Hard, fast exact mode, HiGHS one thread) and writes one CSV row per solve.
 #
-# usage: scripts/speed-table.sh PICKMILP OUT_DIR [SOLVER]
+# usage: scripts/speed-table.sh PICKMILP OUT_DIR [SOLVER [ONLY]]
 #   PICKMILP  the release binary (cargo build --release -p pickmilp-cli: target/release/pickmilp)
 #   SOLVER    highs (default) or microlp
+#   ONLY      solve only the instances whose names match this extended regex (grep -E), say
+#             '^(d2-i00[0-9]|d3-i00[0-4]|g2-d2-i00[0-4])-' for microlp's table
 # Medians per family: see the end of this script's output (or OUT_DIR/times.csv).
 set -euo pipefail
 bin=${1:?usage: speed-table.sh PICKMILP OUT_DIR [SOLVER]}
 out=${2:?usage: speed-table.sh PICKMILP OUT_DIR [SOLVER]}
 solver=${3:-highs}
+only=${4:-}
 mkdir -p "$out/instances"
 
 # family: deliveries, instances, grippers, N_stp per delivery
@@ -30,6 +33,7 @@ csv="$out/times.csv"
 echo "instance,status,seconds,completion,objective" >"$csv"
 for scene in "$out"/instances/*.json; do
   name=$(basename "$scene" .json)
+  if [ -n "$only" ] && ! grep -qE "$only" <<<"$name"; then continue; fi
   case $name in d6*) limit=120 ;; *) limit=60 ;; esac
   log=$("$bin" solve "$scene" --solver "$solver" --time-limit "$limit" --threads 1 --out /dev/null 2>&1 || true)
   status=$(grep -o "status [a-z_]*" <<<"$log" | head -1 | cut -d' ' -f2)

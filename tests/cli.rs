@@ -211,10 +211,13 @@ fn infeasible_exits_3_and_time_limit_exits_4() {
     ]);
     assert_eq!(code(&out), 4, "{}", stderr(&out));
     assert!(stderr(&out).contains("node limit of 1"), "{}", stderr(&out));
-    // In the fast mode the verified constructive plan is never thrown away: exit 0.
+    // In the fast mode a verified plan is never thrown away: exit 0. (Over the default wall
+    // the schedules' bounds prove the start optimal before any solve; the tall wall's do not.)
     let plan = temp("start.json");
     let out = pickmilp(&[
         "solve",
+        "--preset",
+        "tall-wall",
         "--solver",
         "microlp",
         "--node-limit",

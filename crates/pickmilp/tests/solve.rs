@@ -243,6 +243,9 @@ fn a_limit_without_a_plan_is_reported_as_such_and_a_verified_start_is_kept() {
     let plan = solve(&scene, &request, &mut |_| {}).expect("runs");
     assert_eq!(plan.status, SolveStatus::NodeLimit);
     assert!(plan.steps.is_empty() && !plan.verified);
+    // One box: its one schedule is solved whole (over the wall the schedules' bounds prove the
+    // start optimal before any solve; see the next test).
+    let scene = load("one-delivery");
     for solver in [SolverKind::Highs, SolverKind::Microlp] {
         // In the fast mode the constructive start is a verified plan: it is the answer, not
         // "no plan" (status feasible, exit 0 in the CLI).
@@ -263,6 +266,29 @@ fn a_limit_without_a_plan_is_reported_as_such_and_a_verified_start_is_kept() {
         assert!(plan.verified && !plan.steps.is_empty(), "{solver:?}");
         assert_eq!(Some(&plan.steps), offered.first().map(|p| &p.steps));
     }
+}
+
+#[test]
+fn the_schedules_bounds_can_prove_the_start_optimal_without_a_solve() {
+    // Two boxes over the wall at a gap of 1e-4: the start completes at the bound, and each
+    // order's J_dist bound (the legs over the wall) comes within the gap of it, so no
+    // subproblem is solved. The answer is still the model's optimum within that gap.
+    let scene = load("two-deliveries-wall");
+    let fast = solve(&scene, &fast_request(1e-4, false), &mut |_| {}).expect("solves");
+    verified(&fast);
+    assert_eq!(fast.stats.nodes, Some(0), "no subproblem was solved");
+    let gap = fast.stats.mip_gap.expect("a gap");
+    assert!(gap > 0.0 && gap <= 1e-4, "{gap}");
+    let plain = run(&scene, Model::Hard, false, SolverKind::Highs, 1e-7);
+    let (a, b) = (
+        verified(&plain).objective.unwrap_or(f64::NAN),
+        fast.objective.unwrap_or(f64::NAN),
+    );
+    assert!(
+        b >= a - 1e-7 * a.abs() && b <= a + 1e-4 * a.abs(),
+        "plain {a} vs fast {b}"
+    );
+    assert_eq!(fast.completion_step, plain.completion_step);
 }
 
 /// A backend that runs the real one but throws its plan away, as a solver stopped before its

@@ -48,6 +48,7 @@ pub fn equation(group: Group) -> &'static str {
             "σ_j,k,t ≤ Σ_i θplc_i,j,t;  (16): ψ_j,t+1 − ψ_j,t + Σ_k σ_j,k,t+1 ≥ grasp ends"
         }
         Group::GraspCap => "Σ_i,t θpck_i,j,t ≤ max_grasps",
+        Group::DistanceBound => "Σ_t w_t ‖u_i,t‖₁ ≥ the schedule's bound on gripper i's J_dist",
         Group::Constant => "objective constant (export only)",
     }
 }
@@ -60,7 +61,7 @@ pub fn highlight(group: Group, scene: &Scene) -> (Vec<Item>, Vec<PairKind>) {
     let targets = || (0..scene.deliveries.len()).map(Item::Target);
     let obstacles = || (0..scene.obstacles.len()).map(Item::Obstacle);
     match group {
-        Group::Dynamics4 | Group::Speed27 => (grippers().collect(), vec![]),
+        Group::Dynamics4 | Group::Speed27 | Group::DistanceBound => (grippers().collect(), vec![]),
         Group::OneGripperPerDelivery5
         | Group::OneDeliveryPerGripper6
         | Group::Pick7

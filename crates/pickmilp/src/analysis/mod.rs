@@ -1,8 +1,9 @@
 //! Geometry and step counting, before any MILP: the collision-free regions of a pair, the
 //! reachable sets through them, the lower bounds on when things can happen and the schedules
-//! they allow, and whether any passage exists at all. Nothing here builds or reads a model.
+//! they allow, how far a path must go round the obstacles, and whether any passage exists at all. Nothing here builds or reads a model.
 
 pub mod bounds;
+pub mod detour;
 pub mod passage;
 pub mod reach;
 pub mod regions;

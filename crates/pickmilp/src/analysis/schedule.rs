@@ -10,6 +10,7 @@
 use glam::DVec3;
 
 use super::bounds::{Legs, Splits, StepBounds, SubsetBounds};
+use super::detour::{detours, Detours, Way};
 use crate::geometry::PROOF_SLACK_M;
 use crate::plan::{Action, PlanStep};
 use crate::scene::{grasp_offset_off, Scene};
@@ -219,65 +220,148 @@ impl StepBounds {
 }
 
 impl StepBounds {
-    /// A lower bound on J_dist (Eq. 29) of every plan that follows `schedule` when that
-    /// schedule is pinned at `horizon` (each gripper's legs at their bounds end exactly there,
-    /// so every pick and place step is known); `None` when it is not pinned.
+    /// Lower bounds on the plans that follow `schedule` and complete by `horizon`: the step
+    /// they complete at (J_time, Eq. 28, is at least it over N + 1) and each gripper's part of
+    /// their J_dist (Eq. 29); `None` without legs, or when the schedule does not fit. `held_chains` as for
+    /// [`super::bounds::step_bounds`].
     ///
-    /// Why it holds: at its pick and place steps a gripper is exactly over the delivery's start
-    /// and target (Eqs. 11–12), at t = 0 at its start. Between two such waypoints it moves at
-    /// most `v̄ Δt` per step on each axis, and J_dist's weights grow with t (α ≥ 0); so each
-    /// axis's distance costs at least what it costs covered as early as possible at top speed.
-    /// Obstacles only lengthen the way. Distances are shortened by the proof slack.
-    pub fn pinned_distance_bound(
+    /// Why they hold: each gripper's legs take at least their step bounds, so its k-th pick or
+    /// place is no earlier than the sum of the bounds before it and no later than the horizon
+    /// less the bounds after it, and a plan completes no earlier than its last place. At its
+    /// pick and place steps a gripper is exactly over the delivery's start and target (Eqs.
+    /// 11–12), at t = 0 at its start. Between two such waypoints it travels along each axis at
+    /// least the distance of one of the leg's alternatives ([`super::detour`]): its own box
+    /// around the obstacles (its path rows (22) hold in every model), and while it carries,
+    /// also the delivery's (with `held_chains`: the delivery's positions at its held steps
+    /// share regions), less the grasp margin at both ends (Eqs. 10–12: the gripper is the
+    /// margin higher at the pick and place steps than while it carries). An alternative that
+    /// the leg's steps cannot cover at top speed is no way this plan takes. It moves at most
+    /// `v̄ Δt` per step on each axis, and J_dist's weights never decrease with t (α ≥ 0); so
+    /// each axis's distance costs at least what it costs covered at top speed from the earliest
+    /// step the leg can begin: a plan that begins later or waits pays each unit of distance at
+    /// a step no earlier. Distances are shortened by the proof slack.
+    pub fn schedule_lower_bounds(
         &self,
         scene: &Scene,
         schedule: &Schedule,
         horizon: usize,
-    ) -> Option<f64> {
+        held_chains: bool,
+    ) -> Option<ScheduleBound> {
         let legs = self.legs.as_ref()?;
-        let mut total = 0.0;
+        let mut distance = vec![0.0; schedule.len()];
+        let mut completion = 0;
         for (i, order) in schedule.iter().enumerate() {
             if order.is_empty() {
                 continue;
             }
             let l = legs.get(i)?;
-            if l.sequence_end(order) != horizon {
+            let end = l.sequence_end(order);
+            if end > horizon {
                 return None;
             }
+            completion = completion.max(end);
             let ee = &scene.end_effectors[i];
             let over = |j: usize, p: DVec3| p + grasp_offset_off(ee, &scene.deliveries[j]);
-            let mut waypoints = vec![(0usize, ee.start)];
+            // Waypoints: earliest step, position, and the detours of the leg that ends there.
+            let mut waypoints = vec![(0usize, ee.start, Vec::new())];
             let mut t = 0;
+            let mut at = ee.start;
             for (k, &j) in order.iter().enumerate() {
                 t += if k == 0 {
                     l.first[j]
                 } else {
                     l.between[order[k - 1]][j]
                 };
-                waypoints.push((t, over(j, scene.deliveries[j].start)));
+                let (pick, place) = (
+                    over(j, scene.deliveries[j].start),
+                    over(j, scene.deliveries[j].target),
+                );
+                waypoints.push((t, pick, vec![detours(scene, ee.half_size(), (at, pick))]));
                 t += l.carry[j];
-                waypoints.push((t, over(j, scene.deliveries[j].target)));
+                let d = &scene.deliveries[j];
+                let mut carried = vec![detours(scene, ee.half_size(), (pick, place))];
+                if held_chains {
+                    carried.push(
+                        detours(scene, d.half_size(), (d.start, d.target)).shortened(d.margin),
+                    );
+                }
+                waypoints.push((t, place, carried));
+                at = place;
             }
             let step = ee.max_speed * scene.planning.dt;
             for w in waypoints.windows(2) {
-                let ((t0, a), (t1, b)) = (w[0], w[1]);
-                for axis in 0..3 {
-                    let distance = ((b[axis] - a[axis]).abs() - PROOF_SLACK_M).max(0.0);
-                    total += early_cost(scene, t0, t1, distance, step[axis]);
-                }
+                let (t0, t1) = (w[0].0, w[1].0);
+                let latest_end = horizon - (end - t1);
+                distance[i] += leg_cost(scene, &w[1].2, t0, latest_end - t0, step);
             }
         }
-        Some(total)
+        Some(ScheduleBound {
+            completion,
+            distance,
+        })
     }
 }
 
-/// The least J_dist (on one axis of one gripper) of covering `distance` between steps `t0` and
-/// `t1` at most `step` per step: at top speed from `t0`, the weights growing with t. Divided by
-/// Δt: J_dist weighs speeds.
-fn early_cost(scene: &Scene, t0: usize, t1: usize, distance: f64, step: f64) -> f64 {
+/// Lower bounds on the plans that follow one schedule ([`StepBounds::schedule_lower_bounds`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScheduleBound {
+    /// No plan completes before this step.
+    pub completion: usize,
+    /// Each gripper's part of J_dist (Eq. 29) is at least this.
+    pub distance: Vec<f64>,
+}
+
+impl ScheduleBound {
+    /// The bound on the objective J_time + J_dist (+ J_route ≥ 0) of a scene of `steps` = N.
+    pub fn objective(&self, steps: usize) -> f64 {
+        self.completion as f64 / (steps + 1) as f64 + self.distance.iter().sum::<f64>()
+    }
+}
+
+/// The least J_dist of one leg of one gripper that begins no earlier than step `t0` and takes
+/// at most `steps` steps of at most `step` per axis, over the alternatives of every one of its
+/// `detours` (each bounds alone; the straight way always holds).
+fn leg_cost(scene: &Scene, detours: &[Detours], t0: usize, steps: usize, step: DVec3) -> f64 {
+    let shortened = |w: &Way| w.shortened(DVec3::splat(PROOF_SLACK_M));
+    let fast = step + DVec3::splat(PROOF_SLACK_M);
+    let cost = |w: &Way| {
+        let w = shortened(w);
+        (0..3)
+            .map(|a| way_cost(scene, t0, w.axes[a], (step[a], fast[a])))
+            .sum::<f64>()
+    };
+    let reach = steps as f64 * fast;
+    let fits = |w: &&Way| shortened(w).total().cmple(reach).all();
+    let mut best = detours.first().map_or(0.0, |d| cost(&d.straight));
+    for set in detours.iter().flat_map(|d| &d.sets) {
+        // A set none of whose alternatives fits says the leg is impossible; that is for the
+        // step bounds to prove, not for a cost bound: it then bounds nothing.
+        if let Some(least) = set.iter().filter(fits).map(cost).reduce(f64::min) {
+            best = best.max(least);
+        }
+    }
+    best
+}
+
+/// The least J_dist (on one axis of one gripper) of a way `[out, back]` from step `t0` on: out
+/// at top speed from `t0`, back at top speed from the first step the way out can have been
+/// covered in (`fast`: the step's length with the proof slack, so that step comes no later).
+fn way_cost(scene: &Scene, t0: usize, [out, back]: [f64; 2], (step, fast): (f64, f64)) -> f64 {
+    let out_steps = if out > 0.0 && fast > 0.0 {
+        (out / fast).ceil() as usize
+    } else {
+        0
+    };
+    early_cost(scene, t0, out, step) + early_cost(scene, t0 + out_steps, back, step)
+}
+
+/// The least J_dist (on one axis of one gripper) of covering `distance` from step `t0` on, at
+/// most `step` per step: at top speed, the weights growing with t. Divided by Δt: J_dist weighs
+/// speeds. Motion past the scene's horizon N is not counted.
+fn early_cost(scene: &Scene, t0: usize, distance: f64, step: f64) -> f64 {
     let mut left = distance;
     let mut cost = 0.0;
-    for t in t0..t1 {
+    for t in t0..scene.steps() {
         if left <= 0.0 {
             break;
         }

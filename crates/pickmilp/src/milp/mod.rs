@@ -108,13 +108,16 @@ pub enum Group {
     BufferSetDown,
     /// Ours (buffer zones): a delivery is grasped at most `planning.max_grasps` times.
     GraspCap,
+    /// Ours (one schedule at a time): each gripper's part of J_dist is at least its schedule's
+    /// bound (`analysis::detour`); only in the subproblems of `pipeline::decompose`.
+    DistanceBound,
     /// The fixed column that carries the objective's constant in exported files.
     Constant,
 }
 
 impl Group {
     /// Every group, in equation order.
-    pub const ALL: [Group; 32] = [
+    pub const ALL: [Group; 33] = [
         Group::Dynamics4,
         Group::OneGripperPerDelivery5,
         Group::OneDeliveryPerGripper6,
@@ -146,6 +149,7 @@ impl Group {
         Group::BufferZone,
         Group::BufferSetDown,
         Group::GraspCap,
+        Group::DistanceBound,
         Group::Constant,
     ];
 
@@ -183,6 +187,7 @@ impl Group {
             Group::BufferZone => "buf-zone",
             Group::BufferSetDown => "buf-set",
             Group::GraspCap => "buf-cap",
+            Group::DistanceBound => "jdist-bound",
             Group::Constant => "const",
         }
     }
@@ -221,6 +226,7 @@ impl Group {
             Group::BufferZone => "bz",
             Group::BufferSetDown => "bs",
             Group::GraspCap => "bc",
+            Group::DistanceBound => "jb",
             Group::Constant => "const",
         }
     }
@@ -275,6 +281,9 @@ impl Group {
             }
             Group::BufferSetDown => "A set-down is the first step after a grasp.",
             Group::GraspCap => "A delivery is grasped at most max_grasps times.",
+            Group::DistanceBound => {
+                "A gripper travels at least its schedule's way round the obstacles."
+            }
             Group::Constant => "Carries the objective's constant term in exported files.",
         }
     }

@@ -16,8 +16,9 @@
 
 use web_time::Instant;
 
+use super::schedule_rows;
 use crate::analysis::bounds::StepBounds;
-use crate::analysis::schedule::{GraspWindow, Schedule};
+use crate::analysis::schedule::{GraspWindow, Schedule, ScheduleBound};
 use crate::formulation::{restricted, Formulation};
 use crate::scene::Scene;
 use crate::solver::{
@@ -64,7 +65,8 @@ struct Progressed {
     best: Option<(f64, Vec<f64>)>,
     /// Every subproblem ended proven (optimal, infeasible or cut off).
     complete: bool,
-    /// The largest gap of a subproblem that improved the incumbent.
+    /// The largest gap of a subproblem that improved the incumbent, or between the answer and
+    /// the bound of a group left unsolved.
     gap: f64,
     nodes: Option<u64>,
     iterations: Option<u64>,
@@ -72,7 +74,7 @@ struct Progressed {
     message: Option<String>,
 }
 
-/// Solves the problem one group of schedules at a time, the start's first, and returns the best
+/// Solves the problem one group of schedules at a time, the least bound first, and returns the best
 /// solution over all of them: `Optimal` when every group was solved, cut off or pruned by its
 /// bound, with the totals of every subproblem in its stats.
 pub fn solve(
@@ -83,8 +85,10 @@ pub fn solve(
 ) -> Result<MilpSolution, solver::SolverError> {
     let groups = ordered_groups(problem);
     let start = problem.start.map(|(_, x)| x);
+    let starter =
+        |schedule: &Schedule| schedule_rows::start(problem.scene, problem.formulation, schedule);
     solve_groups(
-        problem.formulation,
+        (problem.formulation, &starter),
         groups,
         start,
         backend,
@@ -93,10 +97,13 @@ pub fn solve(
     )
 }
 
-/// Solves each group's restricted model in turn (the start's first), each after the first with
+/// Builds a start for one schedule, if it can.
+type Starter<'a> = &'a dyn Fn(&Schedule) -> Option<Vec<f64>>;
+
+/// Solves each group's restricted model in turn (in [`sort_groups`]' order), each after the first with
 /// the incumbent as its cutoff, skipping the groups whose bound the incumbent meets.
 fn solve_groups(
-    f: &Formulation,
+    (f, starter): (&Formulation, Starter<'_>),
     groups: Vec<Group>,
     start: Option<&[f64]>,
     backend: &dyn MilpSolver,
@@ -114,12 +121,14 @@ fn solve_groups(
         message: None,
     };
     for group in groups {
-        // Exact within the gap: every plan of the group costs at least `group.lower`.
-        let beaten = state
-            .best
-            .as_ref()
-            .is_some_and(|(b, _)| group.lower >= b - options.mip_rel_gap * b.abs());
-        if beaten {
+        // Exact within the gap: every plan of the group costs at least `group.lower`; the
+        // gap this leaves is the answer's too.
+        let beaten = state.best.as_ref().and_then(|(b, _)| {
+            (group.lower >= b - options.mip_rel_gap * b.abs())
+                .then(|| ((b - group.lower) / b.abs().max(f64::MIN_POSITIVE)).max(0.0))
+        });
+        if let Some(gap) = beaten {
+            state.gap = state.gap.max(gap);
             continue;
         }
         let remaining = options
@@ -131,7 +140,7 @@ fn solve_groups(
         }
         let offset = started.elapsed().as_secs_f64();
         solve_group(
-            (f, start),
+            (f, start, starter),
             &group,
             backend,
             options,
@@ -145,7 +154,7 @@ fn solve_groups(
 
 /// Solves one group's restricted model with the incumbent as cutoff, and takes what it finds.
 fn solve_group(
-    (f, start): (&Formulation, Option<&[f64]>),
+    (f, start, starter): (&Formulation, Option<&[f64]>, Starter<'_>),
     group: &Group,
     backend: &dyn MilpSolver,
     options: &SolveOptions,
@@ -157,19 +166,25 @@ fn solve_group(
         state.complete = false;
         return Ok(());
     };
-    let milp = restricted(f, windows);
+    let mut milp = restricted(f, windows);
+    if let Some(parts) = &group.distance_lower {
+        schedule_rows::add_distance_bounds(f, parts, &mut milp);
+    }
+    let incumbent = state.best.as_ref().map(|(o, _)| *o);
     let own_start = start.filter(|_| group.has_start).map(<[f64]>::to_vec);
+    // A group of one schedule gets a start of its own where one is built and it beats the
+    // incumbent (a backend without heuristics, microlp, may otherwise search long for any plan).
+    let better_start = || {
+        let schedule = group.schedule.as_ref()?;
+        starter(schedule).filter(|x| incumbent.is_none_or(|b| f.milp.objective_value(x) < b))
+    };
+    let mip_start = own_start.clone().or_else(better_start);
     let sub_options = SolveOptions {
         time_limit_secs: remaining,
-        objective_cutoff: state
-            .best
-            .as_ref()
-            .filter(|_| own_start.is_none())
-            .map(|(objective, _)| *objective),
-        mip_start: own_start,
+        objective_cutoff: incumbent.filter(|_| own_start.is_none()),
+        mip_start,
         ..options.clone()
     };
-    let incumbent = state.best.as_ref().map(|(o, _)| *o);
     let solution = solver::solve_checked(backend, &milp, &sub_options, &mut |p| {
         progress(&Progress {
             seconds: offset + p.seconds,
@@ -249,30 +264,42 @@ fn finish(
     }
 }
 
-/// The groups of schedules, each with its bound: J_time of every plan that completes at the
-/// horizon plus the least pinned bound on J_dist of its members; the start's group first,
-/// then the most promising, so that the cutoff bites early.
+/// The groups of schedules, each with its bounds (the least over its members of J_time plus
+/// J_dist, and each gripper's least part of J_dist; [`StepBounds::schedule_lower_bounds`]), in
+/// [`sort_groups`]' order.
 fn ordered_groups(problem: &Problem<'_>) -> Vec<Group> {
     let f = problem.formulation;
-    let j_time = f.steps as f64 / (problem.scene.steps() + 1) as f64;
+    let n = problem.scene.steps();
+    let held_chains = f.options.ties_held_deliveries();
     let mut out: Vec<Group> = groups(problem.schedules)
         .into_iter()
         .map(|members| {
-            let lower = members
+            let member_bounds: Vec<Option<ScheduleBound>> = members
                 .iter()
                 .map(|s| {
                     problem
                         .bounds
-                        .pinned_distance_bound(problem.scene, s, f.steps)
-                        .map_or(f64::NEG_INFINITY, |d| j_time + d)
+                        .schedule_lower_bounds(problem.scene, s, f.steps, held_chains)
                 })
+                .collect();
+            let lower = member_bounds
+                .iter()
+                .map(|b| b.as_ref().map_or(f64::NEG_INFINITY, |b| b.objective(n)))
                 .fold(f64::INFINITY, f64::min);
+            // Each gripper's least part over the members (each bounds that gripper alone).
+            let distance_lower: Option<Vec<f64>> = member_bounds
+                .iter()
+                .map(|b| b.as_ref().map(|b| b.distance.clone()))
+                .reduce(|a, b| a.zip(b).map(|(a, b)| schedule_rows::least_parts(&a, &b)))
+                .flatten();
             let has_start = problem
                 .start
                 .is_some_and(|(first, _)| members.contains(&first));
             Group {
                 windows: group_windows(problem.bounds, &members, f.steps),
                 lower,
+                distance_lower,
+                schedule: (members.len() == 1).then(|| members[0].clone()),
                 has_start,
             }
         })
@@ -281,12 +308,14 @@ fn ordered_groups(problem: &Problem<'_>) -> Vec<Group> {
     out
 }
 
-/// The start's group first, then by bound.
+/// By bound, the least first (the group most likely to hold the optimum; once it is solved,
+/// the others' bounds meet its objective more often and they are never solved); among equal
+/// bounds the start's group first.
 fn sort_groups(groups: &mut [Group]) {
     groups.sort_by(|a, b| {
-        b.has_start
-            .cmp(&a.has_start)
-            .then(a.lower.total_cmp(&b.lower))
+        a.lower
+            .total_cmp(&b.lower)
+            .then(b.has_start.cmp(&a.has_start))
     });
 }
 
@@ -300,6 +329,10 @@ pub const MAX_SUBPROBLEMS: usize = 120;
 struct Group {
     windows: Option<Vec<Vec<GraspWindow>>>,
     lower: f64,
+    /// Lower bounds on each gripper's part of J_dist (Eq. 29) in the group's plans.
+    distance_lower: Option<Vec<f64>>,
+    /// The group's schedule when it has one alone.
+    schedule: Option<Schedule>,
     has_start: bool,
 }
 
@@ -394,6 +427,8 @@ pub fn solve_regrasp(
             Group {
                 windows: Some(vec![windows]),
                 lower,
+                distance_lower: None,
+                schedule: None,
                 has_start: start_key
                     .as_ref()
                     .is_some_and(|k| members.iter().any(|&m| keys[m] == *k)),
@@ -402,7 +437,15 @@ pub fn solve_regrasp(
         .collect();
     sort_groups(&mut groups);
     let values = start.map(|(_, x)| x);
-    solve_groups(formulation, groups, values, backend, options, progress).map(Some)
+    solve_groups(
+        (formulation, &|_: &Schedule| None),
+        groups,
+        values,
+        backend,
+        options,
+        progress,
+    )
+    .map(Some)
 }
 
 /// Gripper 0's releases in `steps`, in order: the delivery, and the zone it is set down in

@@ -230,7 +230,8 @@ pub fn judge(default: &Plan, plain: &Plan, gap: f64) -> Verdict {
 }
 
 /// Where a verified plan of `scene` breaks a lower bound of [`crate::analysis::bounds::step_bounds`]
-/// (empty: it breaks none). Every bound holds for every plan of the model, so a violation is a
+/// or of its own schedule
+/// ([`crate::analysis::bounds::StepBounds::schedule_lower_bounds`]) (empty: it breaks none). Every bound holds for every plan of the model, so a violation is a
 /// false bound, found without knowing the optimum.
 pub fn bound_violations(scene: &Scene, plan: &Plan, held_chains: bool) -> Vec<String> {
     let bounds = crate::analysis::bounds::step_bounds(scene, held_chains);
@@ -269,6 +270,26 @@ pub fn bound_violations(scene: &Scene, plan: &Plan, held_chains: bool) -> Vec<St
             }
         }
     }
+    // The bounds of the plan's own schedule (its completion, each gripper's J_dist) hold.
+    if let (Some(c), Some(_)) = (plan.completion_step, bounds.legs.as_ref()) {
+        let schedule = crate::analysis::schedule::schedule_of(scene, &plan.steps);
+        match bounds.schedule_lower_bounds(scene, &schedule, c, held_chains) {
+            None => out.push(format!(
+                "completes at {c}, before its schedule {schedule:?} can end"
+            )),
+            Some(b) => {
+                for (i, &bound) in b.distance.iter().enumerate() {
+                    let own = gripper_distance(scene, &plan.steps, i);
+                    if bound > own + DISTANCE_BOUND_TOLERANCE * own.max(bound) {
+                        out.push(format!(
+                            "{} travels J_dist {own:.9}, below its schedule's bound {bound:.9}",
+                            scene.end_effectors[i].name
+                        ));
+                    }
+                }
+            }
+        }
+    }
     // Every grasp lies inside its gripper's windows for the plan's own completion step.
     let windows = plan.completion_step.and_then(|c| {
         bounds
@@ -301,6 +322,20 @@ pub fn bound_violations(scene: &Scene, plan: &Plan, held_chains: bool) -> Vec<St
         }
     }
     out
+}
+
+/// Relative slack of the J_dist bound check: the plan's positions are a solver's, within its
+/// tolerances (about 1e-6 m on a way of a metre).
+const DISTANCE_BOUND_TOLERANCE: f64 = 1e-5;
+
+/// Gripper `i`'s part of J_dist (Eq. 29) in `steps`, as [`crate::plan::distance_term`] sums it.
+fn gripper_distance(scene: &Scene, steps: &[crate::plan::PlanStep], i: usize) -> f64 {
+    (0..scene.steps().min(steps.len().saturating_sub(1)))
+        .map(|t| {
+            let moved = steps[t + 1].end_effectors[i].position - steps[t].end_effectors[i].position;
+            scene.distance_weight(t) * moved.abs().element_sum() / scene.planning.dt
+        })
+        .sum()
 }
 
 fn reasons_text(plan: &Plan) -> String {

@@ -6,6 +6,7 @@
 pub mod decompose;
 pub mod differential;
 pub mod lexicographic;
+pub mod schedule_rows;
 
 use crate::analysis::bounds::{self, StepBounds};
 use crate::formulation::{self, Formulation, Model, ModelOptions};
@@ -264,7 +265,21 @@ fn run_solver(
             };
             match by_sequence {
                 Some(solution) => solution,
-                None => solver::solve_checked(backend, &formulation.milp, &options, progress)?,
+                None => {
+                    let bounded = request
+                        .constructive_start
+                        .then(|| {
+                            schedule_rows::with_distance_bounds(
+                                scene,
+                                step_bounds,
+                                &formulation,
+                                decompose::MAX_SCHEDULES,
+                            )
+                        })
+                        .flatten();
+                    let milp = bounded.as_ref().unwrap_or(&formulation.milp);
+                    solver::solve_checked(backend, milp, &options, progress)?
+                }
             }
         }
     };

@@ -53,7 +53,7 @@ impl MilpSolver for MicrolpSolver {
         validate_options(options)?;
         let mut stats = SolveStats::for_model(milp);
         let started = Instant::now();
-        let (problem, vars) = problem(milp);
+        let (problem, vars, constant) = problem(milp);
         let deadline = options
             .time_limit_secs
             .map(|s| started + Duration::from_secs_f64(s));
@@ -68,8 +68,10 @@ impl MilpSolver for MicrolpSolver {
         solve_options.node_limit = Some(slice_nodes(options, 0));
         solve_options.mip_gap = options.mip_rel_gap;
         if let Some(start) = options.mip_start.as_ref().filter(|s| s.len() == vars.len()) {
-            solve_options.warm_start =
-                Some(vars.iter().copied().zip(start.iter().copied()).collect());
+            let mut warm: Vec<(microlp::Variable, f64)> =
+                vars.iter().copied().zip(start.iter().copied()).collect();
+            warm.extend(constant.map(|c| (c, 1.0)));
+            solve_options.warm_start = Some(warm);
         }
         let mut outcome: SolveOutcome = match problem.solve_with(solve_options) {
             Ok(o) => o,
@@ -81,7 +83,7 @@ impl MilpSolver for MicrolpSolver {
             if outcome.solution().is_some() && stats.first_plan_seconds.is_none() {
                 stats.first_plan_seconds = Some(seconds);
             }
-            report(milp, &outcome, seconds, progress);
+            report(&outcome, seconds, progress);
             if let Some(status) = slice_end(&outcome, options, deadline.is_some_and(|d| now >= d)) {
                 break status;
             }
@@ -94,12 +96,17 @@ impl MilpSolver for MicrolpSolver {
                 Err(e) => return Ok(finish_error(stats, started, e)),
             };
         };
-        Ok(finish(milp, &vars, &outcome, status, stats, started))
+        Ok(finish(&vars, &outcome, status, stats, started))
     }
 }
 
-/// Our MILP as a microlp problem, with one variable per column.
-fn problem(milp: &Milp) -> (Problem, Vec<microlp::Variable>) {
+/// Our MILP as a microlp problem, with one variable per column, and one more fixed at 1 that
+/// carries the objective's constant (`None` when it is 0). Why: microlp has no objective
+/// offset, and its relative MIP gap divides by its own objective. Without the constant (J_time's
+/// (built + 1)/(N + 1), about 0.5) that objective is J_dist less the completion columns' part,
+/// about −0.03, and the gap of 1e-4 asked for would have been about 18 times tighter than
+/// HiGHS's, which is relative to the whole objective.
+fn problem(milp: &Milp) -> (Problem, Vec<microlp::Variable>, Option<microlp::Variable>) {
     let mut problem = Problem::new(OptimizationDirection::Minimize);
     let vars: Vec<microlp::Variable> =
         milp.columns
@@ -124,19 +131,19 @@ fn problem(milp: &Milp) -> (Problem, Vec<microlp::Variable>) {
         };
         problem.add_constraint(expr, op, row.rhs);
     }
-    (problem, vars)
+    let constant = (milp.objective_constant != 0.0)
+        .then(|| problem.add_var(milp.objective_constant, (1.0, 1.0)));
+    (problem, vars, constant)
 }
 
 /// Reports the incumbent, the bound and the nodes between two slices.
-fn report(milp: &Milp, outcome: &SolveOutcome, seconds: f64, progress: &mut dyn FnMut(&Progress)) {
+fn report(outcome: &SolveOutcome, seconds: f64, progress: &mut dyn FnMut(&Progress)) {
     let s = outcome.stats();
-    let incumbent = outcome
-        .solution()
-        .map(|sol| sol.objective() + milp.objective_constant);
+    let incumbent = outcome.solution().map(|sol| sol.objective());
     progress(&Progress {
         seconds,
         primal_bound: incumbent,
-        dual_bound: s.best_bound.map(|b| b + milp.objective_constant),
+        dual_bound: s.best_bound,
         nodes: Some(s.nodes_solved),
     });
 }
@@ -173,7 +180,6 @@ fn slice_end(
 
 /// The solution and the search's counts.
 fn finish(
-    milp: &Milp,
     vars: &[microlp::Variable],
     outcome: &SolveOutcome,
     status: SolveStatus,
@@ -198,7 +204,7 @@ fn finish(
     MilpSolution {
         status,
         values: Some(values),
-        objective: Some(solution.objective() + milp.objective_constant),
+        objective: Some(solution.objective()),
         stats,
         message: None,
     }
@@ -223,5 +229,69 @@ fn finish_error(mut stats: SolveStats, started: Instant, e: microlp::Error) -> M
             message: None,
         },
         other => MilpSolution::error(stats, format!("microlp: {other}")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::milp::Group;
+
+    #[test]
+    fn the_objectives_constant_is_counted_once_in_the_answer_and_the_reports() {
+        // min 100 + x + 0.5 y, x + y ≥ 1.5, x, y integer in [0, 2]: x = 1, y = 1 or y = 2,
+        // objective 101.
+        let mut milp = Milp::default();
+        let x = milp.add_column(
+            "x".into(),
+            0.0,
+            2.0,
+            ColumnKind::Binary,
+            Group::Completion26,
+        );
+        let y = milp.add_column(
+            "y".into(),
+            0.0,
+            2.0,
+            ColumnKind::Binary,
+            Group::Completion26,
+        );
+        milp.objective[x] = 1.0;
+        milp.objective[y] = 0.5;
+        milp.objective_constant = 100.0;
+        milp.add_row(
+            "r".into(),
+            Group::Completion26,
+            vec![(x, 1.0), (y, 1.0)],
+            Sense::Ge,
+            1.5,
+        );
+        let mut reports = Vec::new();
+        let options = SolveOptions {
+            mip_start: Some(vec![2.0, 0.0]),
+            ..SolveOptions::default()
+        };
+        let solution = MicrolpSolver
+            .solve(&milp, &options, &mut |p| reports.push(*p))
+            .expect("runs");
+        assert_eq!(solution.status, SolveStatus::Optimal);
+        let objective = solution.objective.expect("objective");
+        assert!((objective - 101.0).abs() < 1e-9, "{objective}");
+        let values = solution.values.expect("values");
+        assert_eq!(values.len(), 2, "one value per column of ours");
+        assert!((milp.objective_value(&values) - objective).abs() < 1e-9);
+        assert!(!reports.is_empty());
+        for p in &reports {
+            assert!(
+                p.primal_bound
+                    .is_none_or(|b| (101.0..=102.0 + 1e-9).contains(&b)),
+                "{p:?}"
+            );
+            assert!(
+                p.dual_bound
+                    .is_none_or(|b| (100.0..=101.0 + 1e-9).contains(&b)),
+                "{p:?}"
+            );
+        }
     }
 }

@@ -1,0 +1,223 @@
+//! How far a path must travel along each axis to get around the obstacles: the distances
+//! behind the J_dist bounds of a schedule ([`super::schedule`]).
+//!
+//! Why: a leg's straight per-axis distance misses the climb over a wall. Over the default wall
+//! the straight legs gave about 80 % of the optimal J_dist of two grippers and three
+//! deliveries, too little to rule out a schedule before solving it; the climb is most of the
+//! rest.
+//!
+//! How, for one obstacle: the moving centre may not enter the open box `E`, the obstacle
+//! widened by the moving box's half size (the Minkowski sum of [`super::regions`]). When a
+//! leg's two ends lie on opposite sides of `E` along an axis k, the path is continuous
+//! (consecutive positions share a region of the pair, so each segment is clear; Eqs. 22–25)
+//! and so at some moment strictly inside `E`'s slab along k; there it is outside `E` along one
+//! of the two other axes m, at or below `E`'s low face or at or above its high face, and inside
+//! the centre's range. It therefore travels along m at least from its start to that face and
+//! back to its end, and along every axis at least the straight distance. Each choice of (m,
+//! side) is an *alternative*; every path travels at least one alternative's distances on all
+//! three axes at once, and along m it travels out to the face before it travels back (a step
+//! moves along a straight segment, so no step does both: the way back begins only after the
+//! way out is covered). Each obstacle and separating axis gives one set of alternatives, and
+//! each set bounds alone. Proof slack: `E` is shrunk and the range widened by
+//! [`PROOF_SLACK_M`], so a position a solver's rounding puts a hair inside is never excluded.
+
+use glam::DVec3;
+
+use crate::geometry::{Aabb, PROOF_SLACK_M};
+use crate::scene::Scene;
+
+/// The distances (m) a path travels along each axis, in two parts: out, then back (the way
+/// back begins only once the way out is covered; 0 where an axis has one part).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Way {
+    /// `[out, back]` per axis.
+    pub axes: [[f64; 2]; 3],
+}
+
+impl Way {
+    /// One part per axis.
+    pub fn straight(d: DVec3) -> Way {
+        Way {
+            axes: [[d.x, 0.0], [d.y, 0.0], [d.z, 0.0]],
+        }
+    }
+
+    /// The whole distance along each axis.
+    pub fn total(&self) -> DVec3 {
+        DVec3::from_array(self.axes.map(|[out, back]| out + back))
+    }
+
+    /// Every part shortened by `by` (m per axis), never below zero; an axis of one part by
+    /// twice `by` (its two ends).
+    pub fn shortened(mut self, by: DVec3) -> Way {
+        for (a, [out, back]) in self.axes.iter_mut().enumerate() {
+            let by = by[a].abs();
+            if *back > 0.0 {
+                *out = (*out - by).max(0.0);
+                *back = (*back - by).max(0.0);
+            } else {
+                *out = (*out - 2.0 * by).max(0.0);
+            }
+        }
+        self
+    }
+}
+
+/// The ways every path of one leg travels at least.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Detours {
+    /// The straight way.
+    pub straight: Way,
+    /// Sets of alternatives: for every path and every set, some alternative of the set is at
+    /// most the path's way on every axis and part.
+    pub sets: Vec<Vec<Way>>,
+}
+
+impl Detours {
+    /// The ways of a path whose ends lie at most `by` (m per axis) from this one's, and that
+    /// stays within `by` of it in between: every part shortened by `by`
+    /// ([`Way::shortened`]).
+    pub fn shortened(mut self, by: DVec3) -> Detours {
+        self.straight = self.straight.shortened(by);
+        for alternative in self.sets.iter_mut().flatten() {
+            *alternative = alternative.shortened(by);
+        }
+        self
+    }
+}
+
+/// The detours of a box of half size `half` whose centre goes from `from` to `to` inside the
+/// workspace, around the scene's obstacles (see the module's doc).
+pub fn detours(scene: &Scene, half: DVec3, (from, to): (DVec3, DVec3)) -> Detours {
+    let range = Aabb {
+        min: scene.workspace.min + half - DVec3::splat(PROOF_SLACK_M),
+        max: scene.workspace.max - half + DVec3::splat(PROOF_SLACK_M),
+    };
+    let straight = Way::straight((to - from).abs());
+    let mut sets = Vec::new();
+    for o in &scene.obstacles {
+        let reach = half + 0.5 * o.size - DVec3::splat(PROOF_SLACK_M);
+        if reach.min_element() <= 0.0 {
+            continue;
+        }
+        let forbidden = Aabb::from_center_half(o.center, reach);
+        for k in 0..3 {
+            let separated =
+                |a: DVec3, b: DVec3| a[k] <= forbidden.min[k] && b[k] >= forbidden.max[k];
+            if !(separated(from, to) || separated(to, from)) {
+                continue;
+            }
+            let mut set = Vec::new();
+            for m in (0..3).filter(|&m| m != k) {
+                if range.min[m] <= forbidden.min[m] {
+                    let mut way = straight;
+                    way.axes[m] = via(from[m], to[m], forbidden.min[m], false);
+                    set.push(way);
+                }
+                if range.max[m] >= forbidden.max[m] {
+                    let mut way = straight;
+                    way.axes[m] = via(from[m], to[m], forbidden.max[m], true);
+                    set.push(way);
+                }
+            }
+            sets.push(set);
+        }
+    }
+    Detours { straight, sets }
+}
+
+/// The least way from `a` to `b` through some `y ≥ face` (`above`) or `y ≤ face`: straight
+/// when an end is already beyond the face, else out to the face and back.
+fn via(a: f64, b: f64, face: f64, above: bool) -> [f64; 2] {
+    let (reached, out, back) = if above {
+        (a.max(b) >= face, face - a, face - b)
+    } else {
+        (a.min(b) <= face, a - face, b - face)
+    };
+    if reached {
+        [(a - b).abs(), 0.0]
+    } else {
+        [out, back]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::presets::preset;
+
+    fn wall_scene() -> Scene {
+        preset("two-deliveries-wall")
+            .and_then(Result::ok)
+            .expect("preset")
+    }
+
+    fn close(a: [f64; 2], b: [f64; 2]) -> bool {
+        (a[0] - b[0]).abs() < 1e-4 && (a[1] - b[1]).abs() < 1e-4
+    }
+
+    #[test]
+    fn a_leg_over_the_wall_must_climb_or_go_round_its_end() {
+        // The default wall: x in [0.375, 0.425], y in [-0.25, 0.25], z up to 0.15; a box of
+        // half size 0.02 from (0.2, 0.1, 0.07) to (0.6, -0.1, 0.07).
+        let scene = wall_scene();
+        let half = DVec3::splat(0.02);
+        let (a, b) = (DVec3::new(0.2, 0.1, 0.07), DVec3::new(0.6, -0.1, 0.07));
+        let d = detours(&scene, half, (a, b));
+        assert!(
+            (d.straight.total() - DVec3::new(0.4, 0.2, 0.0))
+                .abs()
+                .max_element()
+                < 1e-12
+        );
+        assert_eq!(d.sets.len(), 1, "{d:?}");
+        let set = &d.sets[0];
+        // Round either end of the wall (y beyond ±0.27) or over it (z up to 0.17, then down);
+        // not under: the wall stands on the table, below it is outside the range.
+        assert_eq!(set.len(), 3, "{set:?}");
+        assert!(set
+            .iter()
+            .any(|w| close(w.axes[2], [0.1, 0.1]) && close(w.axes[1], [0.2, 0.0])));
+        assert!(set.iter().any(|w| close(w.axes[1], [0.17, 0.37])));
+        assert!(set.iter().any(|w| close(w.axes[1], [0.37, 0.17])));
+        // Every alternative is longer than the straight way on some axis.
+        let longer = d.straight.total() + DVec3::splat(0.1);
+        assert!(set.iter().all(|w| w.total().cmpgt(longer).any()));
+        // Shortened by a margin: a part by it, an axis of one part by twice it, never below 0.
+        let s = d.clone().shortened(DVec3::new(0.0, 0.05, 0.08));
+        assert!(s.sets[0]
+            .iter()
+            .any(|w| close(w.axes[2], [0.02, 0.02]) && close(w.axes[1], [0.1, 0.0])));
+        assert!(s.sets[0].iter().any(|w| close(w.axes[1], [0.12, 0.32])));
+        assert!(close(s.straight.axes[2], [0.0, 0.0]));
+    }
+
+    #[test]
+    fn a_leg_on_one_side_of_the_wall_has_no_detour() {
+        let scene = wall_scene();
+        let half = DVec3::splat(0.02);
+        let d = detours(
+            &scene,
+            half,
+            (DVec3::new(0.1, 0.1, 0.07), DVec3::new(0.3, -0.1, 0.07)),
+        );
+        assert!(d.sets.is_empty());
+        // Ends above the wall: the straight path is clear, so some alternative of every set
+        // is no longer than it.
+        let high = detours(
+            &scene,
+            half,
+            (DVec3::new(0.2, 0.1, 0.3), DVec3::new(0.6, -0.1, 0.3)),
+        );
+        assert!(!high.sets.is_empty());
+        assert!(high.sets.iter().all(|set| set.contains(&high.straight)));
+    }
+
+    #[test]
+    fn via_goes_out_and_back_only_when_both_ends_fall_short() {
+        assert_eq!(via(0.0, 1.0, 0.5, true), [1.0, 0.0]);
+        assert!(close(via(0.1, 0.2, 0.5, true), [0.4, 0.3]));
+        assert!(close(via(0.6, 0.7, 0.5, false), [0.1, 0.2]));
+        assert!(close(via(0.4, 0.7, 0.5, false), [0.3, 0.0]));
+    }
+}
