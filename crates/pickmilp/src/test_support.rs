@@ -10,6 +10,19 @@ pub(crate) fn scene(name: &str) -> Scene {
         .unwrap_or_else(|| panic!("no valid preset {name}"))
 }
 
+/// The fast mode's Hard model of `scene` (bounds applied as column bounds) cut at `horizon`.
+pub(crate) fn tightened_cut(scene: &Scene, horizon: usize) -> crate::formulation::Formulation {
+    crate::formulation::build(
+        scene,
+        crate::formulation::ModelOptions {
+            tightened: true,
+            horizon: Some(horizon),
+            ..crate::formulation::ModelOptions::default()
+        },
+    )
+    .expect("builds")
+}
+
 /// The optimal completion step of the Hard model of `scene`, solved as built with HiGHS.
 pub(crate) fn plain_optimum(scene: &Scene) -> usize {
     let plan = crate::solve(scene, &SolveRequest::plain(Model::Hard), &mut |_| {})

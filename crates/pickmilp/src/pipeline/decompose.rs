@@ -507,7 +507,6 @@ fn group_windows(
 #[cfg(all(test, feature = "highs"))]
 mod tests {
     use super::*;
-    use crate::formulation::{build, ModelOptions};
     use crate::solver::HighsSolver;
 
     /// Solves `cut` whole and one group of `schedules` at a time: both optimal, the same
@@ -550,15 +549,7 @@ mod tests {
         // pinned. The least optimum over them must be the model's.
         let scene = crate::test_support::scene("three-deliveries");
         let bounds = crate::analysis::bounds::step_bounds(&scene, true);
-        let cut = build(
-            &scene,
-            ModelOptions {
-                tightened: true,
-                horizon: Some(bounds.completion),
-                ..ModelOptions::default()
-            },
-        )
-        .expect("builds");
+        let cut = crate::test_support::tightened_cut(&scene, bounds.completion);
         let schedules = worth_it(&bounds, &cut).expect("several pinned schedules");
         assert!(schedules.len() > 1);
         let parts = parts_match_whole(&scene, &bounds, &cut, &schedules);
@@ -585,15 +576,7 @@ mod tests {
         );
         let bounds = crate::analysis::bounds::step_bounds(&scene, true);
         let horizon = bounds.completion + 2;
-        let cut = build(
-            &scene,
-            ModelOptions {
-                tightened: true,
-                horizon: Some(horizon),
-                ..ModelOptions::default()
-            },
-        )
-        .expect("builds");
+        let cut = crate::test_support::tightened_cut(&scene, horizon);
         let (_, slack) = bounds
             .schedules_that_fit(cut.steps, MAX_SCHEDULES)
             .expect("schedules");

@@ -91,7 +91,7 @@ pub(crate) fn add_distance_bounds(f: &Formulation, parts: &[f64], milp: &mut Mil
 #[cfg(all(test, feature = "highs"))]
 mod tests {
     use super::*;
-    use crate::formulation::{build, restricted, ModelOptions};
+    use crate::formulation::restricted;
     use crate::solver::SolveStatus;
 
     /// The most schedules listed in these tests (three deliveries have 6 orders).
@@ -136,15 +136,7 @@ mod tests {
         // its J_dist rows; each is a plan, so it meets the whole model's rows too.
         let scene = crate::test_support::scene("three-deliveries");
         let bounds = crate::analysis::bounds::step_bounds(&scene, true);
-        let cut = build(
-            &scene,
-            ModelOptions {
-                tightened: true,
-                horizon: Some(bounds.completion + 2),
-                ..ModelOptions::default()
-            },
-        )
-        .expect("builds");
+        let cut = crate::test_support::tightened_cut(&scene, bounds.completion + 2);
         let (schedules, _) = bounds
             .schedules_that_fit(cut.steps, MAX_LISTED)
             .expect("schedules");
