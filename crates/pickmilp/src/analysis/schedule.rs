@@ -262,37 +262,36 @@ impl StepBounds {
             completion = completion.max(end);
             let ee = &scene.end_effectors[i];
             let over = |j: usize, p: DVec3| p + grasp_offset_off(ee, &scene.deliveries[j]);
-            // Waypoints: earliest step, position, and the detours of the leg that ends there.
-            let mut waypoints = vec![(0usize, ee.start, Vec::new())];
-            let mut t = 0;
-            let mut at = ee.start;
+            let step = ee.max_speed * scene.planning.dt;
+            // Each leg from the earliest step it can begin (`t`) to the latest it can end.
+            let mut leg = |t0: usize, t1: usize, ways: &[Detours]| {
+                let latest_end = horizon - (end - t1);
+                distance[i] += leg_cost(scene, ways, t0, latest_end - t0, step);
+            };
+            let (mut t, mut at) = (0, ee.start);
             for (k, &j) in order.iter().enumerate() {
-                t += if k == 0 {
+                let d = &scene.deliveries[j];
+                let (pick, place) = (over(j, d.start), over(j, d.target));
+                let to_pick = if k == 0 {
                     l.first[j]
                 } else {
                     l.between[order[k - 1]][j]
                 };
-                let (pick, place) = (
-                    over(j, scene.deliveries[j].start),
-                    over(j, scene.deliveries[j].target),
+                leg(
+                    t,
+                    t + to_pick,
+                    &[detours(scene, ee.half_size(), (at, pick))],
                 );
-                waypoints.push((t, pick, vec![detours(scene, ee.half_size(), (at, pick))]));
-                t += l.carry[j];
-                let d = &scene.deliveries[j];
+                t += to_pick;
                 let mut carried = vec![detours(scene, ee.half_size(), (pick, place))];
                 if held_chains {
                     carried.push(
                         detours(scene, d.half_size(), (d.start, d.target)).shortened(d.margin),
                     );
                 }
-                waypoints.push((t, place, carried));
+                leg(t, t + l.carry[j], &carried);
+                t += l.carry[j];
                 at = place;
-            }
-            let step = ee.max_speed * scene.planning.dt;
-            for w in waypoints.windows(2) {
-                let (t0, t1) = (w[0].0, w[1].0);
-                let latest_end = horizon - (end - t1);
-                distance[i] += leg_cost(scene, &w[1].2, t0, latest_end - t0, step);
             }
         }
         Some(ScheduleBound {
@@ -332,7 +331,10 @@ fn leg_cost(scene: &Scene, detours: &[Detours], t0: usize, steps: usize, step: D
     };
     let reach = steps as f64 * fast;
     let fits = |w: &&Way| shortened(w).total().cmple(reach).all();
-    let mut best = detours.first().map_or(0.0, |d| cost(&d.straight));
+    let mut best = detours
+        .iter()
+        .map(|d| cost(&d.straight))
+        .fold(0.0, f64::max);
     for set in detours.iter().flat_map(|d| &d.sets) {
         // A set none of whose alternatives fits says the leg is impossible; that is for the
         // step bounds to prove, not for a cost bound: it then bounds nothing.

@@ -279,7 +279,7 @@ pub fn bound_violations(scene: &Scene, plan: &Plan, held_chains: bool) -> Vec<St
             )),
             Some(b) => {
                 for (i, &bound) in b.distance.iter().enumerate() {
-                    let own = gripper_distance(scene, &plan.steps, i);
+                    let own = crate::plan::gripper_distance_term(scene, &plan.steps, i);
                     if bound > own + DISTANCE_BOUND_TOLERANCE * own.max(bound) {
                         out.push(format!(
                             "{} travels J_dist {own:.9}, below its schedule's bound {bound:.9}",
@@ -327,16 +327,6 @@ pub fn bound_violations(scene: &Scene, plan: &Plan, held_chains: bool) -> Vec<St
 /// Relative slack of the J_dist bound check: the plan's positions are a solver's, within its
 /// tolerances (about 1e-6 m on a way of a metre).
 const DISTANCE_BOUND_TOLERANCE: f64 = 1e-5;
-
-/// Gripper `i`'s part of J_dist (Eq. 29) in `steps`, as [`crate::plan::distance_term`] sums it.
-fn gripper_distance(scene: &Scene, steps: &[crate::plan::PlanStep], i: usize) -> f64 {
-    (0..scene.steps().min(steps.len().saturating_sub(1)))
-        .map(|t| {
-            let moved = steps[t + 1].end_effectors[i].position - steps[t].end_effectors[i].position;
-            scene.distance_weight(t) * moved.abs().element_sum() / scene.planning.dt
-        })
-        .sum()
-}
 
 fn reasons_text(plan: &Plan) -> String {
     if plan.reasons.is_empty() {

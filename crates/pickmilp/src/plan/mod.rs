@@ -210,16 +210,19 @@ pub(crate) fn is_on(x: f64) -> bool {
 
 /// The distance term of Eq. (29) for a trajectory, from the positions themselves.
 pub fn distance_term(scene: &Scene, steps: &[PlanStep]) -> f64 {
-    let n = scene.steps();
-    let mut total = 0.0;
-    for t in 0..n.min(steps.len().saturating_sub(1)) {
-        let w = scene.distance_weight(t);
-        for i in 0..scene.end_effectors.len() {
+    (0..scene.end_effectors.len())
+        .map(|i| gripper_distance_term(scene, steps, i))
+        .sum()
+}
+
+/// Gripper `i`'s part of the distance term of Eq. (29), from its positions.
+pub fn gripper_distance_term(scene: &Scene, steps: &[PlanStep], i: usize) -> f64 {
+    (0..scene.steps().min(steps.len().saturating_sub(1)))
+        .map(|t| {
             let moved = steps[t + 1].end_effectors[i].position - steps[t].end_effectors[i].position;
-            total += w * moved.abs().element_sum() / scene.planning.dt;
-        }
-    }
-    total
+            scene.distance_weight(t) * moved.abs().element_sum() / scene.planning.dt
+        })
+        .sum()
 }
 
 /// `steps` (the scene's N + 1 states) as a feasible plan of `scene` with its completion step
