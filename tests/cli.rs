@@ -211,8 +211,9 @@ fn infeasible_exits_3_and_time_limit_exits_4() {
     ]);
     assert_eq!(code(&out), 4, "{}", stderr(&out));
     assert!(stderr(&out).contains("node limit of 1"), "{}", stderr(&out));
-    // In the fast mode a verified plan is never thrown away: exit 0. (Over the default wall
-    // the schedules' bounds prove the start optimal before any solve; the tall wall's do not.)
+    // In the fast mode a node limit still ends with a verified plan (microlp's, from the
+    // start): exit 0, and the note says it is not proven optimal. (Over the default wall the
+    // schedules' bounds prove the start optimal before any solve; the tall wall's do not.)
     let plan = temp("start.json");
     let out = pickmilp(&[
         "solve",
