@@ -18,8 +18,8 @@ const KEPT: &[(&str, Model, bool)] = &[
 ];
 
 /// Generated cases per test run: enough to meet the unexpected, few enough for the test
-/// command (about a minute).
-const CASES: u64 = 24;
+/// command (about a minute; 24 took 108 s, which CI's 45 minutes could not spare).
+const CASES: u64 = 16;
 
 /// The seed of the test run's cases (the long runs use others).
 const SEED: u64 = 11;

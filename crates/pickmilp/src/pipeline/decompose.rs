@@ -12,11 +12,13 @@
 //! that must move is grasped once and by one gripper, each gripper's grasps follow each other;
 //! `analysis::schedule`, `StepBounds::grasp_windows`), and its grasps lie inside that schedule's windows; so
 //! the least optimum over the schedules is the model's. Each subproblem after the first gets the
-//! incumbent's objective as its cutoff: one that finds nothing below it has no better plan.
+//! incumbent's objective as its cutoff: one that finds nothing below it has no better plan. A
+//! schedule of several grippers is first solved one gripper at a time ([`super::split`]), which
+//! often proves it or its bound prunes it with no subproblem solved.
 
 use web_time::Instant;
 
-use super::schedule_rows;
+use super::{schedule_rows, split};
 use crate::analysis::bounds::StepBounds;
 use crate::analysis::schedule::{GraspWindow, Schedule, ScheduleBound};
 use crate::formulation::{restricted, Formulation};
@@ -178,7 +180,39 @@ fn solve_group(
         let schedule = group.schedule.as_ref()?;
         starter(schedule).filter(|x| incumbent.is_none_or(|b| f.milp.objective_value(x) < b))
     };
-    let mip_start = own_start.clone().or_else(better_start);
+    let mut mip_start = own_start.clone().or_else(better_start);
+    let split_started = Instant::now();
+    let split = split_group(f, &milp, group, backend, options, (remaining, incumbent))?;
+    let split_secs = split_started.elapsed().as_secs_f64();
+    let (remaining, offset) = (remaining.map(|r| r - split_secs), offset + split_secs);
+    if let Some(split) = split {
+        state.nodes = state.nodes.zip(split.nodes).map(|(a, b)| a + b);
+        state.iterations = state.iterations.zip(split.iterations).map(|(a, b)| a + b);
+        let joined = split.plan.as_ref().map(|(o, _)| *o);
+        progress(&Progress {
+            seconds: offset,
+            primal_bound: [joined, incumbent].into_iter().flatten().reduce(f64::min),
+            dual_bound: None,
+            nodes: state.nodes,
+        });
+        let lower = split.lower.max(group.lower);
+        if let Some((objective, values)) = split.plan {
+            if objective - lower <= options.mip_rel_gap * objective.abs() {
+                state.gap = state
+                    .gap
+                    .max(((objective - lower) / objective.abs()).max(0.0));
+                take_better(state, objective, values, offset);
+                return Ok(());
+            }
+            if incumbent.is_none_or(|b| objective < b) {
+                mip_start = Some(values);
+            }
+        }
+        if let Some(b) = incumbent.filter(|b| lower >= b - options.mip_rel_gap * b.abs()) {
+            state.gap = state.gap.max(((b - lower) / b.abs()).max(0.0));
+            return Ok(());
+        }
+    }
     let sub_options = SolveOptions {
         time_limit_secs: remaining,
         objective_cutoff: incumbent.filter(|_| own_start.is_none()),
@@ -223,14 +257,50 @@ fn solve_group(
         return Ok(());
     }
     if let (Some(objective), Some(values)) = (solution.objective, solution.values) {
-        if state.best.as_ref().is_none_or(|(b, _)| objective < *b) {
-            state.first_plan_seconds = state
-                .first_plan_seconds
-                .or(Some(offset + solution.stats.seconds));
-            state.best = Some((objective, values));
-        }
+        take_better(state, objective, values, offset + solution.stats.seconds);
     }
     Ok(())
+}
+
+/// Makes a plan the incumbent when it is better.
+fn take_better(state: &mut Progressed, objective: f64, values: Vec<f64>, seconds: f64) {
+    if state.best.as_ref().is_none_or(|(b, _)| objective < *b) {
+        state.first_plan_seconds = state.first_plan_seconds.or(Some(seconds));
+        state.best = Some((objective, values));
+    }
+}
+
+/// A group of one schedule of several grippers solved one gripper at a time ([`split`]);
+/// `None` where that does not apply or a part ended unproven.
+fn split_group(
+    f: &Formulation,
+    milp: &crate::milp::Milp,
+    group: &Group,
+    backend: &dyn MilpSolver,
+    options: &SolveOptions,
+    (remaining, incumbent): (Option<f64>, Option<f64>),
+) -> Result<Option<split::Split>, solver::SolverError> {
+    let (Some(schedule), Some(completion)) = (group.schedule.as_ref(), group.completion) else {
+        return Ok(None);
+    };
+    if !split::applies(f) {
+        return Ok(None);
+    }
+    let grippers = f.vars.p_ee.len();
+    let distance_lower = group
+        .distance_lower
+        .clone()
+        .unwrap_or_else(|| vec![0.0; grippers]);
+    let part_options = SolveOptions {
+        time_limit_secs: remaining,
+        ..options.clone()
+    };
+    split::solve(
+        (f, milp, schedule),
+        (completion, &distance_lower, incumbent),
+        backend,
+        &part_options,
+    )
 }
 
 /// The solution the decomposition found, with its totals.
@@ -292,6 +362,11 @@ fn ordered_groups(problem: &Problem<'_>) -> Vec<Group> {
                 .map(|b| b.as_ref().map(|b| b.distance.clone()))
                 .reduce(|a, b| a.zip(b).map(|(a, b)| schedule_rows::least_parts(&a, &b)))
                 .flatten();
+            let completion = member_bounds
+                .iter()
+                .map(|b| b.as_ref().map(|b| b.completion))
+                .reduce(|a, b| a.zip(b).map(|(a, b)| a.min(b)))
+                .flatten();
             let has_start = problem
                 .start
                 .is_some_and(|(first, _)| members.contains(&first));
@@ -300,6 +375,7 @@ fn ordered_groups(problem: &Problem<'_>) -> Vec<Group> {
                 lower,
                 distance_lower,
                 schedule: (members.len() == 1).then(|| members[0].clone()),
+                completion,
                 has_start,
             }
         })
@@ -333,6 +409,8 @@ struct Group {
     distance_lower: Option<Vec<f64>>,
     /// The group's schedule when it has one alone.
     schedule: Option<Schedule>,
+    /// No plan of the group completes before this step.
+    completion: Option<usize>,
     has_start: bool,
 }
 
@@ -429,6 +507,7 @@ pub fn solve_regrasp(
                 lower,
                 distance_lower: None,
                 schedule: None,
+                completion: Some(completion_bound),
                 has_start: start_key
                     .as_ref()
                     .is_some_and(|k| members.iter().any(|&m| keys[m] == *k)),

@@ -7,6 +7,7 @@ pub mod decompose;
 pub mod differential;
 pub mod lexicographic;
 pub mod schedule_rows;
+mod split;
 
 use crate::analysis::bounds::{self, StepBounds};
 use crate::formulation::{self, Formulation, Model, ModelOptions};

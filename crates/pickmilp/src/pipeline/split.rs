@@ -1,0 +1,558 @@
+//! One schedule of several grippers solved one gripper at a time: each gripper's own part of
+//! the restricted model, without the rows that tie it to the other grippers, then the parts
+//! joined and checked against the whole.
+//!
+//! Why: a schedule fixes who carries what, so what couples the grippers is only that they keep
+//! apart (their boxes and the deliveries the other one carries) and that J_time counts the
+//! last of them. Branch and bound over both at once multiplies their search trees (two
+//! grippers, three deliveries: 150–400 nodes a schedule), while each alone closes in a few
+//! nodes. Most plans of the parts already keep apart (the grippers work on either side of the
+//! wall), and then the joined plan is the schedule's optimum.
+//!
+//! Exact: each part is a relaxation. It keeps only rows whose columns (other than fixed ones)
+//! are its gripper's or shared (the completion flags C_t, static deliveries), so every plan of
+//! the schedule meets them; its objective is J_time plus that gripper's J_dist. With C_t
+//! forced to 0 before a step T no plan of the schedule can complete before, the parts' dual
+//! bounds β_i bound each plan completing at T from below by Σ_i β_i − (k − 1) J_time(T)
+//! (J_time is counted once, J_dist_i once in each part). Plans completing later cost at least
+//! J_time(T + 1) plus the schedule's distance bounds, earlier ones are ruled out by the part
+//! that ends last ([`lower_bound`]). The joined plan is solved for the coupling columns alone,
+//! the others fixed, in the whole restricted model: when that has a plan, it is one of the
+//! schedule.
+
+use crate::analysis::schedule::Schedule;
+use crate::formulation::{Formulation, PairKind};
+use crate::milp::{Group, Milp};
+use crate::solver::{MilpSolver, SolveOptions, SolveStatus, SolverError};
+
+/// Which part of a split model a column belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Part {
+    /// Not yet known (an auxiliary column: read from the rows it is in).
+    Unknown,
+    /// In every part: the completion flags, the objective's constant, static deliveries.
+    Shared,
+    /// One gripper's: its motion, its grasps, the deliveries it carries, its pairs.
+    Gripper(usize),
+    /// Ties two grippers: their pair, a delivery one carries against the other.
+    Coupling,
+}
+
+impl Part {
+    /// The part of a column that two others' columns share.
+    fn join(self, other: Part) -> Part {
+        match (self, other) {
+            (Part::Shared, x) | (x, Part::Shared) => x,
+            (a, b) if a == b => a,
+            _ => Part::Coupling,
+        }
+    }
+}
+
+/// What solving a schedule one gripper at a time found.
+#[derive(Clone, Debug)]
+pub(crate) struct Split {
+    /// Every plan of the schedule costs at least this.
+    pub lower: f64,
+    /// The joined plan (objective and column values), when its grippers keep apart.
+    pub plan: Option<(f64, Vec<f64>)>,
+    /// Branch-and-bound nodes of every solve.
+    pub nodes: Option<u64>,
+    /// LP iterations of every solve.
+    pub iterations: Option<u64>,
+}
+
+/// Whether a model can be split by grippers: several of them and no buffer zones (a delivery
+/// set down may be picked by another). A cost on a column that ties grippers (J_route's on
+/// another gripper's delivery) is refused later, by [`column_parts`].
+pub(crate) fn applies(f: &Formulation) -> bool {
+    f.vars.p_ee.len() > 1 && f.vars.set_down.iter().all(Vec::is_empty)
+}
+
+/// The part of every column of `milp` (the model of `f` restricted to `schedule`), `None` when
+/// some column with a cost is left to no part.
+fn column_parts(f: &Formulation, milp: &Milp, schedule: &Schedule) -> Option<Vec<Part>> {
+    let v = &f.vars;
+    let mut carrier: Vec<Option<usize>> = vec![None; v.p_dlv.len()];
+    for (i, order) in schedule.iter().enumerate() {
+        for &j in order {
+            carrier[j] = Some(i);
+        }
+    }
+    let owner = |j: usize| carrier[j].map_or(Part::Shared, Part::Gripper);
+    let mut part = vec![Part::Unknown; milp.columns.len()];
+    for i in 0..v.p_ee.len() {
+        let motion = [&v.p_ee[i], &v.v_ee[i], &v.speed_slack[i]];
+        for c in motion.into_iter().flatten().flatten() {
+            part[*c] = Part::Gripper(i);
+        }
+        let grasps = [&v.grasp[i], &v.pick[i], &v.place[i], &v.carry[i]];
+        for c in grasps.into_iter().flatten().flatten() {
+            part[*c] = Part::Gripper(i);
+        }
+    }
+    for j in 0..v.p_dlv.len() {
+        for c in v.p_dlv[j].iter().flatten().chain(&v.at_target[j]) {
+            part[*c] = owner(j);
+        }
+    }
+    for &c in &v.complete {
+        part[c] = Part::Shared;
+    }
+    for pair in &v.pairs {
+        let p = match pair.kind {
+            PairKind::EeObs => Part::Gripper(pair.a),
+            PairKind::EeDlv => Part::Gripper(pair.a).join(owner(pair.b)),
+            PairKind::DlvObs => owner(pair.a),
+            PairKind::DlvDlv => owner(pair.a).join(owner(pair.b)),
+            PairKind::EeEe => Part::Coupling,
+        };
+        for c in pair.z.iter().flatten() {
+            part[*c] = p;
+        }
+    }
+    for (c, col) in milp.columns.iter().enumerate() {
+        if col.group == Group::Constant {
+            part[c] = Part::Shared;
+        }
+    }
+    propagate(milp, &mut part);
+    // Every cost must be one part's, or J_time's (which `lower_bound` counts once).
+    let flags: std::collections::HashSet<usize> = v.complete.iter().copied().collect();
+    let counted = |c: usize| match part[c] {
+        Part::Gripper(_) => true,
+        Part::Shared => flags.contains(&c),
+        Part::Unknown | Part::Coupling => false,
+    };
+    (0..part.len())
+        .all(|c| milp.objective[c] == 0.0 || counted(c))
+        .then_some(part)
+}
+
+/// Gives each auxiliary column the part of the rows it is in (a row of one gripper's columns
+/// makes its unknown columns that gripper's; a row that ties grippers makes them coupling),
+/// until nothing changes; the columns left are coupling. Fixed columns tie nothing.
+fn propagate(milp: &Milp, part: &mut [Part]) {
+    let fixed = |c: usize| milp.columns[c].lower == milp.columns[c].upper;
+    loop {
+        let mut changed = false;
+        for row in &milp.rows {
+            let known = row
+                .terms
+                .iter()
+                .filter(|&&(c, _)| !fixed(c) && part[c] != Part::Unknown)
+                .fold(Part::Shared, |acc, &(c, _)| acc.join(part[c]));
+            if known == Part::Shared {
+                continue;
+            }
+            for &(c, _) in &row.terms {
+                if part[c] == Part::Unknown && !fixed(c) {
+                    part[c] = known;
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    for p in part.iter_mut().filter(|p| **p == Part::Unknown) {
+        *p = Part::Coupling;
+    }
+}
+
+/// Gripper `i`'s part of `milp`: the rows whose unfixed columns are its own or shared, the
+/// cost of its own and the shared columns only, and C_t = 0 for t < `not_before`.
+fn part_model(f: &Formulation, milp: &Milp, parts: &[Part], i: usize, not_before: usize) -> Milp {
+    let own = |c: usize| matches!(parts[c], Part::Shared) || parts[c] == Part::Gripper(i);
+    let fixed = |c: usize| milp.columns[c].lower == milp.columns[c].upper;
+    let mut out = milp.clone();
+    out.rows
+        .retain(|r| r.terms.iter().all(|&(c, _)| own(c) || fixed(c)));
+    // Each cost in the one part it belongs to (a fixed column's too), so that the parts'
+    // objectives add up to the whole's with J_time counted once per part.
+    for (c, cost) in out.objective.iter_mut().enumerate() {
+        if !own(c) {
+            *cost = 0.0;
+        }
+    }
+    for &c in &f.vars.complete[..not_before.min(f.vars.complete.len())] {
+        out.columns[c].upper = out.columns[c].upper.min(0.0);
+        out.columns[c].lower = out.columns[c].lower.min(0.0);
+    }
+    out
+}
+
+/// One part's answer: its dual bound, its completion step and its values.
+struct PartAnswer {
+    bound: f64,
+    objective: f64,
+    nodes: u64,
+    completion: usize,
+    values: Vec<f64>,
+}
+
+/// J_time (Eq. 28) of a plan that completes at `step`, as the model counts it (its constant
+/// less the flags C_t, t ≥ `step`); `None` past the horizon, where no plan completes.
+fn time_term(f: &Formulation, step: usize) -> Option<f64> {
+    let flags = f.vars.complete.get(step..)?;
+    Some(f.milp.objective_constant + flags.iter().map(|&c| f.milp.objective[c]).sum::<f64>())
+}
+
+/// Solves `milp` (the model of `f` restricted to `schedule`) one gripper at a time; `None` when
+/// it cannot be split or a part did not end proven (the caller then solves it whole).
+/// `completion` is a step no plan of the schedule completes before, `distance_lower` each
+/// gripper's least J_dist in them.
+pub(crate) fn solve(
+    (f, milp, schedule): (&Formulation, &Milp, &Schedule),
+    (completion, distance_lower, incumbent): (usize, &[f64], Option<f64>),
+    backend: &dyn MilpSolver,
+    options: &SolveOptions,
+) -> Result<Option<Split>, SolverError> {
+    let Some(parts) = column_parts(f, milp, schedule) else {
+        return Ok(None);
+    };
+    let Some(time) = time_term(f, completion) else {
+        return Ok(None);
+    };
+    let grippers = f.vars.p_ee.len();
+    let clock = Clock {
+        options,
+        started: web_time::Instant::now(),
+    };
+    let mut tally = Tally {
+        nodes: Some(0),
+        iterations: Some(0),
+    };
+    // The gap the joined plan may leave, shared out as the parts are solved: the busiest
+    // gripper first (its part is pinned and closes at its root, leaving nearly all of it to
+    // the ones with slack). Where the parts use more, the caller's check says so.
+    let mut budget = options.mip_rel_gap * (time + distance_lower.iter().sum::<f64>());
+    let mut solve_part = |i: usize, not_before: usize, share: f64| {
+        let Some(left) = clock.left() else {
+            return Ok(None);
+        };
+        let model = part_model(f, milp, &parts, i, not_before);
+        let estimate = time + distance_lower.get(i).copied().unwrap_or(0.0);
+        let part_options = SolveOptions {
+            mip_rel_gap: (share / estimate).clamp(0.0, options.mip_rel_gap),
+            ..left
+        };
+        let s = backend.solve(&model, &part_options, &mut |_| {})?;
+        tally.add(&s);
+        Ok::<_, SolverError>(part_answer(f, &model, s, part_options.mip_rel_gap))
+    };
+    let mut order: Vec<usize> = (0..grippers).collect();
+    order.sort_by_key(|&i| std::cmp::Reverse(schedule.get(i).map_or(0, Vec::len)));
+    let mut answers: Vec<Option<PartAnswer>> = (0..grippers).map(|_| None).collect();
+    for (k, &i) in order.iter().enumerate() {
+        let Some(a) = solve_part(i, completion, budget / (grippers - k) as f64)? else {
+            return Ok(None);
+        };
+        budget -= a.objective - a.bound;
+        answers[i] = Some(a);
+    }
+    let mut answers: Vec<PartAnswer> = answers.into_iter().flatten().collect();
+    let last = answers
+        .iter()
+        .map(|a| a.completion)
+        .max()
+        .unwrap_or(completion);
+    // The part that ends last: no plan of it completes earlier where its bound says so.
+    let latest = answers
+        .iter()
+        .position(|a| a.completion == last)
+        .unwrap_or(0);
+    let latest_bound = answers[latest].bound;
+    for i in 0..grippers {
+        if answers[i].completion < last {
+            budget += answers[i].objective - answers[i].bound;
+            let Some(a) = solve_part(i, last, budget)? else {
+                return Ok(None);
+            };
+            budget -= a.objective - a.bound;
+            answers[i] = a;
+        }
+    }
+    let lower = lower_bound(
+        f,
+        &answers,
+        (completion, last),
+        (latest, latest_bound),
+        distance_lower,
+    );
+    // No need to join plans that cannot beat the incumbent.
+    let beaten = incumbent.is_some_and(|b| lower >= b - options.mip_rel_gap * b.abs());
+    let plan = if beaten {
+        None
+    } else {
+        join(milp, &parts, &answers, backend, &clock, &mut tally)?
+    };
+    Ok(Some(Split {
+        lower,
+        plan,
+        nodes: tally.nodes,
+        iterations: tally.iterations,
+    }))
+}
+
+/// A part's answer read from its solve: `None` unless proven optimal. `asked_gap` is the gap it
+/// was asked to close, taken where the backend does not say which it closed.
+fn part_answer(
+    f: &Formulation,
+    model: &Milp,
+    s: crate::solver::MilpSolution,
+    asked_gap: f64,
+) -> Option<PartAnswer> {
+    let (SolveStatus::Optimal, Some(values)) = (s.status, s.values) else {
+        return None;
+    };
+    let objective = model.objective_value(&values);
+    // The gap the backend closed to (its claim, as "optimal" is).
+    let gap = s.stats.mip_gap.unwrap_or(asked_gap).max(0.0);
+    let completion = f
+        .vars
+        .complete
+        .iter()
+        .position(|&c| values[c] > 0.5)
+        .unwrap_or(f.vars.complete.len());
+    Some(PartAnswer {
+        nodes: s.stats.nodes.unwrap_or(0),
+        bound: s.objective.unwrap_or(objective).min(objective) - gap * objective.abs(),
+        objective,
+        completion,
+        values,
+    })
+}
+
+/// The least objective of a plan of the schedule, from the parts' answers at completion `last`
+/// (see the module doc): the least over plans completing at `last`, later, and earlier (those
+/// ruled out when the bound `latest_bound` of the part `latest` that ended at `last` in its solve
+/// from `completion` is above any plan of it completing before `last`).
+fn lower_bound(
+    f: &Formulation,
+    answers: &[PartAnswer],
+    (completion, last): (usize, usize),
+    (latest, latest_bound): (usize, f64),
+    distance_lower: &[f64],
+) -> f64 {
+    let k = answers.len() as f64;
+    let distance_floor: f64 = distance_lower.iter().sum();
+    let at_last = time_term(f, last).map_or(f64::INFINITY, |time| {
+        answers.iter().map(|a| a.bound).sum::<f64>() - (k - 1.0) * time
+    });
+    let later = time_term(f, last + 1).map_or(f64::INFINITY, |time| time + distance_floor);
+    let earlier_ruled_out = last == completion
+        || time_term(f, last - 1)
+            .is_some_and(|time| latest_bound > time + most_distance(f, latest));
+    let earlier = match time_term(f, completion) {
+        Some(time) if !earlier_ruled_out => time + distance_floor,
+        _ => f64::INFINITY,
+    };
+    at_last.min(later).min(earlier)
+}
+
+/// The most gripper `i`'s part of J_dist can be: every step at its top speed on every axis.
+fn most_distance(f: &Formulation, i: usize) -> f64 {
+    f.vars.speed_slack[i]
+        .iter()
+        .zip(&f.vars.v_ee[i])
+        .map(|(u, v)| {
+            (0..3)
+                .map(|a| {
+                    let col = &f.milp.columns[v[a]];
+                    f.milp.objective[u[a]] * col.lower.abs().max(col.upper.abs())
+                })
+                .sum::<f64>()
+        })
+        .sum()
+}
+
+/// The parts' plans joined: each column from its gripper's part, the shared ones where the parts
+/// agree; the rest (coupling, and shared columns the parts set apart) solved for in `milp` with
+/// the others fixed. Where that has no plan, the gripper whose part searched longest (the one
+/// with slack to wait or go round) is planned again in `milp` with the others' plans fixed.
+/// `None` when neither finds a plan.
+fn join(
+    milp: &Milp,
+    parts: &[Part],
+    answers: &[PartAnswer],
+    backend: &dyn MilpSolver,
+    clock: &Clock<'_>,
+    tally: &mut Tally,
+) -> Result<Option<(f64, Vec<f64>)>, SolverError> {
+    let mut fixed = milp.clone();
+    for (c, col) in fixed.columns.iter_mut().enumerate() {
+        let value = match parts[c] {
+            Part::Gripper(i) => Some(answers[i].values[c]),
+            Part::Shared => {
+                let first = answers[0].values[c];
+                answers
+                    .iter()
+                    .all(|a| (a.values[c] - first).abs() <= SHARED_AGREE)
+                    .then_some(first)
+            }
+            Part::Coupling | Part::Unknown => None,
+        };
+        if let Some(x) = value {
+            fix(col, x);
+        }
+    }
+    let Some(options) = clock.left() else {
+        return Ok(None);
+    };
+    let s = backend.solve(&fixed, &options, &mut |_| {})?;
+    tally.add(&s);
+    if let (SolveStatus::Optimal, Some(x)) = (s.status, s.values) {
+        return Ok(Some((milp.objective_value(&x), x)));
+    }
+    let Some(free) = (0..answers.len()).max_by_key(|&i| (answers[i].nodes, std::cmp::Reverse(i)))
+    else {
+        return Ok(None);
+    };
+    let mut around = milp.clone();
+    for (c, col) in around.columns.iter_mut().enumerate() {
+        match parts[c] {
+            Part::Gripper(i) if i != free => fix(col, answers[i].values[c]),
+            _ => {}
+        }
+    }
+    let Some(options) = clock.left() else {
+        return Ok(None);
+    };
+    let s = backend.solve(&around, &options, &mut |_| {})?;
+    tally.add(&s);
+    Ok(match (s.status, s.values) {
+        (SolveStatus::Optimal | SolveStatus::Feasible, Some(x)) => {
+            Some((milp.objective_value(&x), x))
+        }
+        _ => None,
+    })
+}
+
+/// How far two parts' values of a shared column may differ and still be one value.
+const SHARED_AGREE: f64 = 1e-9;
+
+/// Fixes a column at a part's value (a binary rounded, a continuous one kept in its bounds).
+fn fix(col: &mut crate::milp::Column, x: f64) {
+    let x = if col.kind == crate::milp::ColumnKind::Binary {
+        x.round()
+    } else {
+        x.clamp(col.lower, col.upper)
+    };
+    col.lower = x;
+    col.upper = x;
+}
+
+/// The time a split may take: each solve gets what is left of the caller's limit, without
+/// cutoff or start (the parts are other models than the caller's).
+struct Clock<'a> {
+    options: &'a SolveOptions,
+    started: web_time::Instant,
+}
+
+impl Clock<'_> {
+    /// The options of the next solve; `None` when no time is left or the solve was cancelled.
+    fn left(&self) -> Option<SolveOptions> {
+        let elapsed = self.started.elapsed().as_secs_f64();
+        let time_limit_secs = self.options.time_limit_secs.map(|l| l - elapsed);
+        if self.options.is_cancelled() || time_limit_secs.is_some_and(|t| t <= 0.0) {
+            return None;
+        }
+        Some(SolveOptions {
+            time_limit_secs,
+            objective_cutoff: None,
+            mip_start: None,
+            ..self.options.clone()
+        })
+    }
+}
+
+/// The nodes and LP iterations of every solve of a split.
+struct Tally {
+    nodes: Option<u64>,
+    iterations: Option<u64>,
+}
+
+impl Tally {
+    fn add(&mut self, s: &crate::solver::MilpSolution) {
+        self.nodes = self.nodes.zip(s.stats.nodes).map(|(a, b)| a + b);
+        self.iterations = self
+            .iterations
+            .zip(s.stats.lp_iterations)
+            .map(|(a, b)| a + b);
+    }
+}
+
+#[cfg(all(test, feature = "highs"))]
+mod tests {
+    use super::*;
+    use crate::solver::HighsSolver;
+
+    #[test]
+    fn each_schedules_split_bound_holds_and_its_joined_plan_is_the_schedules() {
+        // The bench's two-gripper instance g2-d2-i006 two steps past its completion bound: every
+        // schedule has slack. For each, solved whole and one gripper at a time: the split's bound
+        // is at most the whole's optimum, its plan is one of the schedule's and within the gap
+        // of it, and the split proves some schedule on its own.
+        use crate::scene::instances::{generate, instance_seed, with_grippers, PAPER_RANGES};
+        let scene = with_grippers(
+            generate(2, instance_seed(1, 2, 6), Some(20), &PAPER_RANGES),
+            2,
+        );
+        let held_chains = true;
+        let bounds = crate::analysis::bounds::step_bounds(&scene, held_chains);
+        let cut = crate::test_support::tightened_cut(&scene, bounds.completion + 2);
+        assert!(applies(&cut));
+        let (schedules, _) = bounds
+            .schedules_that_fit(cut.steps, 100)
+            .expect("schedules");
+        let options = SolveOptions::default();
+        let mut proven = 0;
+        for schedule in &schedules {
+            let windows = bounds
+                .schedule_windows(schedule, cut.steps)
+                .expect("windows");
+            let milp = crate::formulation::restricted(&cut, &windows);
+            let sb = bounds
+                .schedule_lower_bounds(&scene, schedule, cut.steps, held_chains)
+                .expect("bound");
+            let whole = crate::solver::solve_checked(&HighsSolver, &milp, &options, &mut |_| {})
+                .expect("solves");
+            let split = solve(
+                (&cut, &milp, schedule),
+                (sb.completion, &sb.distance, None),
+                &HighsSolver,
+                &options,
+            )
+            .expect("solves")
+            .expect("splits");
+            let Some(optimum) = whole
+                .objective
+                .filter(|_| whole.status == SolveStatus::Optimal)
+            else {
+                assert_eq!(whole.status, SolveStatus::Infeasible, "{schedule:?}");
+                assert!(split.plan.is_none(), "{schedule:?}: a plan where none is");
+                continue;
+            };
+            assert!(
+                split.lower <= optimum,
+                "{schedule:?}: bound {} above the optimum {optimum}",
+                split.lower
+            );
+            if let Some((objective, values)) = &split.plan {
+                assert!(milp
+                    .check(values, crate::start::MILP_CHECK_TOLERANCE)
+                    .is_empty());
+                assert!((milp.objective_value(values) - objective).abs() <= 1e-12);
+                assert!(*objective >= optimum * (1.0 - options.mip_rel_gap));
+                proven += usize::from(objective - split.lower <= options.mip_rel_gap * objective);
+            }
+        }
+        assert!(
+            proven > 0,
+            "no schedule of {} proven by its split",
+            schedules.len()
+        );
+    }
+}
