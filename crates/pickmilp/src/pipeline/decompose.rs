@@ -196,6 +196,10 @@ fn solve_group(
             nodes: state.nodes,
         });
         let lower = split.lower.max(group.lower);
+        if lower == f64::INFINITY {
+            // The schedule has no plan (a part of it has none).
+            return Ok(());
+        }
         if let Some((objective, values)) = split.plan {
             if objective - lower <= options.mip_rel_gap * objective.abs() {
                 state.gap = state

@@ -183,6 +183,28 @@ fn part_model(f: &Formulation, milp: &Milp, parts: &[Part], i: usize, not_before
     out
 }
 
+/// How a part's solve ended.
+enum Ended {
+    /// Proven optimal within its gap.
+    Optimal(PartAnswer),
+    /// No plan: neither has the schedule.
+    Infeasible,
+    /// Stopped first (the time limit, a cancel) or not proven.
+    Unproven,
+}
+
+impl Split {
+    /// A schedule without a plan.
+    fn infeasible(tally: Tally) -> Split {
+        Split {
+            lower: f64::INFINITY,
+            plan: None,
+            nodes: tally.nodes,
+            iterations: tally.iterations,
+        }
+    }
+}
+
 /// One part's answer: its dual bound, its completion step and its values.
 struct PartAnswer {
     bound: f64,
@@ -230,7 +252,7 @@ pub(crate) fn solve(
     let mut budget = options.mip_rel_gap * (time + distance_lower.iter().sum::<f64>());
     let mut solve_part = |i: usize, not_before: usize, share: f64| {
         let Some(left) = clock.left() else {
-            return Ok(None);
+            return Ok(Ended::Unproven);
         };
         let model = part_model(f, milp, &parts, i, not_before);
         let estimate = time + distance_lower.get(i).copied().unwrap_or(0.0);
@@ -240,14 +262,21 @@ pub(crate) fn solve(
         };
         let s = backend.solve(&model, &part_options, &mut |_| {})?;
         tally.add(&s);
-        Ok::<_, SolverError>(part_answer(f, &model, s, part_options.mip_rel_gap))
+        Ok::<_, SolverError>(match s.status {
+            SolveStatus::Infeasible => Ended::Infeasible,
+            _ => part_answer(f, &model, s, part_options.mip_rel_gap)
+                .map_or(Ended::Unproven, Ended::Optimal),
+        })
     };
     let mut order: Vec<usize> = (0..grippers).collect();
     order.sort_by_key(|&i| std::cmp::Reverse(schedule.get(i).map_or(0, Vec::len)));
     let mut answers: Vec<Option<PartAnswer>> = (0..grippers).map(|_| None).collect();
     for (k, &i) in order.iter().enumerate() {
-        let Some(a) = solve_part(i, completion, budget / (grippers - k) as f64)? else {
-            return Ok(None);
+        let a = match solve_part(i, completion, budget / (grippers - k) as f64)? {
+            Ended::Optimal(a) => a,
+            // A relaxation without a plan: the schedule has none.
+            Ended::Infeasible => return Ok(Some(Split::infeasible(tally))),
+            Ended::Unproven => return Ok(None),
         };
         budget -= a.objective - a.bound;
         answers[i] = Some(a);
@@ -267,7 +296,8 @@ pub(crate) fn solve(
     for i in 0..grippers {
         if answers[i].completion < last {
             budget += answers[i].objective - answers[i].bound;
-            let Some(a) = solve_part(i, last, budget)? else {
+            let Ended::Optimal(a) = solve_part(i, last, budget)? else {
+                // From `last` on the part has no plan, or none proven: that bounds nothing.
                 return Ok(None);
             };
             budget -= a.objective - a.bound;
@@ -286,7 +316,12 @@ pub(crate) fn solve(
     let plan = if beaten {
         None
     } else {
-        join(milp, &parts, &answers, backend, &clock, &mut tally)?
+        join(
+            (milp, &parts, &answers),
+            backend,
+            (&clock, incumbent, lower),
+            &mut tally,
+        )?
     };
     Ok(Some(Split {
         lower,
@@ -374,11 +409,9 @@ fn most_distance(f: &Formulation, i: usize) -> f64 {
 /// with slack to wait or go round) is planned again in `milp` with the others' plans fixed.
 /// `None` when neither finds a plan.
 fn join(
-    milp: &Milp,
-    parts: &[Part],
-    answers: &[PartAnswer],
+    (milp, parts, answers): (&Milp, &[Part], &[PartAnswer]),
     backend: &dyn MilpSolver,
-    clock: &Clock<'_>,
+    (clock, incumbent, lower): (&Clock<'_>, Option<f64>, f64),
     tally: &mut Tally,
 ) -> Result<Option<(f64, Vec<f64>)>, SolverError> {
     let mut fixed = milp.clone();
@@ -406,28 +439,48 @@ fn join(
     if let (SolveStatus::Optimal, Some(x)) = (s.status, s.values) {
         return Ok(Some((milp.objective_value(&x), x)));
     }
-    let Some(free) = (0..answers.len()).max_by_key(|&i| (answers[i].nodes, std::cmp::Reverse(i)))
-    else {
-        return Ok(None);
-    };
-    let mut around = milp.clone();
-    for (c, col) in around.columns.iter_mut().enumerate() {
-        match parts[c] {
-            Part::Gripper(i) if i != free => fix(col, answers[i].values[c]),
-            _ => {}
+    // The gripper whose part closed soonest first (pinned, it is planned again in a few
+    // nodes where it can keep out of the others' way), then the others.
+    let mut order: Vec<usize> = (0..answers.len()).collect();
+    order.sort_by_key(|&i| (answers[i].nodes, i));
+    let mut best: Option<(f64, Vec<f64>)> = None;
+    for free in order {
+        let mut around = milp.clone();
+        for (c, col) in around.columns.iter_mut().enumerate() {
+            match parts[c] {
+                Part::Gripper(i) if i != free => fix(col, answers[i].values[c]),
+                _ => {}
+            }
+        }
+        let Some(options) = clock.left() else {
+            break;
+        };
+        // Only a plan better than the incumbent and the last one is worth having here (the
+        // bound stands either way).
+        let cutoff = [incumbent, best.as_ref().map(|(o, _)| *o)]
+            .into_iter()
+            .flatten()
+            .reduce(f64::min);
+        let options = SolveOptions {
+            objective_cutoff: cutoff,
+            ..options
+        };
+        let s = backend.solve(&around, &options, &mut |_| {})?;
+        tally.add(&s);
+        if let (SolveStatus::Optimal | SolveStatus::Feasible, Some(x)) = (s.status, s.values) {
+            let objective = milp.objective_value(&x);
+            if cutoff.is_none_or(|c| objective < c) {
+                best = Some((objective, x));
+            }
+        }
+        if best
+            .as_ref()
+            .is_some_and(|(o, _)| o - lower <= options.mip_rel_gap * o.abs())
+        {
+            break;
         }
     }
-    let Some(options) = clock.left() else {
-        return Ok(None);
-    };
-    let s = backend.solve(&around, &options, &mut |_| {})?;
-    tally.add(&s);
-    Ok(match (s.status, s.values) {
-        (SolveStatus::Optimal | SolveStatus::Feasible, Some(x)) => {
-            Some((milp.objective_value(&x), x))
-        }
-        _ => None,
-    })
+    Ok(best)
 }
 
 /// How far two parts' values of a shared column may differ and still be one value.
