@@ -5,9 +5,10 @@
 //! Why: a schedule fixes who carries what, so what couples the grippers is only that they keep
 //! apart (their boxes and the deliveries the other one carries) and that J_time counts the
 //! last of them. Branch and bound over both at once multiplies their search trees (two
-//! grippers, three deliveries: 150–400 nodes a schedule), while each alone closes in a few
-//! nodes. Most plans of the parts already keep apart (the grippers work on either side of the
-//! wall), and then the joined plan is the schedule's optimum.
+//! grippers, three deliveries: 150–400 nodes a schedule), while alone the busy gripper's part
+//! (pinned) closes at its root and the other's in 10–400 nodes. Where the parts' plans keep
+//! apart, the joined plan is the schedule's optimum; where they meet, a gripper planned again
+//! among the others' fixed plans mends it, and its plan is usually within the gap of the bound.
 //!
 //! Exact: each part is a relaxation. It keeps only rows whose columns (other than fixed ones)
 //! are its gripper's or shared (the completion flags C_t, static deliveries), so every plan of
