@@ -101,6 +101,8 @@ pub struct Runtime {
     formulation: Option<CachedFormulation>,
     /// The solve in progress and the scene it solves.
     pub solve: Option<(RunningSolve, Scene)>,
+    /// The latest progress report of the running solve, or of the last one after it ended.
+    pub last_progress: Option<pickmilp::solver::Progress>,
     workers: WorkerPool,
     files: Files,
     view: ViewRuntime,

@@ -69,6 +69,11 @@ impl PickApp {
             return;
         };
         let outcome = run.poll(&mut self.rt.workers);
+        // Kept past the solve's end, so that the report of a solve that ends within a frame is
+        // still told (the JS API's progress listeners).
+        if run.progress.is_some() {
+            self.rt.last_progress = run.progress;
+        }
         if comparing {
             // One of the comparison's solves: its plans go to the comparison, not the screen.
             run.incumbent = None;

@@ -225,10 +225,12 @@ fn parsed(json: &str) -> JsValue {
     js_sys::JSON::parse(json).unwrap_or(JsValue::NULL)
 }
 
-/// Tells the `progress` listeners the running solve's latest report, once per report, as an
-/// object `{seconds, primalBound, dualBound, nodes}` (`null` where the backend cannot say).
+/// Tells the `progress` listeners the latest report, once per report, as an object
+/// `{seconds, primalBound, dualBound, nodes}` (`null` where the backend cannot say): the running
+/// solve's, or the last one of a solve that ended since the last frame (a solve whose reports
+/// all arrive with its end is heard too).
 fn tell_listeners(s: &mut Shared, app: &PickApp) {
-    let Some(progress) = app.rt.solve.as_ref().and_then(|(r, _)| r.progress) else {
+    let Some(progress) = app.rt.last_progress else {
         return;
     };
     if s.told_progress == Some(progress) || s.progress_listeners.is_empty() {

@@ -63,11 +63,12 @@ pub(crate) struct Split {
     pub iterations: Option<u64>,
 }
 
-/// Whether a model can be split by grippers: several of them and no buffer zones (a delivery
-/// set down may be picked by another). A cost on a column that ties grippers (J_route's on
-/// another gripper's delivery) is refused later, by [`column_parts`].
+/// Whether a model can be split by grippers: several of them, no buffer zones (a delivery set
+/// down may be picked by another) and no J_route (Hard+Soft: its costs sit on regions of a
+/// gripper against the deliveries, the other gripper's too, and [`lower_bound`] bounds a part's
+/// cost by its J_dist alone).
 pub(crate) fn applies(f: &Formulation) -> bool {
-    f.vars.p_ee.len() > 1 && f.vars.set_down.iter().all(Vec::is_empty)
+    f.vars.p_ee.len() > 1 && f.vars.set_down.iter().all(Vec::is_empty) && f.route_weight == 0.0
 }
 
 /// The part of every column of `milp` (the model of `f` restricted to `schedule`), `None` when
