@@ -275,7 +275,7 @@ fn take_better(state: &mut Progressed, objective: f64, values: Vec<f64>, seconds
 }
 
 /// A group of one schedule of several grippers solved one gripper at a time ([`split`]);
-/// `None` where that does not apply or a part ended unproven.
+/// `None` where that does not apply.
 fn split_group(
     f: &Formulation,
     milp: &crate::milp::Milp,

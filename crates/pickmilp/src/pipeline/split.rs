@@ -195,7 +195,21 @@ enum Ended {
     Unproven,
 }
 
+/// The least share of the gap a part is asked to close, as a fraction of the whole's gap per
+/// gripper: a quarter of an even share.
+const LEAST_SHARE: f64 = 4.0;
+
 impl Split {
+    /// What a split that ended unproven tells: nothing but its counts.
+    fn unproven(tally: Tally) -> Split {
+        Split {
+            lower: f64::NEG_INFINITY,
+            plan: None,
+            nodes: tally.nodes,
+            iterations: tally.iterations,
+        }
+    }
+
     /// A schedule without a plan.
     fn infeasible(tally: Tally) -> Split {
         Split {
@@ -224,7 +238,8 @@ fn time_term(f: &Formulation, step: usize) -> Option<f64> {
 }
 
 /// Solves `milp` (the model of `f` restricted to `schedule`) one gripper at a time; `None` when
-/// it cannot be split or a part did not end proven (the caller then solves it whole).
+/// it cannot be split, a bound of −∞ when a part did not end proven (the caller then solves it
+/// whole).
 /// `completion` is a step no plan of the schedule completes before, `distance_lower` each
 /// gripper's least J_dist in them.
 pub(crate) fn solve(
@@ -258,8 +273,11 @@ pub(crate) fn solve(
         };
         let model = part_model(f, milp, &parts, i, not_before);
         let estimate = time + distance_lower.get(i).copied().unwrap_or(0.0);
+        // Never nothing: a part asked to close exactly may search long; where the parts leave
+        // more than the whole's gap, the caller solves the schedule whole.
+        let least = options.mip_rel_gap / (LEAST_SHARE * grippers as f64);
         let part_options = SolveOptions {
-            mip_rel_gap: (share / estimate).clamp(0.0, options.mip_rel_gap),
+            mip_rel_gap: (share / estimate).clamp(least, options.mip_rel_gap),
             ..left
         };
         let s = backend.solve(&model, &part_options, &mut |_| {})?;
@@ -278,7 +296,7 @@ pub(crate) fn solve(
             Ended::Optimal(a) => a,
             // A relaxation without a plan: the schedule has none.
             Ended::Infeasible => return Ok(Some(Split::infeasible(tally))),
-            Ended::Unproven => return Ok(None),
+            Ended::Unproven => return Ok(Some(Split::unproven(tally))),
         };
         budget -= a.objective - a.bound;
         answers[i] = Some(a);
@@ -300,7 +318,7 @@ pub(crate) fn solve(
             budget += answers[i].objective - answers[i].bound;
             let Ended::Optimal(a) = solve_part(i, last, budget)? else {
                 // From `last` on the part has no plan, or none proven: that bounds nothing.
-                return Ok(None);
+                return Ok(Some(Split::unproven(tally)));
             };
             budget -= a.objective - a.bound;
             answers[i] = a;
