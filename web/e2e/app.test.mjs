@@ -99,7 +99,6 @@ try {
     `plan listeners hear each verified plan, the last is the result (${heard.plans.length} plan events)`);
   const objects = await page.evaluate(() => ({ scene: window.pickmilp.sceneObject().name, plan: window.pickmilp.planObject().objective, text: JSON.parse(window.pickmilp.plan()).objective }));
   check(objects.scene === JSON.parse(oneDelivery).name && objects.plan === objects.text, 'sceneObject() and planObject() are the scene and the plan as objects');
-  await page.evaluate(() => { window.heard.progress = 0; });
   check(run.verified === true && run.status === 'optimal', `solve() resolves with a verified optimal plan (status ${run.status}, verified ${run.verified})`);
   check(run.steps.length > 0, 'the plan has its steps');
   check(current !== null && JSON.parse(current).objective === run.objective, 'plan() returns the plan the app shows');
@@ -126,6 +125,7 @@ try {
   // At a small viewport: software WebGL's fill rate must not be what is measured.
   const fullSize = page.viewportSize();
   await page.setViewportSize({ width: 320, height: 240 });
+  await page.evaluate(() => { window.heard.progress = 0; });
   const live = await page.evaluate(async () => {
     let ticks = 0;
     let done = false;
@@ -138,6 +138,10 @@ try {
   });
   if (fullSize) await page.setViewportSize(fullSize);
   check(live.status !== 'optimal', `the long solve ran to its limit (status ${live.status})`);
+  // microlp reports between its slices of branch and bound; the listener hears them, the last
+  // one too when it comes with the solve's end.
+  const progressHeard = await page.evaluate(() => window.heard.progress);
+  check(progressHeard >= 1, `progress listeners hear the reports of a running solve (${progressHeard} reports)`);
   // off() takes a listener back: the plan listener hears nothing of the next solve.
   await page.evaluate(() => { window.pickmilp.off('plan', window.heardPlan); window.heard.plans = []; });
   // cancel() stops a solve that would run for a minute: as built, microlp has no plan after a
@@ -246,9 +250,6 @@ try {
   // start, verified (it once dropped the start in WebAssembly when its first slice was short).
   const pure = await page.evaluate(async () => JSON.parse(await window.pickmilp.solve({ solver: 'microlp', timeLimitSecs: 4 })));
   check(pure.verified === true && (pure.status === 'feasible' || pure.status === 'optimal'), `microlp ends a short solve of the default scene with a verified plan (status ${pure.status}, verified ${pure.verified})`);
-  // microlp reports between its slices of branch and bound; the listener hears them.
-  const progressHeard = await page.evaluate(() => window.heard.progress);
-  check(progressHeard >= 1, `progress listeners hear the reports of a running solve (${progressHeard} reports)`);
   const highs = await page.evaluate(async () => {
     const started = performance.now();
     const plan = JSON.parse(await window.pickmilp.solve({ solver: 'highs-wasm', timeLimitSecs: 120 }));
