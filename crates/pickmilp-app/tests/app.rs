@@ -479,6 +479,13 @@ fn the_search_plot_shows_the_solvers_reports_and_stays_with_the_plan() {
         reports >= 1,
         "the solve's reports are kept with its outcome"
     );
+    // The last report outlives the solve, so that the JS API's listeners hear it even when it
+    // came with the end.
+    assert_eq!(
+        h.state().rt.last_progress,
+        shown.search.last().copied(),
+        "the last report is kept past the solve's end"
+    );
     assert!(
         shown
             .search
