@@ -307,6 +307,10 @@ pub(crate) fn solve(
         .map(|a| a.completion)
         .max()
         .unwrap_or(completion);
+    if last >= f.vars.complete.len() {
+        // A part that never counts itself complete (its flags need not be 1): nothing to bound.
+        return Ok(Some(Split::unproven(tally)));
+    }
     // The part that ends last: no plan of it completes earlier where its bound says so.
     let latest = answers
         .iter()
