@@ -70,8 +70,7 @@ struct Progressed {
     /// The largest gap of a subproblem that improved the incumbent, or between the answer and
     /// the bound of a group left unsolved.
     gap: f64,
-    nodes: Option<u64>,
-    iterations: Option<u64>,
+    counts: split::Tally,
     first_plan_seconds: Option<f64>,
     message: Option<String>,
 }
@@ -117,8 +116,7 @@ fn solve_groups(
         best: start.map(|x| (f.milp.objective_value(x), x.to_vec())),
         complete: true,
         gap: 0.0,
-        nodes: Some(0),
-        iterations: Some(0),
+        counts: split::Tally::new(),
         first_plan_seconds: start.map(|_| 0.0),
         message: None,
     };
@@ -186,14 +184,13 @@ fn solve_group(
     let split_secs = split_started.elapsed().as_secs_f64();
     let (remaining, offset) = (remaining.map(|r| r - split_secs), offset + split_secs);
     if let Some(split) = split {
-        state.nodes = state.nodes.zip(split.nodes).map(|(a, b)| a + b);
-        state.iterations = state.iterations.zip(split.iterations).map(|(a, b)| a + b);
+        state.counts.merge(split.counts);
         let joined = split.plan.as_ref().map(|(o, _)| *o);
         progress(&Progress {
             seconds: offset,
             primal_bound: [joined, incumbent].into_iter().flatten().reduce(f64::min),
             dual_bound: None,
-            nodes: state.nodes,
+            nodes: state.counts.nodes,
         });
         let lower = split.lower.max(group.lower);
         if lower == f64::INFINITY {
@@ -234,11 +231,7 @@ fn solve_group(
             nodes: p.nodes,
         })
     })?;
-    state.nodes = state.nodes.zip(solution.stats.nodes).map(|(a, b)| a + b);
-    state.iterations = state
-        .iterations
-        .zip(solution.stats.lp_iterations)
-        .map(|(a, b)| a + b);
+    state.counts.add(&solution);
     state.message = solution.message.clone().or(state.message.take());
     // With a cutoff, a backend may still return a plan at or above it: that only says there is
     // none better below it, as "infeasible" does.
@@ -324,8 +317,8 @@ fn finish(
     let mut stats = SolveStats::for_model(&f.milp);
     stats.seconds = started.elapsed().as_secs_f64();
     stats.first_plan_seconds = state.first_plan_seconds;
-    stats.nodes = state.nodes;
-    stats.lp_iterations = state.iterations;
+    stats.nodes = state.counts.nodes;
+    stats.lp_iterations = state.counts.iterations;
     // Each subproblem closed within its own gap, so the whole within the largest of them.
     stats.mip_gap = (status == SolveStatus::Optimal).then_some(state.gap);
     let (objective, values) = state.best.map_or((None, None), |(o, x)| (Some(o), Some(x)));

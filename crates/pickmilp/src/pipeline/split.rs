@@ -57,10 +57,8 @@ pub(crate) struct Split {
     pub lower: f64,
     /// The joined plan (objective and column values), when its grippers keep apart.
     pub plan: Option<(f64, Vec<f64>)>,
-    /// Branch-and-bound nodes of every solve.
-    pub nodes: Option<u64>,
-    /// LP iterations of every solve.
-    pub iterations: Option<u64>,
+    /// The nodes and LP iterations of every solve.
+    pub counts: Tally,
 }
 
 /// Whether a model can be split by grippers: several of them, no buffer zones (a delivery set
@@ -205,8 +203,7 @@ impl Split {
         Split {
             lower: f64::NEG_INFINITY,
             plan: None,
-            nodes: tally.nodes,
-            iterations: tally.iterations,
+            counts: tally,
         }
     }
 
@@ -215,8 +212,7 @@ impl Split {
         Split {
             lower: f64::INFINITY,
             plan: None,
-            nodes: tally.nodes,
-            iterations: tally.iterations,
+            counts: tally,
         }
     }
 }
@@ -259,10 +255,7 @@ pub(crate) fn solve(
         options,
         started: web_time::Instant::now(),
     };
-    let mut tally = Tally {
-        nodes: Some(0),
-        iterations: Some(0),
-    };
+    let mut tally = Tally::new();
     // The gap the joined plan may leave, shared out as the parts are solved: the busiest
     // gripper first (its part is pinned and closes at its root, leaving nearly all of it to
     // the ones with slack). Where the parts use more, the caller's check says so.
@@ -350,8 +343,7 @@ pub(crate) fn solve(
     Ok(Some(Split {
         lower,
         plan,
-        nodes: tally.nodes,
-        iterations: tally.iterations,
+        counts: tally,
     }))
 }
 
@@ -545,19 +537,37 @@ impl Clock<'_> {
     }
 }
 
-/// The nodes and LP iterations of every solve of a split.
-struct Tally {
-    nodes: Option<u64>,
-    iterations: Option<u64>,
+/// Branch-and-bound nodes and LP iterations summed over several solves (`None` once a backend
+/// could not say).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Tally {
+    /// Nodes of every solve.
+    pub nodes: Option<u64>,
+    /// LP iterations of every solve.
+    pub iterations: Option<u64>,
 }
 
 impl Tally {
-    fn add(&mut self, s: &crate::solver::MilpSolution) {
-        self.nodes = self.nodes.zip(s.stats.nodes).map(|(a, b)| a + b);
-        self.iterations = self
-            .iterations
-            .zip(s.stats.lp_iterations)
-            .map(|(a, b)| a + b);
+    /// Nothing counted yet.
+    pub fn new() -> Self {
+        Tally {
+            nodes: Some(0),
+            iterations: Some(0),
+        }
+    }
+
+    /// Adds one solve's counts.
+    pub fn add(&mut self, s: &crate::solver::MilpSolution) {
+        self.merge(Tally {
+            nodes: s.stats.nodes,
+            iterations: s.stats.lp_iterations,
+        });
+    }
+
+    /// Adds another tally.
+    pub fn merge(&mut self, other: Tally) {
+        self.nodes = self.nodes.zip(other.nodes).map(|(a, b)| a + b);
+        self.iterations = self.iterations.zip(other.iterations).map(|(a, b)| a + b);
     }
 }
 
