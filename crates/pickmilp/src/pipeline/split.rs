@@ -17,9 +17,11 @@
 //! bounds β_i bound each plan completing at T from below by Σ_i β_i − (k − 1) J_time(T)
 //! (J_time is counted once, J_dist_i once in each part). Plans completing later cost at least
 //! J_time(T + 1) plus the schedule's distance bounds, earlier ones are ruled out by the part
-//! that ends last ([`lower_bound`]). The joined plan is solved for the coupling columns alone,
-//! the others fixed, in the whole restricted model: when that has a plan, it is one of the
-//! schedule.
+//! that ends last ([`lower_bound`]). With an incumbent, the last part is given as cutoff the
+//! bound it would need for the schedule to be pruned ([`prune_target`]): a part with no plan
+//! below it shows that bound without being solved to its optimum. The joined plan is solved for
+//! the coupling columns alone, the others fixed, in the whole restricted model: when that has a
+//! plan, it is one of the schedule.
 
 use crate::analysis::schedule::Schedule;
 use crate::formulation::{Formulation, PairKind};
@@ -189,6 +191,8 @@ enum Ended {
     Optimal(PartAnswer),
     /// No plan: neither has the schedule.
     Infeasible,
+    /// No plan below the cutoff it was given: its bound is at least that.
+    CutOff,
     /// Stopped first (the time limit, a cancel) or not proven.
     Unproven,
 }
@@ -260,7 +264,7 @@ pub(crate) fn solve(
     // gripper first (its part is pinned and closes at its root, leaving nearly all of it to
     // the ones with slack). Where the parts use more, the caller's check says so.
     let mut budget = options.mip_rel_gap * (time + distance_lower.iter().sum::<f64>());
-    let mut solve_part = |i: usize, not_before: usize, share: f64| {
+    let mut solve_part = |i: usize, not_before: usize, share: f64, cutoff: Option<f64>| {
         let Some(left) = clock.left() else {
             return Ok(Ended::Unproven);
         };
@@ -271,11 +275,13 @@ pub(crate) fn solve(
         let least = options.mip_rel_gap / (LEAST_SHARE * grippers as f64);
         let part_options = SolveOptions {
             mip_rel_gap: (share / estimate).clamp(least, options.mip_rel_gap),
+            objective_cutoff: cutoff,
             ..left
         };
         let s = backend.solve(&model, &part_options, &mut |_| {})?;
         tally.add(&s);
         Ok::<_, SolverError>(match s.status {
+            SolveStatus::Infeasible if cutoff.is_some() => Ended::CutOff,
             SolveStatus::Infeasible => Ended::Infeasible,
             _ => part_answer(f, &model, s, part_options.mip_rel_gap)
                 .map_or(Ended::Unproven, Ended::Optimal),
@@ -285,10 +291,26 @@ pub(crate) fn solve(
     order.sort_by_key(|&i| std::cmp::Reverse(schedule.get(i).map_or(0, Vec::len)));
     let mut answers: Vec<Option<PartAnswer>> = (0..grippers).map(|_| None).collect();
     for (k, &i) in order.iter().enumerate() {
-        let a = match solve_part(i, completion, budget / (grippers - k) as f64)? {
+        // The last part need only show that the schedule cannot beat the incumbent.
+        let prune = (k + 1 == grippers)
+            .then(|| prune_target(f, &answers, completion, incumbent, options.mip_rel_gap))
+            .flatten();
+        let share = budget / (grippers - k) as f64;
+        let a = match solve_part(i, completion, share, prune.map(|p| p.cutoff))? {
             Ended::Optimal(a) => a,
             // A relaxation without a plan: the schedule has none.
             Ended::Infeasible => return Ok(Some(Split::infeasible(tally))),
+            Ended::CutOff => {
+                let later = time_term(f, completion + 1).map_or(f64::INFINITY, |time| {
+                    time + distance_lower.iter().sum::<f64>()
+                });
+                let lower = prune.map_or(f64::NEG_INFINITY, |p| p.lower).min(later);
+                return Ok(Some(Split {
+                    lower,
+                    plan: None,
+                    counts: tally,
+                }));
+            }
             Ended::Unproven => return Ok(Some(Split::unproven(tally))),
         };
         budget -= a.objective - a.bound;
@@ -313,7 +335,7 @@ pub(crate) fn solve(
     for i in 0..grippers {
         if answers[i].completion < last {
             budget += answers[i].objective - answers[i].bound;
-            let Ended::Optimal(a) = solve_part(i, last, budget)? else {
+            let Ended::Optimal(a) = solve_part(i, last, budget, None)? else {
                 // From `last` on the part has no plan, or none proven: that bounds nothing.
                 return Ok(Some(Split::unproven(tally)));
             };
@@ -345,6 +367,40 @@ pub(crate) fn solve(
         plan,
         counts: tally,
     }))
+}
+
+/// What the last part is asked when an incumbent is known: a cutoff such that a part with no
+/// plan below it leaves every plan of the schedule that completes at `completion` at `lower` or
+/// above (the incumbent less the gap: the caller then prunes the schedule).
+#[derive(Clone, Copy)]
+struct PruneTarget {
+    cutoff: f64,
+    lower: f64,
+}
+
+/// How far above the target a cutoff is set: HiGHS prunes a node whose LP bound reaches the
+/// cutoff, and that bound holds within its LP tolerances (1e-7), so "no plan below the
+/// cutoff" proves the target with this to spare. Relative to the objective, at least 1.
+const CUTOFF_MARGIN: f64 = 1e-6;
+
+/// The [`PruneTarget`] of the last part, from the other parts' bounds β_i: every plan of the
+/// schedule that completes at T = `completion` costs at least Σ_i β_i − (k − 1) J_time(T) (the
+/// module doc), whatever step the parts' own plans completed at. `None` without an incumbent.
+fn prune_target(
+    f: &Formulation,
+    answers: &[Option<PartAnswer>],
+    completion: usize,
+    incumbent: Option<f64>,
+    mip_rel_gap: f64,
+) -> Option<PruneTarget> {
+    let b = incumbent?;
+    let time = time_term(f, completion)?;
+    let others: Vec<&PartAnswer> = answers.iter().flatten().collect();
+    let lower = b - mip_rel_gap * b.abs();
+    let others_bound: f64 = others.iter().map(|a| a.bound).sum();
+    let cutoff =
+        lower - others_bound + others.len() as f64 * time + CUTOFF_MARGIN * b.abs().max(1.0);
+    Some(PruneTarget { cutoff, lower })
 }
 
 /// A part's answer read from its solve: `None` unless proven optimal. `asked_gap` is the gap it
@@ -579,9 +635,11 @@ mod tests {
     #[test]
     fn each_schedules_split_bound_holds_and_its_joined_plan_is_the_schedules() {
         // The bench's two-gripper instance g2-d2-i006 two steps past its completion bound: every
-        // schedule has slack. For each, solved whole and one gripper at a time: the split's bound
-        // is at most the whole's optimum, its plan is one of the schedule's and within the gap
-        // of it, and the split proves some schedule on its own.
+        // schedule has slack. For each, solved whole and one gripper at a time, without and with
+        // incumbents: the split's bound is at most the whole's optimum, its plan is one of the
+        // schedule's and within the gap of it, the split proves some schedule on its own, and an
+        // incumbent below a schedule's optimum prunes some schedule through the last part's
+        // cutoff.
         use crate::scene::instances::{generate, instance_seed, with_grippers, PAPER_RANGES};
         let scene = with_grippers(
             generate(2, instance_seed(1, 2, 6), Some(20), &PAPER_RANGES),
@@ -595,7 +653,7 @@ mod tests {
             .schedules_that_fit(cut.steps, 100)
             .expect("schedules");
         let options = SolveOptions::default();
-        let mut proven = 0;
+        let (mut proven, mut pruned) = (0, 0);
         for schedule in &schedules {
             let windows = bounds
                 .schedule_windows(schedule, cut.steps)
@@ -606,36 +664,60 @@ mod tests {
                 .expect("bound");
             let whole = crate::solver::solve_checked(&HighsSolver, &milp, &options, &mut |_| {})
                 .expect("solves");
-            let split = solve(
-                (&cut, &milp, schedule),
-                (sb.completion, &sb.distance, None),
-                &HighsSolver,
-                &options,
-            )
-            .expect("solves")
-            .expect("splits");
+            let split_with = |incumbent: Option<f64>| {
+                solve(
+                    (&cut, &milp, schedule),
+                    (sb.completion, &sb.distance, incumbent),
+                    &HighsSolver,
+                    &options,
+                )
+                .expect("solves")
+                .expect("splits")
+            };
             let Some(optimum) = whole
                 .objective
                 .filter(|_| whole.status == SolveStatus::Optimal)
             else {
                 assert_eq!(whole.status, SolveStatus::Infeasible, "{schedule:?}");
-                assert!(split.plan.is_none(), "{schedule:?}: a plan where none is");
+                assert!(
+                    split_with(None).plan.is_none(),
+                    "{schedule:?}: a plan where none is"
+                );
                 continue;
             };
-            assert!(
-                split.lower <= optimum,
-                "{schedule:?}: bound {} above the optimum {optimum}",
-                split.lower
-            );
-            if let Some((objective, values)) = &split.plan {
+            // Without an incumbent; with ones the schedule cannot beat (within the gap of its
+            // optimum, and below it: the last part's cutoff may prune the schedule); and with one
+            // it beats by more than the gap (the cutoff must not prune it).
+            let gap = options.mip_rel_gap;
+            let incumbents = [
+                None,
+                Some(optimum * (1.0 + gap / 2.0)),
+                Some(optimum * (1.0 - 100.0 * gap)),
+                Some(optimum * (1.0 + 3.0 * gap)),
+            ];
+            for incumbent in incumbents {
+                let split = split_with(incumbent);
+                assert!(
+                    split.lower <= optimum,
+                    "{schedule:?}, incumbent {incumbent:?}: bound {} above the optimum {optimum}",
+                    split.lower
+                );
+                if let Some(b) = incumbent.filter(|_| split.plan.is_none()) {
+                    // A last part with no plan below its cutoff claims exactly this bound.
+                    pruned += usize::from(split.lower == b - gap * b);
+                }
+                let Some((objective, values)) = &split.plan else {
+                    continue;
+                };
                 assert!(milp
                     .check(values, crate::start::MILP_CHECK_TOLERANCE)
                     .is_empty());
                 assert!((milp.objective_value(values) - objective).abs() <= 1e-12);
-                assert!(*objective >= optimum * (1.0 - options.mip_rel_gap));
-                proven += usize::from(objective - split.lower <= options.mip_rel_gap * objective);
+                assert!(*objective >= optimum * (1.0 - gap));
+                proven += usize::from(objective - split.lower <= gap * objective);
             }
         }
+        assert!(pruned > 0, "no schedule pruned by a cutoff");
         assert!(
             proven > 0,
             "no schedule of {} proven by its split",
