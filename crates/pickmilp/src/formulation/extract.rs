@@ -64,7 +64,7 @@ pub fn extract(
 
 /// The states t = 0..=steps of the solution `x`: positions, and each gripper's action from
 /// its grasp flags at t and t − 1.
-fn states(scene: &Scene, formulation: &Formulation, x: &[f64]) -> Vec<PlanStep> {
+pub(crate) fn states(scene: &Scene, formulation: &Formulation, x: &[f64]) -> Vec<PlanStep> {
     let v = &formulation.vars;
     let n = formulation.steps;
     let (n_ee, n_dlv) = (scene.end_effectors.len(), scene.deliveries.len());

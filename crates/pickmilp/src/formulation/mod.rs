@@ -43,6 +43,7 @@ use crate::scene::{Scene, SceneError, SceneErrorKind};
 pub use crate::milp::Model;
 pub use collision::{PairKind, PairVars};
 pub use extract::extract;
+pub(crate) use extract::states;
 pub use start::assignment;
 
 /// The largest MILP we build, in columns. A scene that would exceed it is refused before

@@ -89,7 +89,7 @@ pub fn solve(
     let starter =
         |schedule: &Schedule| schedule_rows::start(problem.scene, problem.formulation, schedule);
     solve_groups(
-        (problem.formulation, &starter),
+        (problem.scene, problem.formulation, &starter),
         groups,
         start,
         backend,
@@ -104,7 +104,7 @@ type Starter<'a> = &'a dyn Fn(&Schedule) -> Option<Vec<f64>>;
 /// Solves each group's restricted model in turn (in [`sort_groups`]' order), each after the first with
 /// the incumbent as its cutoff, skipping the groups whose bound the incumbent meets.
 fn solve_groups(
-    (f, starter): (&Formulation, Starter<'_>),
+    (scene, f, starter): (&Scene, &Formulation, Starter<'_>),
     groups: Vec<Group>,
     start: Option<&[f64]>,
     backend: &dyn MilpSolver,
@@ -140,7 +140,7 @@ fn solve_groups(
         }
         let offset = started.elapsed().as_secs_f64();
         solve_group(
-            (f, start, starter),
+            (scene, f, start, starter),
             &group,
             backend,
             options,
@@ -154,7 +154,7 @@ fn solve_groups(
 
 /// Solves one group's restricted model with the incumbent as cutoff, and takes what it finds.
 fn solve_group(
-    (f, start, starter): (&Formulation, Option<&[f64]>, Starter<'_>),
+    (scene, f, start, starter): (&Scene, &Formulation, Option<&[f64]>, Starter<'_>),
     group: &Group,
     backend: &dyn MilpSolver,
     options: &SolveOptions,
@@ -180,7 +180,14 @@ fn solve_group(
     };
     let mut mip_start = own_start.clone().or_else(better_start);
     let split_started = Instant::now();
-    let split = split_group(f, &milp, group, backend, options, (remaining, incumbent))?;
+    let split = split_group(
+        (scene, f),
+        &milp,
+        group,
+        backend,
+        options,
+        (remaining, incumbent),
+    )?;
     let split_secs = split_started.elapsed().as_secs_f64();
     let (remaining, offset) = (remaining.map(|r| r - split_secs), offset + split_secs);
     if let Some(split) = split {
@@ -270,7 +277,7 @@ fn take_better(state: &mut Progressed, objective: f64, values: Vec<f64>, seconds
 /// A group of one schedule of several grippers solved one gripper at a time ([`split`]);
 /// `None` where that does not apply.
 fn split_group(
-    f: &Formulation,
+    (scene, f): (&Scene, &Formulation),
     milp: &crate::milp::Milp,
     group: &Group,
     backend: &dyn MilpSolver,
@@ -293,7 +300,7 @@ fn split_group(
         ..options.clone()
     };
     split::solve(
-        (f, milp, schedule),
+        (scene, f, milp, schedule),
         (completion, &distance_lower, incumbent),
         backend,
         &part_options,
@@ -514,7 +521,7 @@ pub fn solve_regrasp(
     sort_groups(&mut groups);
     let values = start.map(|(_, x)| x);
     solve_groups(
-        (formulation, &|_: &Schedule| None),
+        (scene, formulation, &|_: &Schedule| None),
         groups,
         values,
         backend,

@@ -58,6 +58,32 @@ pub fn with_distance_bounds(
     Some(milp)
 }
 
+/// `milp` (the model of `f` restricted to one schedule's windows) with each delivery's
+/// position fixed at its start up to the first step at which any gripper may grasp it. Exact:
+/// a delivery moves only while grasped (Eq. 13), and the windows allow no grasp before that
+/// step, so every plan of the schedule has it there. A delivery whose start lies outside its
+/// columns' bounds is left as it is (the solve then says what it finds).
+pub(crate) fn with_resting_deliveries(scene: &Scene, f: &Formulation, milp: &Milp) -> Milp {
+    let v = &f.vars;
+    let mut out = milp.clone();
+    for (j, delivery) in scene.deliveries.iter().enumerate() {
+        let first_grasp = (0..=f.steps)
+            .find(|&t| v.grasp.iter().any(|g| milp.columns[g[j][t]].upper > 0.5))
+            .unwrap_or(f.steps);
+        let start = delivery.start.to_array();
+        let fits = |c: usize, x: f64| milp.columns[c].lower <= x && x <= milp.columns[c].upper;
+        for cols in &v.p_dlv[j][..=first_grasp] {
+            if cols.iter().zip(start).all(|(&c, x)| fits(c, x)) {
+                for (&c, x) in cols.iter().zip(start) {
+                    out.columns[c].lower = x;
+                    out.columns[c].upper = x;
+                }
+            }
+        }
+    }
+    out
+}
+
 /// Each gripper's least part.
 pub(crate) fn least_parts(a: &[f64], b: &[f64]) -> Vec<f64> {
     a.iter().zip(b).map(|(x, y)| x.min(*y)).collect()

@@ -19,14 +19,18 @@
 //! J_time(T + 1) plus the schedule's distance bounds, earlier ones are ruled out by the part
 //! that ends last ([`lower_bound`]). With an incumbent, the last part is given as cutoff the
 //! bound it would need for the schedule to be pruned ([`prune_target`]): a part with no plan
-//! below it shows that bound without being solved to its optimum. The joined plan is solved for
-//! the coupling columns alone, the others fixed, in the whole restricted model: when that has a
-//! plan, it is one of the schedule.
+//! below it shows that bound without being solved to its optimum. The parts' plans are joined
+//! and, where the grippers meet, mended ([`join`]); every joined plan is a solution of the whole
+//! restricted model, so one of the schedule.
 
 use crate::analysis::schedule::Schedule;
 use crate::formulation::{Formulation, PairKind};
 use crate::milp::{Group, Milp};
+use crate::scene::Scene;
 use crate::solver::{MilpSolver, SolveOptions, SolveStatus, SolverError};
+
+mod join;
+mod wait;
 
 /// Which part of a split model a column belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -101,16 +105,31 @@ fn column_parts(f: &Formulation, milp: &Milp, schedule: &Schedule) -> Option<Vec
     for &c in &v.complete {
         part[c] = Part::Shared;
     }
+    // A delivery resting at step t (its position fixed) ties nothing at that step.
+    let fixed = |c: usize| milp.columns[c].lower == milp.columns[c].upper;
+    let side = |j: usize, t: usize| {
+        if v.p_dlv[j][t].iter().all(|&c| fixed(c)) {
+            Part::Shared
+        } else {
+            owner(j)
+        }
+    };
     for pair in &v.pairs {
-        let p = match pair.kind {
-            PairKind::EeObs => Part::Gripper(pair.a),
-            PairKind::EeDlv => Part::Gripper(pair.a).join(owner(pair.b)),
-            PairKind::DlvObs => owner(pair.a),
-            PairKind::DlvDlv => owner(pair.a).join(owner(pair.b)),
-            PairKind::EeEe => Part::Coupling,
-        };
-        for c in pair.z.iter().flatten() {
-            part[*c] = p;
+        for (t, cols) in steps_of(&pair.z).into_iter().enumerate() {
+            let p = match pair.kind {
+                PairKind::EeObs => Part::Gripper(pair.a),
+                PairKind::EeDlv => Part::Gripper(pair.a).join(side(pair.b, t)),
+                PairKind::DlvObs => owner(pair.a),
+                PairKind::DlvDlv => match side(pair.a, t).join(side(pair.b, t)) {
+                    // Both at rest: the pair is its first delivery's.
+                    Part::Shared => owner(pair.a),
+                    p => p,
+                },
+                PairKind::EeEe => Part::Coupling,
+            };
+            for c in cols {
+                part[c] = p;
+            }
         }
     }
     for (c, col) in milp.columns.iter().enumerate() {
@@ -129,6 +148,14 @@ fn column_parts(f: &Formulation, milp: &Milp, schedule: &Schedule) -> Option<Vec
     (0..part.len())
         .all(|c| milp.objective[c] == 0.0 || counted(c))
         .then_some(part)
+}
+
+/// The columns of `z[r][t]` step by step: each step's columns of every region.
+fn steps_of(z: &[Vec<usize>]) -> Vec<Vec<usize>> {
+    let steps = z.iter().map(Vec::len).max().unwrap_or(0);
+    (0..steps)
+        .map(|t| z.iter().filter_map(|r| r.get(t).copied()).collect())
+        .collect()
 }
 
 /// Gives each auxiliary column the part of the rows it is in (a row of one gripper's columns
@@ -237,13 +264,61 @@ fn time_term(f: &Formulation, step: usize) -> Option<f64> {
     Some(f.milp.objective_constant + flags.iter().map(|&c| f.milp.objective[c]).sum::<f64>())
 }
 
+/// What solving one part needs beside the part: the model, the backend, the clock and the
+/// schedule's J_time and distance bounds (for the share of the gap each part is asked to close).
+struct Parts<'a> {
+    f: &'a Formulation,
+    backend: &'a dyn MilpSolver,
+    options: &'a SolveOptions,
+    clock: Clock<'a>,
+    /// J_time at the schedule's earliest completion.
+    time: f64,
+    distance_lower: &'a [f64],
+}
+
+impl Parts<'_> {
+    /// Gripper `i`'s part of `milp` (labelled by `parts`) with C_t = 0 before `not_before`,
+    /// solved to close `share` of the objective (at least a [`LEAST_SHARE`] of an even share of
+    /// the gap), below `cutoff` if given.
+    fn solve(
+        &self,
+        (milp, parts): (&Milp, &[Part]),
+        (i, not_before): (usize, usize),
+        (share, cutoff): (f64, Option<f64>),
+        tally: &mut Tally,
+    ) -> Result<Ended, SolverError> {
+        let Some(left) = self.clock.left() else {
+            return Ok(Ended::Unproven);
+        };
+        let model = part_model(self.f, milp, parts, i, not_before);
+        let estimate = self.time + self.distance_lower.get(i).copied().unwrap_or(0.0);
+        // Never nothing: a part asked to close exactly may search long; where the parts leave
+        // more than the whole's gap, the caller solves the schedule whole.
+        let gap = self.options.mip_rel_gap;
+        let least = gap / (LEAST_SHARE * self.f.vars.p_ee.len() as f64);
+        let part_options = SolveOptions {
+            mip_rel_gap: (share / estimate).clamp(least, gap),
+            objective_cutoff: cutoff,
+            ..left
+        };
+        let s = self.backend.solve(&model, &part_options, &mut |_| {})?;
+        tally.add(&s);
+        Ok(match s.status {
+            SolveStatus::Infeasible if cutoff.is_some() => Ended::CutOff,
+            SolveStatus::Infeasible => Ended::Infeasible,
+            _ => part_answer(self.f, &model, s, part_options.mip_rel_gap)
+                .map_or(Ended::Unproven, Ended::Optimal),
+        })
+    }
+}
+
 /// Solves `milp` (the model of `f` restricted to `schedule`) one gripper at a time; `None` when
 /// it cannot be split, a bound of −∞ when a part did not end proven (the caller then solves it
 /// whole).
 /// `completion` is a step no plan of the schedule completes before, `distance_lower` each
 /// gripper's least J_dist in them.
 pub(crate) fn solve(
-    (f, milp, schedule): (&Formulation, &Milp, &Schedule),
+    (scene, f, milp, schedule): (&Scene, &Formulation, &Milp, &Schedule),
     (completion, distance_lower, incumbent): (usize, &[f64], Option<f64>),
     backend: &dyn MilpSolver,
     options: &SolveOptions,
@@ -255,38 +330,22 @@ pub(crate) fn solve(
         return Ok(None);
     };
     let grippers = f.vars.p_ee.len();
-    let clock = Clock {
+    let solver = Parts {
+        f,
+        backend,
         options,
-        started: web_time::Instant::now(),
+        clock: Clock {
+            options,
+            started: web_time::Instant::now(),
+        },
+        time,
+        distance_lower,
     };
     let mut tally = Tally::new();
     // The gap the joined plan may leave, shared out as the parts are solved: the busiest
     // gripper first (its part is pinned and closes at its root, leaving nearly all of it to
     // the ones with slack). Where the parts use more, the caller's check says so.
     let mut budget = options.mip_rel_gap * (time + distance_lower.iter().sum::<f64>());
-    let mut solve_part = |i: usize, not_before: usize, share: f64, cutoff: Option<f64>| {
-        let Some(left) = clock.left() else {
-            return Ok(Ended::Unproven);
-        };
-        let model = part_model(f, milp, &parts, i, not_before);
-        let estimate = time + distance_lower.get(i).copied().unwrap_or(0.0);
-        // Never nothing: a part asked to close exactly may search long; where the parts leave
-        // more than the whole's gap, the caller solves the schedule whole.
-        let least = options.mip_rel_gap / (LEAST_SHARE * grippers as f64);
-        let part_options = SolveOptions {
-            mip_rel_gap: (share / estimate).clamp(least, options.mip_rel_gap),
-            objective_cutoff: cutoff,
-            ..left
-        };
-        let s = backend.solve(&model, &part_options, &mut |_| {})?;
-        tally.add(&s);
-        Ok::<_, SolverError>(match s.status {
-            SolveStatus::Infeasible if cutoff.is_some() => Ended::CutOff,
-            SolveStatus::Infeasible => Ended::Infeasible,
-            _ => part_answer(f, &model, s, part_options.mip_rel_gap)
-                .map_or(Ended::Unproven, Ended::Optimal),
-        })
-    };
     let mut order: Vec<usize> = (0..grippers).collect();
     order.sort_by_key(|&i| std::cmp::Reverse(schedule.get(i).map_or(0, Vec::len)));
     let mut answers: Vec<Option<PartAnswer>> = (0..grippers).map(|_| None).collect();
@@ -296,7 +355,13 @@ pub(crate) fn solve(
             .then(|| prune_target(f, &answers, completion, incumbent, options.mip_rel_gap))
             .flatten();
         let share = budget / (grippers - k) as f64;
-        let a = match solve_part(i, completion, share, prune.map(|p| p.cutoff))? {
+        let ended = solver.solve(
+            (milp, &parts),
+            (i, completion),
+            (share, prune.map(|p| p.cutoff)),
+            &mut tally,
+        )?;
+        let a = match ended {
             Ended::Optimal(a) => a,
             // A relaxation without a plan: the schedule has none.
             Ended::Infeasible => return Ok(Some(Split::infeasible(tally))),
@@ -335,7 +400,8 @@ pub(crate) fn solve(
     for i in 0..grippers {
         if answers[i].completion < last {
             budget += answers[i].objective - answers[i].bound;
-            let Ended::Optimal(a) = solve_part(i, last, budget, None)? else {
+            let ended = solver.solve((milp, &parts), (i, last), (budget, None), &mut tally)?;
+            let Ended::Optimal(a) = ended else {
                 // From `last` on the part has no plan, or none proven: that bounds nothing.
                 return Ok(Some(Split::unproven(tally)));
             };
@@ -355,10 +421,31 @@ pub(crate) fn solve(
     let plan = if beaten {
         None
     } else {
-        join(
-            (milp, &parts, &answers),
+        // Where the plans meet, a gripper's part solved again with the deliveries of the others
+        // that rest where they start (its plan then keeps clear of them).
+        let rested = super::schedule_rows::with_resting_deliveries(scene, f, milp);
+        let rested_parts = column_parts(f, &rested, schedule);
+        let mut again = |i: usize, tally: &mut Tally| {
+            let Some(rested_parts) = rested_parts.as_deref() else {
+                return Ok(None);
+            };
+            let ended = solver.solve((&rested, rested_parts), (i, last), (budget, None), tally)?;
+            Ok(match ended {
+                Ended::Optimal(a) => Some(a),
+                _ => None,
+            })
+        };
+        let budget = join::Budget {
+            clock: &solver.clock,
             backend,
-            (&clock, incumbent, lower),
+            incumbent,
+            lower,
+        };
+        join::join(
+            (scene, f, schedule),
+            (milp, &parts, &answers),
+            &mut again,
+            &budget,
             &mut tally,
         )?
     };
@@ -475,100 +562,6 @@ fn most_distance(f: &Formulation, i: usize) -> f64 {
         .sum()
 }
 
-/// The parts' plans joined: each column from its gripper's part, the shared ones where the parts
-/// agree; the rest (coupling, and shared columns the parts set apart) solved for in `milp` with
-/// the others fixed. Where that has no plan, the gripper whose part searched longest (the one
-/// with slack to wait or go round) is planned again in `milp` with the others' plans fixed.
-/// `None` when neither finds a plan.
-fn join(
-    (milp, parts, answers): (&Milp, &[Part], &[PartAnswer]),
-    backend: &dyn MilpSolver,
-    (clock, incumbent, lower): (&Clock<'_>, Option<f64>, f64),
-    tally: &mut Tally,
-) -> Result<Option<(f64, Vec<f64>)>, SolverError> {
-    let mut fixed = milp.clone();
-    for (c, col) in fixed.columns.iter_mut().enumerate() {
-        let value = match parts[c] {
-            Part::Gripper(i) => Some(answers[i].values[c]),
-            Part::Shared => {
-                let first = answers[0].values[c];
-                answers
-                    .iter()
-                    .all(|a| (a.values[c] - first).abs() <= SHARED_AGREE)
-                    .then_some(first)
-            }
-            Part::Coupling | Part::Unknown => None,
-        };
-        if let Some(x) = value {
-            fix(col, x);
-        }
-    }
-    let Some(options) = clock.left() else {
-        return Ok(None);
-    };
-    let s = backend.solve(&fixed, &options, &mut |_| {})?;
-    tally.add(&s);
-    if let (SolveStatus::Optimal, Some(x)) = (s.status, s.values) {
-        return Ok(Some((milp.objective_value(&x), x)));
-    }
-    // The gripper whose part closed soonest first (pinned, it is planned again in a few
-    // nodes where it can keep out of the others' way), then the others.
-    let mut order: Vec<usize> = (0..answers.len()).collect();
-    order.sort_by_key(|&i| (answers[i].nodes, i));
-    let mut best: Option<(f64, Vec<f64>)> = None;
-    for free in order {
-        let mut around = milp.clone();
-        for (c, col) in around.columns.iter_mut().enumerate() {
-            match parts[c] {
-                Part::Gripper(i) if i != free => fix(col, answers[i].values[c]),
-                _ => {}
-            }
-        }
-        let Some(options) = clock.left() else {
-            break;
-        };
-        // Only a plan better than the incumbent and the last one is worth having here (the
-        // bound stands either way).
-        let cutoff = [incumbent, best.as_ref().map(|(o, _)| *o)]
-            .into_iter()
-            .flatten()
-            .reduce(f64::min);
-        let options = SolveOptions {
-            objective_cutoff: cutoff,
-            ..options
-        };
-        let s = backend.solve(&around, &options, &mut |_| {})?;
-        tally.add(&s);
-        if let (SolveStatus::Optimal | SolveStatus::Feasible, Some(x)) = (s.status, s.values) {
-            let objective = milp.objective_value(&x);
-            if cutoff.is_none_or(|c| objective < c) {
-                best = Some((objective, x));
-            }
-        }
-        if best
-            .as_ref()
-            .is_some_and(|(o, _)| o - lower <= options.mip_rel_gap * o.abs())
-        {
-            break;
-        }
-    }
-    Ok(best)
-}
-
-/// How far two parts' values of a shared column may differ and still be one value.
-const SHARED_AGREE: f64 = 1e-9;
-
-/// Fixes a column at a part's value (a binary rounded, a continuous one kept in its bounds).
-fn fix(col: &mut crate::milp::Column, x: f64) {
-    let x = if col.kind == crate::milp::ColumnKind::Binary {
-        x.round()
-    } else {
-        x.clamp(col.lower, col.upper)
-    };
-    col.lower = x;
-    col.upper = x;
-}
-
 /// The time a split may take: each solve gets what is left of the caller's limit, without
 /// cutoff or start (the parts are other models than the caller's).
 struct Clock<'a> {
@@ -666,7 +659,7 @@ mod tests {
                 .expect("solves");
             let split_with = |incumbent: Option<f64>| {
                 solve(
-                    (&cut, &milp, schedule),
+                    (&scene, &cut, &milp, schedule),
                     (sb.completion, &sb.distance, incumbent),
                     &HighsSolver,
                     &options,
