@@ -102,7 +102,9 @@ pub fn solve(
 type Starter<'a> = &'a dyn Fn(&Schedule) -> Option<Vec<f64>>;
 
 /// Solves each group's restricted model in turn (in [`sort_groups`]' order), each after the first with
-/// the incumbent as its cutoff, skipping the groups whose bound the incumbent meets.
+/// the incumbent as its cutoff, skipping the groups whose bound the incumbent meets. A group
+/// whose split leaves it open is solved whole after every group's split: a plan joined in a
+/// later group may prune it (two grippers, four deliveries: 25 s → 14 s on `g2-d4-i000`).
 fn solve_groups(
     (scene, f, starter): (&Scene, &Formulation, Starter<'_>),
     groups: Vec<Group>,
@@ -120,51 +122,78 @@ fn solve_groups(
         first_plan_seconds: start.map(|_| 0.0),
         message: None,
     };
-    for group in groups {
-        // Exact within the gap: every plan of the group costs at least `group.lower`; the
-        // gap this leaves is the answer's too.
-        let beaten = state.best.as_ref().and_then(|(b, _)| {
-            (group.lower >= b - options.mip_rel_gap * b.abs())
-                .then(|| ((b - group.lower) / b.abs().max(f64::MIN_POSITIVE)).max(0.0))
-        });
-        if let Some(gap) = beaten {
-            state.gap = state.gap.max(gap);
-            continue;
+    // First every group's split (cheap), then the whole solves of the groups whose split left
+    // them open: a plan joined in a later group may prune an earlier one.
+    let mut open = Vec::new();
+    let mut passes = groups
+        .into_iter()
+        .map(|g| (g, None))
+        .collect::<Vec<(Group, Option<Deferred>)>>();
+    for pass in 0..2 {
+        for (group, deferred) in passes.drain(..) {
+            // Exact within the gap: every plan of the group costs at least its bound; the
+            // gap this leaves is the answer's too.
+            let lower = deferred.as_ref().map_or(group.lower, |d| d.lower);
+            let beaten = state.best.as_ref().and_then(|(b, _)| {
+                (lower >= b - options.mip_rel_gap * b.abs())
+                    .then(|| ((b - lower) / b.abs().max(f64::MIN_POSITIVE)).max(0.0))
+            });
+            if let Some(gap) = beaten {
+                state.gap = state.gap.max(gap);
+                continue;
+            }
+            let remaining = options
+                .time_limit_secs
+                .map(|limit| limit - started.elapsed().as_secs_f64());
+            if options.is_cancelled() || remaining.is_some_and(|r| r <= 0.0) {
+                state.complete = false;
+                break;
+            }
+            let offset = started.elapsed().as_secs_f64();
+            let left = solve_group(
+                (scene, f, start, starter),
+                (&group, deferred, pass == 0),
+                backend,
+                options,
+                (remaining, offset),
+                &mut state,
+                progress,
+            )?;
+            if let Some(d) = left {
+                open.push((group, Some(d)));
+            }
         }
-        let remaining = options
-            .time_limit_secs
-            .map(|limit| limit - started.elapsed().as_secs_f64());
-        if options.is_cancelled() || remaining.is_some_and(|r| r <= 0.0) {
-            state.complete = false;
+        if !state.complete {
             break;
         }
-        let offset = started.elapsed().as_secs_f64();
-        solve_group(
-            (scene, f, start, starter),
-            &group,
-            backend,
-            options,
-            (remaining, offset),
-            &mut state,
-            progress,
-        )?;
+        passes = std::mem::take(&mut open);
     }
     Ok(finish(f, state, started, options))
 }
 
+/// What a group's split left open for its whole solve: the bound it proved and the plan it
+/// joined, if any.
+struct Deferred {
+    lower: f64,
+    start: Option<Vec<f64>>,
+}
+
 /// Solves one group's restricted model with the incumbent as cutoff, and takes what it finds.
+/// A group of one schedule of several grippers is split first ([`split`]); where that leaves
+/// it open and `defer` is set, its whole solve is left for later and what the split found is
+/// returned; a `deferred` group's whole solve is run with what its split found.
 fn solve_group(
     (scene, f, start, starter): (&Scene, &Formulation, Option<&[f64]>, Starter<'_>),
-    group: &Group,
+    (group, deferred, defer): (&Group, Option<Deferred>, bool),
     backend: &dyn MilpSolver,
     options: &SolveOptions,
     (remaining, offset): (Option<f64>, f64),
     state: &mut Progressed,
     progress: &mut dyn FnMut(&Progress),
-) -> Result<(), solver::SolverError> {
+) -> Result<Option<Deferred>, solver::SolverError> {
     let Some(windows) = group.windows.as_ref() else {
         state.complete = false;
-        return Ok(());
+        return Ok(None);
     };
     let mut milp = restricted(f, windows);
     if let Some(parts) = &group.distance_lower {
@@ -180,16 +209,25 @@ fn solve_group(
     };
     let mut mip_start = own_start.clone().or_else(better_start);
     let split_started = Instant::now();
-    let split = split_group(
-        (scene, f),
-        &milp,
-        group,
-        backend,
-        options,
-        (remaining, incumbent),
-    )?;
+    let split = match &deferred {
+        Some(_) => None,
+        None => split_group(
+            (scene, f),
+            &milp,
+            group,
+            backend,
+            options,
+            (remaining, incumbent),
+        )?,
+    };
     let split_secs = split_started.elapsed().as_secs_f64();
     let (remaining, offset) = (remaining.map(|r| r - split_secs), offset + split_secs);
+    if let Some(d) = deferred {
+        mip_start = d
+            .start
+            .filter(|x| incumbent.is_none_or(|b| milp.objective_value(x) < b));
+        mip_start = mip_start.or(own_start.clone());
+    }
     if let Some(split) = split {
         state.counts.merge(split.counts);
         let joined = split.plan.as_ref().map(|(o, _)| *o);
@@ -202,7 +240,7 @@ fn solve_group(
         let lower = split.lower.max(group.lower);
         if lower == f64::INFINITY {
             // The schedule has no plan (a part of it has none).
-            return Ok(());
+            return Ok(None);
         }
         if let Some((objective, values)) = split.plan {
             if objective - lower <= options.mip_rel_gap * objective.abs() {
@@ -210,15 +248,23 @@ fn solve_group(
                     .gap
                     .max(((objective - lower) / objective.abs()).max(0.0));
                 take_better(state, objective, values, offset);
-                return Ok(());
+                return Ok(None);
             }
             if incumbent.is_none_or(|b| objective < b) {
+                // A plan of the schedule: the incumbent of the groups after it.
+                take_better(state, objective, values.clone(), offset);
                 mip_start = Some(values);
             }
         }
         if let Some(b) = incumbent.filter(|b| lower >= b - options.mip_rel_gap * b.abs()) {
             state.gap = state.gap.max(((b - lower) / b.abs()).max(0.0));
-            return Ok(());
+            return Ok(None);
+        }
+        if defer {
+            return Ok(Some(Deferred {
+                lower,
+                start: mip_start,
+            }));
         }
     }
     let sub_options = SolveOptions {
@@ -247,23 +293,23 @@ fn solve_group(
         .zip(solution.objective)
         .is_some_and(|(cutoff, objective)| objective >= cutoff);
     match solution.status {
-        SolveStatus::Optimal if cut_off => return Ok(()),
+        SolveStatus::Optimal if cut_off => return Ok(None),
         SolveStatus::Optimal => {
             state.gap = state
                 .gap
                 .max(solution.stats.mip_gap.unwrap_or(options.mip_rel_gap));
         }
         // No plan in these schedules, or none better than the cutoff.
-        SolveStatus::Infeasible => return Ok(()),
+        SolveStatus::Infeasible => return Ok(None),
         _ => state.complete = false,
     }
     if cut_off {
-        return Ok(());
+        return Ok(None);
     }
     if let (Some(objective), Some(values)) = (solution.objective, solution.values) {
         take_better(state, objective, values, offset + solution.stats.seconds);
     }
-    Ok(())
+    Ok(None)
 }
 
 /// Makes a plan the incumbent when it is better.
@@ -624,6 +670,46 @@ mod tests {
             "whole {a} vs one at a time {b}"
         );
         parts
+    }
+
+    /// How far two exact optima may differ (relative): the solvers' own tolerances.
+    const EXACT_AGREE: f64 = 1e-7;
+
+    #[test]
+    fn a_group_its_split_leaves_open_is_solved_whole_after_the_others() {
+        // g2-d2-i006 two steps past its bound, every solve asked to close exactly: no joined plan
+        // is within that gap of its split's bound, so each split leaves its group open, and the
+        // group is solved whole in the second pass, after every split. The least optimum is the
+        // whole model's, to the solver's tolerance, not a joined plan's (within 1e-4 of it).
+        use crate::scene::instances::{generate, instance_seed, with_grippers, PAPER_RANGES};
+        let scene = with_grippers(
+            generate(2, instance_seed(1, 2, 6), Some(20), &PAPER_RANGES),
+            2,
+        );
+        let bounds = crate::analysis::bounds::step_bounds(&scene, true);
+        let cut = crate::test_support::tightened_cut(&scene, bounds.completion + 2);
+        let schedules = worth_it(&bounds, &cut).expect("decomposes with two grippers");
+        let exact = SolveOptions {
+            mip_rel_gap: 0.0,
+            ..SolveOptions::default()
+        };
+        let whole =
+            solver::solve_checked(&HighsSolver, &cut.milp, &exact, &mut |_| {}).expect("solves");
+        let optimum = whole.objective.expect("an optimum");
+        let problem = Problem {
+            scene: &scene,
+            formulation: &cut,
+            bounds: &bounds,
+            schedules: &schedules,
+            start: None,
+        };
+        let parts = solve(&problem, &HighsSolver, &exact, &mut |_| {}).expect("solves");
+        assert_eq!(parts.status, SolveStatus::Optimal);
+        let objective = parts.objective.expect("a plan");
+        assert!(
+            (objective - optimum).abs() <= EXACT_AGREE * optimum.abs(),
+            "{objective} against the whole model's {optimum}"
+        );
     }
 
     #[test]
