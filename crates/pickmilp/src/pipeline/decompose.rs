@@ -129,6 +129,7 @@ fn solve_groups(
         .into_iter()
         .map(|g| (g, None))
         .collect::<Vec<(Group, Option<Deferred>)>>();
+    let mut stopped = false;
     for pass in 0..2 {
         for (group, deferred) in passes.drain(..) {
             // Exact within the gap: every plan of the group costs at least its bound; the
@@ -147,6 +148,7 @@ fn solve_groups(
                 .map(|limit| limit - started.elapsed().as_secs_f64());
             if options.is_cancelled() || remaining.is_some_and(|r| r <= 0.0) {
                 state.complete = false;
+                stopped = true;
                 break;
             }
             let offset = started.elapsed().as_secs_f64();
@@ -163,7 +165,7 @@ fn solve_groups(
                 open.push((group, Some(d)));
             }
         }
-        if !state.complete {
+        if stopped {
             break;
         }
         passes = std::mem::take(&mut open);
@@ -181,7 +183,8 @@ struct Deferred {
 /// Solves one group's restricted model with the incumbent as cutoff, and takes what it finds.
 /// A group of one schedule of several grippers is split first ([`split`]); where that leaves
 /// it open and `defer` is set, its whole solve is left for later and what the split found is
-/// returned; a `deferred` group's whole solve is run with what its split found.
+/// returned; a `deferred` group's whole solve starts from its split's plan where that is still
+/// the incumbent.
 fn solve_group(
     (scene, f, start, starter): (&Scene, &Formulation, Option<&[f64]>, Starter<'_>),
     (group, deferred, defer): (&Group, Option<Deferred>, bool),
@@ -223,9 +226,15 @@ fn solve_group(
     let split_secs = split_started.elapsed().as_secs_f64();
     let (remaining, offset) = (remaining.map(|r| r - split_secs), offset + split_secs);
     if let Some(d) = deferred {
-        mip_start = d
-            .start
-            .filter(|x| incumbent.is_none_or(|b| milp.objective_value(x) < b));
+        // The split's plan became the incumbent when it was the best. The group of the problem's
+        // start is solved without cutoff: that plan, while still the incumbent, is its start.
+        // The others are cut off at the incumbent, and a start must beat it (at the cutoff, HiGHS
+        // may stop at its start within its absolute gap).
+        let no_cutoff = own_start.is_some();
+        mip_start = d.start.filter(|x| {
+            let objective = milp.objective_value(x);
+            incumbent.is_none_or(|b| objective < b || (no_cutoff && objective <= b))
+        });
         mip_start = mip_start.or(own_start.clone());
     }
     if let Some(split) = split {

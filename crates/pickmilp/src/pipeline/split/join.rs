@@ -31,7 +31,7 @@ pub(super) type Again<'a> =
 
 /// What the join may spend and what it must beat: the clock, the backend, the incumbent's
 /// objective and the split's bound.
-pub(super) struct Budget<'a> {
+pub(super) struct Limits<'a> {
     /// What is left of the caller's time.
     pub clock: &'a Clock<'a>,
     /// The backend of every solve.
@@ -49,17 +49,17 @@ pub(super) fn join(
     (scene, f, schedule): (&Scene, &Formulation, &Schedule),
     (milp, parts, answers): (&Milp, &[Part], &[PartAnswer]),
     again: Again<'_>,
-    budget: &Budget<'_>,
+    limits: &Limits<'_>,
     tally: &mut Tally,
 ) -> Result<Option<Joined>, SolverError> {
-    let gap = budget.clock.options.mip_rel_gap;
-    let within = |o: f64| o - budget.lower <= gap * o.abs();
+    let gap = limits.clock.options.mip_rel_gap;
+    let within = |o: f64| o - limits.lower <= gap * o.abs();
     let mut best: Option<Joined> = None;
     let keep = |plan: Option<Joined>, best: &mut Option<Joined>| {
         let Some((objective, x)) = plan else {
             return false;
         };
-        let beats = [budget.incumbent, best.as_ref().map(|(o, _)| *o)]
+        let beats = [limits.incumbent, best.as_ref().map(|(o, _)| *o)]
             .into_iter()
             .flatten()
             .all(|c| objective < c);
@@ -69,7 +69,7 @@ pub(super) fn join(
         within(objective)
     };
     let values: Vec<&[f64]> = answers.iter().map(|a| a.values.as_slice()).collect();
-    let joined = together((scene, f, schedule), (milp, parts, &values), budget, tally)?;
+    let joined = together((scene, f, schedule), (milp, parts, &values), limits, tally)?;
     if let Some(mend) = joined.as_ref().map(|(m, _)| *m) {
         if keep(joined.map(|(_, p)| p), &mut best) {
             record(&[mend]);
@@ -85,7 +85,7 @@ pub(super) fn join(
             if let Some(a) = again(free, tally)? {
                 let mut values = values.clone();
                 values[free] = &a.values;
-                let joined = together((scene, f, schedule), (milp, parts, &values), budget, tally)?;
+                let joined = together((scene, f, schedule), (milp, parts, &values), limits, tally)?;
                 if let Some(mend) = joined.as_ref().map(|(m, _)| *m) {
                     if keep(joined.map(|(_, p)| p), &mut best) {
                         record(&[Mend::Again, mend]);
@@ -94,7 +94,7 @@ pub(super) fn join(
                 }
             }
         }
-        let Some(options) = budget.clock.left() else {
+        let Some(options) = limits.clock.left() else {
             break;
         };
         let mut around = milp.clone();
@@ -107,10 +107,10 @@ pub(super) fn join(
         // Only a plan better than the incumbent and the last one is worth having here (the
         // bound stands either way).
         let options = SolveOptions {
-            objective_cutoff: cutoff(budget.incumbent, &best),
+            objective_cutoff: cutoff(limits.incumbent, &best),
             ..options
         };
-        let s = budget.backend.solve(&around, &options, &mut |_| {})?;
+        let s = limits.backend.solve(&around, &options, &mut |_| {})?;
         tally.add(&s);
         if let (SolveStatus::Optimal | SolveStatus::Feasible, Some(x)) = (s.status, s.values) {
             if keep(Some((milp.objective_value(&x), x)), &mut best) {
@@ -137,7 +137,7 @@ fn cutoff(incumbent: Option<f64>, best: &Option<Joined>) -> Option<f64> {
 fn together(
     (scene, f, schedule): (&Scene, &Formulation, &Schedule),
     (milp, parts, values): (&Milp, &[Part], &[&[f64]]),
-    budget: &Budget<'_>,
+    limits: &Limits<'_>,
     tally: &mut Tally,
 ) -> Result<Option<(Mend, Joined)>, SolverError> {
     let mut fixed = milp.clone();
@@ -157,10 +157,10 @@ fn together(
             fix(col, x);
         }
     }
-    let Some(options) = budget.clock.left() else {
+    let Some(options) = limits.clock.left() else {
         return Ok(None);
     };
-    let s = budget.backend.solve(&fixed, &options, &mut |_| {})?;
+    let s = limits.backend.solve(&fixed, &options, &mut |_| {})?;
     tally.add(&s);
     if let (SolveStatus::Optimal, Some(x)) = (s.status, s.values) {
         return Ok(Some((Mend::Coupling, (milp.objective_value(&x), x))));
@@ -174,7 +174,7 @@ fn together(
         }
     }
     let joined = crate::formulation::states(scene, f, &x);
-    let waited = wait::waiting_plan((scene, f, milp), &joined, schedule, budget.incumbent);
+    let waited = wait::waiting_plan((scene, f, milp), &joined, schedule, limits.incumbent);
     Ok(waited.map(|plan| (Mend::Waited, plan)))
 }
 

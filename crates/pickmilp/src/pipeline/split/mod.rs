@@ -61,7 +61,7 @@ impl Part {
 pub(crate) struct Split {
     /// Every plan of the schedule costs at least this.
     pub lower: f64,
-    /// The joined plan (objective and column values), when its grippers keep apart.
+    /// The joined plan (objective and column values), where one was found ([`join`]).
     pub plan: Option<(f64, Vec<f64>)>,
     /// The nodes and LP iterations of every solve.
     pub counts: Tally,
@@ -266,7 +266,7 @@ fn time_term(f: &Formulation, step: usize) -> Option<f64> {
 
 /// What solving one part needs beside the part: the model, the backend, the clock and the
 /// schedule's J_time and distance bounds (for the share of the gap each part is asked to close).
-struct Parts<'a> {
+struct PartSolver<'a> {
     f: &'a Formulation,
     backend: &'a dyn MilpSolver,
     options: &'a SolveOptions,
@@ -276,7 +276,7 @@ struct Parts<'a> {
     distance_lower: &'a [f64],
 }
 
-impl Parts<'_> {
+impl PartSolver<'_> {
     /// Gripper `i`'s part of `milp` (labelled by `parts`) with C_t = 0 before `not_before`,
     /// solved to close `share` of the objective (at least a [`LEAST_SHARE`] of an even share of
     /// the gap), below `cutoff` if given.
@@ -307,6 +307,15 @@ impl Parts<'_> {
             SolveStatus::Infeasible if cutoff.is_some() => Ended::CutOff,
             SolveStatus::Infeasible => Ended::Infeasible,
             _ => part_answer(self.f, &model, s, part_options.mip_rel_gap)
+                .map(|mut a| {
+                    // At or above its cutoff a plan says only that none lies below it: HiGHS
+                    // keeps such a plan but prunes by the cutoff, so its gap says nothing of
+                    // the part's optimum there (microlp ignores the cutoff: its bound stands).
+                    if let Some(c) = cutoff.filter(|&c| a.objective >= c) {
+                        a.bound = a.bound.min(c);
+                    }
+                    a
+                })
                 .map_or(Ended::Unproven, Ended::Optimal),
         })
     }
@@ -330,7 +339,7 @@ pub(crate) fn solve(
         return Ok(None);
     };
     let grippers = f.vars.p_ee.len();
-    let solver = Parts {
+    let solver = PartSolver {
         f,
         backend,
         options,
@@ -422,20 +431,24 @@ pub(crate) fn solve(
         None
     } else {
         // Where the plans meet, a gripper's part solved again with the deliveries of the others
-        // that rest where they start (its plan then keeps clear of them).
-        let rested = super::schedule_rows::with_resting_deliveries(scene, f, milp);
-        let rested_parts = column_parts(f, &rested, schedule);
+        // that rest where they start (its plan then keeps clear of them); built when needed.
+        let mut rested: Option<(Milp, Option<Vec<Part>>)> = None;
         let mut again = |i: usize, tally: &mut Tally| {
-            let Some(rested_parts) = rested_parts.as_deref() else {
+            let (model, labels) = rested.get_or_insert_with(|| {
+                let model = super::schedule_rows::with_resting_deliveries(scene, f, milp);
+                let labels = column_parts(f, &model, schedule);
+                (model, labels)
+            });
+            let Some(labels) = labels.as_deref() else {
                 return Ok(None);
             };
-            let ended = solver.solve((&rested, rested_parts), (i, last), (budget, None), tally)?;
+            let ended = solver.solve((model, labels), (i, last), (budget, None), tally)?;
             Ok(match ended {
                 Ended::Optimal(a) => Some(a),
                 _ => None,
             })
         };
-        let budget = join::Budget {
+        let limits = join::Limits {
             clock: &solver.clock,
             backend,
             incumbent,
@@ -445,7 +458,7 @@ pub(crate) fn solve(
             (scene, f, schedule),
             (milp, &parts, &answers),
             &mut again,
-            &budget,
+            &limits,
             &mut tally,
         )?
     };
@@ -468,7 +481,7 @@ struct PruneTarget {
 /// How far above the target a cutoff is set: HiGHS prunes a node whose LP bound reaches the
 /// cutoff, and that bound holds within its LP tolerances (1e-7), so "no plan below the
 /// cutoff" proves the target with this to spare. Relative to the objective, at least 1.
-const CUTOFF_MARGIN: f64 = 1e-6;
+const CUTOFF_MARGIN: f64 = 1e-5;
 
 /// The [`PruneTarget`] of the last part, from the other parts' bounds β_i: every plan of the
 /// schedule that completes at T = `completion` costs at least Σ_i β_i − (k − 1) J_time(T) (the

@@ -28,7 +28,7 @@ const MAX_WAIT_STEPS: usize = 8;
 
 /// The cheapest plan of `milp` (the model of `f` restricted to one schedule) in which one
 /// gripper of `joined` (the parts' plans read together, `steps + 1` states) waits after one of
-/// its steps, for the fewest steps that give any plan, below `cutoff`. The steps it waits are
+/// its steps, for the fewest steps that give any plan, below `below` (the incumbent). The steps it waits are
 /// taken from the idle ones nearest that step on one side, so its work keeps its length.
 /// `carried[i]` lists the deliveries gripper `i` carries (they wait with it). A wait whose
 /// boxes collide (the verifier's test) is not tried further. `None` when no such wait gives a
@@ -37,7 +37,7 @@ pub(super) fn waiting_plan(
     (scene, f, milp): (&Scene, &Formulation, &Milp),
     joined: &[PlanStep],
     carried: &[Vec<usize>],
-    cutoff: Option<f64>,
+    below: Option<f64>,
 ) -> Option<(f64, Vec<f64>)> {
     for wait in 1..=MAX_WAIT_STEPS {
         let mut best: Option<(f64, Vec<f64>)> = None;
@@ -58,7 +58,7 @@ pub(super) fn waiting_plan(
                         continue;
                     }
                     let objective = milp.objective_value(&x);
-                    let better = [cutoff, best.as_ref().map(|(o, _)| *o)]
+                    let better = [below, best.as_ref().map(|(o, _)| *o)]
                         .into_iter()
                         .flatten()
                         .all(|c| objective < c);
