@@ -10,6 +10,22 @@ pub(crate) fn scene(name: &str) -> Scene {
         .unwrap_or_else(|| panic!("no valid preset {name}"))
 }
 
+/// The bench's instance `index` of `deliveries` deliveries with `grippers` grippers, drawn with
+/// its seed 1 at a horizon of `steps` (as `pickmilp bench --seed 1` writes `g2-d3-i000-n30`).
+pub(crate) fn bench_instance(
+    deliveries: usize,
+    index: usize,
+    steps: u64,
+    grippers: usize,
+) -> Scene {
+    use crate::scene::instances::{generate, instance_seed, with_grippers, PAPER_RANGES};
+    let seed = instance_seed(1, deliveries, index);
+    with_grippers(
+        generate(deliveries, seed, Some(steps), &PAPER_RANGES),
+        grippers,
+    )
+}
+
 /// The fast mode's Hard model of `scene` (bounds applied as column bounds) cut at `horizon`.
 pub(crate) fn tightened_cut(scene: &Scene, horizon: usize) -> crate::formulation::Formulation {
     crate::formulation::build(

@@ -239,7 +239,7 @@ pub fn plan_summary_ui(ui: &mut egui::Ui, plan: &Plan, stale: bool) {
         }
     }
     if let Some(m) = &plan.message {
-        ui.label(format!("backend: {m}"));
+        ui.label(format!("note: {m}"));
     }
 }
 

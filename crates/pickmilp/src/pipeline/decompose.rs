@@ -73,7 +73,13 @@ struct Progressed {
     counts: split::Tally,
     first_plan_seconds: Option<f64>,
     message: Option<String>,
+    /// Some group was handed to a solver (split or whole).
+    solved: bool,
 }
+
+/// What the answer says when every group's bound met the start and no solver ran.
+pub const PROVEN_BY_BOUNDS: &str = "proven optimal by the bounds alone: no schedule's lower bound \
+     is below the constructive plan's objective less the gap, so no solver ran";
 
 /// Solves the problem one group of schedules at a time, the least bound first, and returns the best
 /// solution over all of them: `Optimal` when every group was solved, cut off or pruned by its
@@ -121,6 +127,7 @@ fn solve_groups(
         counts: split::Tally::new(),
         first_plan_seconds: start.map(|_| 0.0),
         message: None,
+        solved: false,
     };
     // First every group's split (cheap), then the whole solves of the groups whose split left
     // them open: a plan joined in a later group may prune an earlier one.
@@ -152,6 +159,7 @@ fn solve_groups(
                 break;
             }
             let offset = started.elapsed().as_secs_f64();
+            state.solved = true;
             let left = solve_group(
                 (scene, f, start, starter),
                 (&group, deferred, pass == 0),
@@ -384,12 +392,15 @@ fn finish(
     // Each subproblem closed within its own gap, so the whole within the largest of them.
     stats.mip_gap = (status == SolveStatus::Optimal).then_some(state.gap);
     let (objective, values) = state.best.map_or((None, None), |(o, x)| (Some(o), Some(x)));
+    let proven_by_bounds = status == SolveStatus::Optimal && !state.solved;
     MilpSolution {
         status,
         values,
         objective,
         stats,
-        message: state.message,
+        message: state
+            .message
+            .or_else(|| proven_by_bounds.then(|| PROVEN_BY_BOUNDS.to_owned())),
     }
 }
 
@@ -681,6 +692,25 @@ mod tests {
         parts
     }
 
+    #[test]
+    fn a_plan_the_bounds_prove_alone_says_no_solver_ran() {
+        // The bench's d4-i001 (one gripper, four deliveries): every schedule's bound meets the
+        // constructive plan within the gap, so the answer is proven with no solve and says so;
+        // d4-i000 needs a solve and says nothing of the kind.
+        let request = crate::pipeline::SolveRequest::fast(crate::formulation::Model::Hard);
+        let note = |index: usize| {
+            let scene = crate::test_support::bench_instance(4, index, 60, 1);
+            let plan = crate::pipeline::solve(&scene, &request, &mut |_| {}).expect("solves");
+            assert_eq!(plan.status, SolveStatus::Optimal);
+            assert!(plan.verified, "{:?}", plan.violations);
+            (plan.stats.nodes, plan.message)
+        };
+        assert_eq!(note(1), (Some(0), Some(PROVEN_BY_BOUNDS.to_owned())));
+        let (nodes, message) = note(0);
+        assert!(nodes.is_some_and(|n| n > 0), "{nodes:?}");
+        assert_eq!(message, None);
+    }
+
     /// How far two exact optima may differ (relative): the solvers' own tolerances.
     const EXACT_AGREE: f64 = 1e-7;
 
@@ -690,11 +720,7 @@ mod tests {
         // is within that gap of its split's bound, so each split leaves its group open, and the
         // group is solved whole in the second pass, after every split. The least optimum is the
         // whole model's, to the solver's tolerance, not a joined plan's (within 1e-4 of it).
-        use crate::scene::instances::{generate, instance_seed, with_grippers, PAPER_RANGES};
-        let scene = with_grippers(
-            generate(2, instance_seed(1, 2, 6), Some(20), &PAPER_RANGES),
-            2,
-        );
+        let scene = crate::test_support::bench_instance(2, 6, 20, 2);
         let bounds = crate::analysis::bounds::step_bounds(&scene, true);
         let cut = crate::test_support::tightened_cut(&scene, bounds.completion + 2);
         let schedules = worth_it(&bounds, &cut).expect("decomposes with two grippers");
@@ -747,11 +773,7 @@ mod tests {
         // completes at (two steps past the bound): there the schedules have slack, so one
         // gripper's rule (slack ≤ 1) would not decompose; with two it does, and the least
         // optimum over the schedules is the model's.
-        use crate::scene::instances::{generate, instance_seed, with_grippers, PAPER_RANGES};
-        let scene = with_grippers(
-            generate(2, instance_seed(1, 2, 6), Some(20), &PAPER_RANGES),
-            2,
-        );
+        let scene = crate::test_support::bench_instance(2, 6, 20, 2);
         let bounds = crate::analysis::bounds::step_bounds(&scene, true);
         let horizon = bounds.completion + 2;
         let cut = crate::test_support::tightened_cut(&scene, horizon);

@@ -139,7 +139,9 @@ pub struct Plan {
     /// Why there is no plan, when the checks before the solve could tell.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub reasons: Vec<Reason>,
-    /// The backend's message when the status is `error`.
+    /// A note on how the answer was reached: the backend's message when the status is
+    /// `error`, or the pipeline's (a constructive plan kept when the solver stopped first, an
+    /// optimum proven by the bounds alone).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub message: Option<String>,
     /// States t = 0..=N; empty when there is no solution.

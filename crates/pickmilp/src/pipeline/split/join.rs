@@ -234,11 +234,7 @@ mod tests {
         // plan that joins gripper 2's once gripper 1 waits a few steps. The joined plan is one of
         // the schedule's and within the gap of the split's bound, with no gripper planned again
         // among the others' plans.
-        use crate::scene::instances::{generate, instance_seed, with_grippers, PAPER_RANGES};
-        let scene = with_grippers(
-            generate(3, instance_seed(1, 3, 0), Some(30), &PAPER_RANGES),
-            2,
-        );
+        let scene = crate::test_support::bench_instance(3, 0, 30, 2);
         let bounds = crate::analysis::bounds::step_bounds(&scene, true);
         let cut = crate::test_support::tightened_cut(&scene, bounds.completion);
         let schedule: Schedule = vec![vec![2], vec![1, 0]];

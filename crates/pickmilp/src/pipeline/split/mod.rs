@@ -646,11 +646,7 @@ mod tests {
         // schedule's and within the gap of it, the split proves some schedule on its own, and an
         // incumbent below a schedule's optimum prunes some schedule through the last part's
         // cutoff.
-        use crate::scene::instances::{generate, instance_seed, with_grippers, PAPER_RANGES};
-        let scene = with_grippers(
-            generate(2, instance_seed(1, 2, 6), Some(20), &PAPER_RANGES),
-            2,
-        );
+        let scene = crate::test_support::bench_instance(2, 6, 20, 2);
         let held_chains = true;
         let bounds = crate::analysis::bounds::step_bounds(&scene, held_chains);
         let cut = crate::test_support::tightened_cut(&scene, bounds.completion + 2);
