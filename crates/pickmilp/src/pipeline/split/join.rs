@@ -14,7 +14,8 @@
 //! columns fixed, or derived and checked row by row). The split's bound, not these plans, is what
 //! proves a schedule's optimum.
 
-use super::{wait, Clock, Part, PartAnswer, Tally};
+use super::bound::PartAnswer;
+use super::{wait, Clock, Part, Tally};
 use crate::analysis::schedule::Schedule;
 use crate::formulation::Formulation;
 use crate::milp::{Column, ColumnKind, Milp};

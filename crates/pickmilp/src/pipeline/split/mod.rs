@@ -17,8 +17,8 @@
 //! bounds β_i bound each plan completing at T from below by Σ_i β_i − (k − 1) J_time(T)
 //! (J_time is counted once, J_dist_i once in each part). Plans completing later cost at least
 //! J_time(T + 1) plus the schedule's distance bounds, earlier ones are ruled out by the part
-//! that ends last ([`lower_bound`]). With an incumbent, the last part is given as cutoff the
-//! bound it would need for the schedule to be pruned ([`prune_target`]): a part with no plan
+//! that ends last ([`bound::lower_bound`]). With an incumbent, the last part is given as cutoff the
+//! bound it would need for the schedule to be pruned ([`bound::prune_target`]): a part with no plan
 //! below it shows that bound without being solved to its optimum. The parts' plans are joined
 //! and, where the grippers meet, mended ([`join`]); every joined plan is a solution of the whole
 //! restricted model, so one of the schedule.
@@ -29,8 +29,11 @@ use crate::milp::{Group, Milp};
 use crate::scene::Scene;
 use crate::solver::{MilpSolver, SolveOptions, SolveStatus, SolverError};
 
+mod bound;
 mod join;
 mod wait;
+
+use bound::{lower_bound, part_answer, prune_target, time_term, PartAnswer};
 
 /// Which part of a split model a column belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -69,7 +72,7 @@ pub(crate) struct Split {
 
 /// Whether a model can be split by grippers: several of them, no buffer zones (a delivery set
 /// down may be picked by another) and no J_route (Hard+Soft: its costs sit on regions of a
-/// gripper against the deliveries, the other gripper's too, and [`lower_bound`] bounds a part's
+/// gripper against the deliveries, the other gripper's too, and [`bound::lower_bound`] bounds a part's
 /// cost by its J_dist alone).
 pub(crate) fn applies(f: &Formulation) -> bool {
     f.vars.p_ee.len() > 1 && f.vars.set_down.iter().all(Vec::is_empty) && f.route_weight == 0.0
@@ -246,22 +249,6 @@ impl Split {
             counts: tally,
         }
     }
-}
-
-/// One part's answer: its dual bound, its completion step and its values.
-struct PartAnswer {
-    bound: f64,
-    objective: f64,
-    nodes: u64,
-    completion: usize,
-    values: Vec<f64>,
-}
-
-/// J_time (Eq. 28) of a plan that completes at `step`, as the model counts it (its constant
-/// less the flags C_t, t ≥ `step`); `None` past the horizon, where no plan completes.
-fn time_term(f: &Formulation, step: usize) -> Option<f64> {
-    let flags = f.vars.complete.get(step..)?;
-    Some(f.milp.objective_constant + flags.iter().map(|&c| f.milp.objective[c]).sum::<f64>())
 }
 
 /// What solving one part needs beside the part: the model, the backend, the clock and the
@@ -467,112 +454,6 @@ pub(crate) fn solve(
         plan,
         counts: tally,
     }))
-}
-
-/// What the last part is asked when an incumbent is known: a cutoff such that a part with no
-/// plan below it leaves every plan of the schedule that completes at `completion` at `lower` or
-/// above (the incumbent less the gap: the caller then prunes the schedule).
-#[derive(Clone, Copy)]
-struct PruneTarget {
-    cutoff: f64,
-    lower: f64,
-}
-
-/// How far above the target a cutoff is set: HiGHS prunes a node whose LP bound reaches the
-/// cutoff, and that bound holds within its LP tolerances (1e-7), so "no plan below the
-/// cutoff" proves the target with this to spare. Relative to the objective, at least 1.
-const CUTOFF_MARGIN: f64 = 1e-5;
-
-/// The [`PruneTarget`] of the last part, from the other parts' bounds β_i: every plan of the
-/// schedule that completes at T = `completion` costs at least Σ_i β_i − (k − 1) J_time(T) (the
-/// module doc), whatever step the parts' own plans completed at. `None` without an incumbent.
-fn prune_target(
-    f: &Formulation,
-    answers: &[Option<PartAnswer>],
-    completion: usize,
-    incumbent: Option<f64>,
-    mip_rel_gap: f64,
-) -> Option<PruneTarget> {
-    let b = incumbent?;
-    let time = time_term(f, completion)?;
-    let others: Vec<&PartAnswer> = answers.iter().flatten().collect();
-    let lower = b - mip_rel_gap * b.abs();
-    let others_bound: f64 = others.iter().map(|a| a.bound).sum();
-    let cutoff =
-        lower - others_bound + others.len() as f64 * time + CUTOFF_MARGIN * b.abs().max(1.0);
-    Some(PruneTarget { cutoff, lower })
-}
-
-/// A part's answer read from its solve: `None` unless proven optimal. `asked_gap` is the gap it
-/// was asked to close, taken where the backend does not say which it closed.
-fn part_answer(
-    f: &Formulation,
-    model: &Milp,
-    s: crate::solver::MilpSolution,
-    asked_gap: f64,
-) -> Option<PartAnswer> {
-    let (SolveStatus::Optimal, Some(values)) = (s.status, s.values) else {
-        return None;
-    };
-    let objective = model.objective_value(&values);
-    // The gap the backend closed to (its claim, as "optimal" is).
-    let gap = s.stats.mip_gap.unwrap_or(asked_gap).max(0.0);
-    let completion = f
-        .vars
-        .complete
-        .iter()
-        .position(|&c| values[c] > 0.5)
-        .unwrap_or(f.vars.complete.len());
-    Some(PartAnswer {
-        nodes: s.stats.nodes.unwrap_or(0),
-        bound: s.objective.unwrap_or(objective).min(objective) - gap * objective.abs(),
-        objective,
-        completion,
-        values,
-    })
-}
-
-/// The least objective of a plan of the schedule, from the parts' answers at completion `last`
-/// (see the module doc): the least over plans completing at `last`, later, and earlier (those
-/// ruled out when the bound `latest_bound` of the part `latest` that ended at `last` in its solve
-/// from `completion` is above any plan of it completing before `last`).
-fn lower_bound(
-    f: &Formulation,
-    answers: &[PartAnswer],
-    (completion, last): (usize, usize),
-    (latest, latest_bound): (usize, f64),
-    distance_lower: &[f64],
-) -> f64 {
-    let k = answers.len() as f64;
-    let distance_floor: f64 = distance_lower.iter().sum();
-    let at_last = time_term(f, last).map_or(f64::INFINITY, |time| {
-        answers.iter().map(|a| a.bound).sum::<f64>() - (k - 1.0) * time
-    });
-    let later = time_term(f, last + 1).map_or(f64::INFINITY, |time| time + distance_floor);
-    let earlier_ruled_out = last == completion
-        || time_term(f, last - 1)
-            .is_some_and(|time| latest_bound > time + most_distance(f, latest));
-    let earlier = match time_term(f, completion) {
-        Some(time) if !earlier_ruled_out => time + distance_floor,
-        _ => f64::INFINITY,
-    };
-    at_last.min(later).min(earlier)
-}
-
-/// The most gripper `i`'s part of J_dist can be: every step at its top speed on every axis.
-fn most_distance(f: &Formulation, i: usize) -> f64 {
-    f.vars.speed_slack[i]
-        .iter()
-        .zip(&f.vars.v_ee[i])
-        .map(|(u, v)| {
-            (0..3)
-                .map(|a| {
-                    let col = &f.milp.columns[v[a]];
-                    f.milp.objective[u[a]] * col.lower.abs().max(col.upper.abs())
-                })
-                .sum::<f64>()
-        })
-        .sum()
 }
 
 /// The time a split may take: each solve gets what is left of the caller's limit, without
