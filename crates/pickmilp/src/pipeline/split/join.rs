@@ -60,11 +60,7 @@ pub(super) fn join(
         let Some((objective, x)) = plan else {
             return false;
         };
-        let beats = [limits.incumbent, best.as_ref().map(|(o, _)| *o)]
-            .into_iter()
-            .flatten()
-            .all(|c| objective < c);
-        if beats {
+        if cutoff(limits.incumbent, best).is_none_or(|c| objective < c) {
             *best = Some((objective, x));
         }
         within(objective)
