@@ -35,8 +35,17 @@ for scene in "$out"/instances/*.json; do
   name=$(basename "$scene" .json)
   if [ -n "$only" ] && ! grep -qE "$only" <<<"$name"; then continue; fi
   case $name in d6*) limit=120 ;; *) limit=60 ;; esac
-  log=$("$bin" solve "$scene" --solver "$solver" --time-limit "$limit" --threads 1 --out /dev/null 2>&1 || true)
+  # Exit 0 (a verified plan) and 4 (none within the limit) are measurements; anything else
+  # (invalid input, "infeasible" for an instance that has plans, a refused plan, a backend
+  # failure) is a failure of the table, not a row of it.
+  code=0
+  log=$("$bin" solve "$scene" --solver "$solver" --time-limit "$limit" --threads 1 --out /dev/null 2>&1) || code=$?
   status=$(grep -o "status [a-z_]*" <<<"$log" | head -1 | cut -d' ' -f2)
+  if { [ "$code" != 0 ] && [ "$code" != 4 ]; } || [ -z "$status" ]; then
+    echo "speed-table: $name: pickmilp solve exited $code:" >&2
+    echo "$log" >&2
+    exit 1
+  fi
   secs=$(grep -o "solve [0-9.]* s" <<<"$log" | head -1 | cut -d' ' -f2)
   completion=$(grep -o "([0-9]* of" <<<"$log" | head -1 | tr -d '(' | cut -d' ' -f1)
   objective=$(grep -o "objective [0-9.]*" <<<"$log" | head -1 | cut -d' ' -f2)

@@ -18,5 +18,7 @@ fuzz_target!(|data: &[u8]| {
     scene.validate().expect("an accepted scene validates");
     let _ = pickmilp::why::explain::explain(&scene);
     let _ = pickmilp::formulation::estimated_columns(&scene);
-    let _ = pickmilp::analysis::bounds::step_bounds(&scene);
+    for held_chains in [false, true] {
+        let _ = pickmilp::analysis::bounds::step_bounds(&scene, held_chains);
+    }
 });

@@ -31,6 +31,8 @@ fuzz_target!(|data: &[u8]| {
             },
             constructive_start: fast,
             lexicographic: false,
+            checks_before: fast,
+            diagnose: true,
         };
         let Ok(plan) = pickmilp::solve(&scene, &request, &mut |_| {}) else {
             continue;

@@ -74,6 +74,7 @@ const SPECS: &[Spec] = &[
                 "presets",
                 "bench",
                 "differential",
+                "why",
             ],
         ],
         only: &[],

@@ -16,43 +16,70 @@ mod web;
 /// Crates the core library must never depend on: it knows no UI.
 const FORBIDDEN_IN_CORE: &[&str] = &["egui", "eframe", "wgpu", "winit"];
 
-/// Debian packages the build and the tests need, each with a program or file that shows it
-/// is there: cmake builds HiGHS, libclang runs bindgen, Mesa's lavapipe renders the app's
-/// wgpu tests without a GPU, Chromium runs the browser test, npm fetches wasm-opt and
-/// playwright-core, GNU parallel runs the bench's shards in the test of its recipe.
-const DEBIAN_PACKAGES: &[(&str, &str)] = &[
-    ("cmake", "cmake"),
-    ("libclang-dev", "/usr/lib/llvm-14/lib/libclang.so"),
-    (
-        "mesa-vulkan-drivers",
-        "/usr/share/vulkan/icd.d/lvp_icd.x86_64.json",
-    ),
-    ("chromium", "chromium"),
-    ("npm", "npm"),
-    ("parallel", "parallel"),
+/// A Debian package the xtask needs, and how to tell it is there ([`is_installed`]): a
+/// program on the PATH, or `None` where only the package manager can tell.
+struct Package {
+    name: &'static str,
+    program: Option<&'static str>,
+}
+
+/// What building the core and the CLI needs: cmake builds HiGHS, libclang runs bindgen.
+const BUILD_PACKAGES: &[Package] = &[
+    Package {
+        name: "cmake",
+        program: Some("cmake"),
+    },
+    Package {
+        name: "libclang-dev",
+        program: None,
+    },
+];
+
+/// What the web build needs besides: npm fetches wasm-opt and HiGHS in WebAssembly.
+const WEB_PACKAGES: &[Package] = &[Package {
+    name: "npm",
+    program: Some("npm"),
+}];
+
+/// What the tests need besides: Mesa's lavapipe renders the app's wgpu tests without a GPU,
+/// Chromium runs the browser test, GNU parallel runs the bench's shards in the test of its
+/// recipe.
+const TEST_PACKAGES: &[Package] = &[
+    Package {
+        name: "mesa-vulkan-drivers",
+        program: None,
+    },
+    Package {
+        name: "chromium",
+        program: Some("chromium"),
+    },
+    Package {
+        name: "parallel",
+        program: Some("parallel"),
+    },
 ];
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("test") => test(),
-        Some("setup") => setup(),
+        Some("setup") => setup(&[BUILD_PACKAGES, WEB_PACKAGES, TEST_PACKAGES]),
         Some("solve") => solve(&args[1..]),
-        Some("serve") => setup()
+        Some("serve") => setup(&[BUILD_PACKAGES, WEB_PACKAGES])
             .and_then(|()| web::setup())
             .and_then(|()| web::serve()),
-        Some("dist") => setup()
+        Some("dist") => setup(&[BUILD_PACKAGES, WEB_PACKAGES])
             .and_then(|()| web::setup())
             .and_then(|()| bundle::build(true, "dist")),
         Some("layering") => check_layering(),
         Some("fuzz") => fuzz(&args[1..]),
         Some("differential") => differential(&args[1..]),
-        Some("e2e") => setup()
+        Some("e2e") => setup(&[BUILD_PACKAGES, WEB_PACKAGES, TEST_PACKAGES])
             .and_then(|()| web::setup())
             .and_then(|()| bundle::build(false, web::E2E_DIST))
             .and_then(|()| web::e2e(web::E2E_DIST, &args[1..])),
         _ => {
-            eprintln!("usage: cargo xtask <serve|dist|solve|test|e2e|differential|layering|fuzz|setup>\n  serve         build the web app and serve it on http://127.0.0.1:8080\n  dist          write the release web build to dist/\n  solve [ARGS]  install what is missing, then `pickmilp solve ARGS` (release build)\n  test          every check CI runs (fmt, clippy native and wasm32, layering, tests, browser test)\n  e2e [FILES]   the browser test alone (FILES: extra scenes to load through the JS API)\n  differential [CASES [SEED]]\n                the default mode against the model as built on CASES generated scenes\n                (default 1000, seed 1; release build); results and disagreements in\n                target/differential/\n  fuzz [SECS]   run each fuzz target for SECS seconds (default 60; nightly + cargo-fuzz)\n  layering      the core knows no UI crate, and each crate's modules keep their layers
+            eprintln!("usage: cargo xtask <serve|dist|solve|test|e2e|differential|layering|fuzz|setup>\n  serve         build the web app and serve it on http://127.0.0.1:8080\n  dist          write the release web build to dist/\n  solve [ARGS]  install what is missing, then `pickmilp solve ARGS` (release build)\n  test          every check CI runs (fmt, clippy native and wasm32, layering, tests, browser test)\n  e2e [FILES]   the browser test alone (FILES: extra scenes to load through the JS API)\n  differential [CASES [SEED [FAMILY]]]\n                the default mode against the model as built on CASES generated scenes\n                (default 1000, seed 1, family mixed; grasp, handover or all; release build);\n                results and disagreements in target/differential/\n  fuzz [SECS]   run each fuzz target for SECS seconds (default 60; nightly + cargo-fuzz)\n  layering      the core knows no UI crate, and each crate's modules keep their layers
   setup         install what a fresh machine lacks");
             Err("unknown command".into())
         }
@@ -107,18 +134,28 @@ pub(crate) fn has_program(name: &str) -> bool {
         .is_ok_and(|o| o.status.success())
 }
 
-/// Installs what is missing; says the exact command where it cannot.
-fn setup() -> Result {
-    let missing: Vec<&str> = DEBIAN_PACKAGES
+/// Whether a package is there: its program on the PATH (npm may come with another Node.js
+/// than Debian's, and must not be installed over it), else dpkg's word where dpkg exists (a
+/// library may live under any prefix or LLVM version), else assumed there (the build that
+/// needs it names what it lacks).
+fn is_installed(package: &Package) -> bool {
+    match package.program {
+        Some(program) => has_program(program),
+        None if has_program("dpkg-query") => {
+            output("dpkg-query", &["-W", "-f=${Status}", package.name])
+                .is_ok_and(|status| status.trim_end().ends_with(" installed"))
+        }
+        None => true,
+    }
+}
+
+/// Installs what is missing of `groups`; says the exact command where it cannot.
+fn setup(groups: &[&[Package]]) -> Result {
+    let missing: Vec<&str> = groups
         .iter()
-        .filter(|(_, probe)| {
-            if probe.starts_with('/') {
-                !std::path::Path::new(probe).exists()
-            } else {
-                !has_program(probe)
-            }
-        })
-        .map(|(package, _)| *package)
+        .flat_map(|g| g.iter())
+        .filter(|p| !is_installed(p))
+        .map(|p| p.name)
         .collect();
     if !missing.is_empty() {
         if is_root() && has_program("apt-get") {
@@ -199,7 +236,7 @@ fn check_no_ui_in_core() -> Result {
 /// Installs what is missing, then runs `pickmilp solve` with `args` in release (on the bundled
 /// default scene when no scene is given).
 fn solve(args: &[String]) -> Result {
-    setup()?;
+    setup(&[BUILD_PACKAGES])?;
     let mut cmd = vec![
         "run",
         "--release",
@@ -224,12 +261,14 @@ fn solve(args: &[String]) -> Result {
     }
 }
 
-/// Runs `pickmilp differential` in release: CASES generated adversarial scenes (default
-/// 1000) from SEED (default 1), each solved in the default mode and as built; resumable, with
-/// its results and the shrunk disagreements in `target/differential/seed-SEED/`.
+/// Runs `pickmilp differential` in release: CASES generated scenes (default 1000) of FAMILY
+/// (`mixed`, the default, `grasp`, `handover` or `all`) from SEED (default 1), each solved in
+/// the default mode and as built; resumable, with its results and the shrunk disagreements in
+/// `target/differential/FAMILY-seed-SEED/`.
 fn differential(args: &[String]) -> Result {
     let cases = args.first().map_or("1000", String::as_str);
     let seed = args.get(1).map_or("1", String::as_str);
+    let family = args.get(2).map_or("mixed", String::as_str);
     for (name, value) in [("CASES", cases), ("SEED", seed)] {
         if value.parse::<u64>().is_err() {
             return Err(format!(
@@ -237,8 +276,8 @@ fn differential(args: &[String]) -> Result {
             ));
         }
     }
-    setup()?;
-    let out = format!("target/differential/seed-{seed}");
+    setup(&[BUILD_PACKAGES])?;
+    let out = format!("target/differential/{family}-seed-{seed}");
     run(
         "cargo",
         &[
@@ -253,6 +292,8 @@ fn differential(args: &[String]) -> Result {
             cases,
             "--seed",
             seed,
+            "--family",
+            family,
             "--out",
             &out,
         ],
@@ -331,7 +372,7 @@ fn clippy(args: &[&str]) -> Result {
 }
 
 fn test() -> Result {
-    setup()?;
+    setup(&[BUILD_PACKAGES, WEB_PACKAGES, TEST_PACKAGES])?;
     run("cargo", &["fmt", "--all", "--", "--check"])?;
     clippy(&["--workspace", "--all-targets"])?;
     // The core and the app as they are built for the browser.
@@ -351,6 +392,19 @@ fn test() -> Result {
         "wasm32-unknown-unknown",
     ])?;
     check_layering()?;
+    // The fuzz targets (their own workspace: cargo-fuzz builds them with nightly's
+    // sanitizers) compile on stable, so that `cargo xtask fuzz` never meets a stale target.
+    run(
+        "cargo",
+        &[
+            "check",
+            "--manifest-path",
+            "fuzz/Cargo.toml",
+            "--bins",
+            "--target-dir",
+            "target/fuzz",
+        ],
+    )?;
     run("cargo", &["test", "--workspace"])?;
     web::setup()?;
     bundle::build(false, web::E2E_DIST)?;

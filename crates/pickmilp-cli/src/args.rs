@@ -53,9 +53,10 @@ pub(crate) struct ModelArgs {
     /// as printed it admits no grasp.
     #[arg(long)]
     pub(crate) printed_hard: bool,
-    /// Solve the model as built, without the fast exact mode (bounds from distances and
-    /// speeds, a constructive plan as the MIP start, the horizon cut to its completion step).
-    /// Both give the same optimum; the fast mode is the default because it is faster.
+    /// Solve the model as built, without the fast exact mode (the checks before the solve,
+    /// bounds from distances and speeds, a constructive plan as the MIP start, the horizon cut
+    /// to its completion step). Both give the same optimum; the fast mode is the default
+    /// because it is faster. `pickmilp why` runs the checks alone.
     #[arg(long)]
     pub(crate) plain: bool,
     /// Find the earliest completion step first (bisection on feasibility), then the shortest

@@ -7,8 +7,9 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context};
 use pickmilp::pipeline::differential::{
-    adversarial_case, compare, shrink, Case, HarnessOptions, Report, Verdict, SHRINK_BUDGET,
+    compare, family_case, shrink, Case, HarnessOptions, Report, Verdict, SHRINK_BUDGET,
 };
+use pickmilp::scene::families::Family;
 use pickmilp::solver::SolveOptions;
 
 /// Arguments of `pickmilp differential`.
@@ -20,6 +21,11 @@ pub struct DifferentialArgs {
     /// Base seed: the same seed and index give the same case on every machine.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// The family of generated scenes: `mixed` (the adversarial mix), `grasp` (margins, wide and
+    /// tall grippers, walls and shelves around the boxes), `handover` (grippers of different
+    /// shapes and a buffer zone), or `all` (CASES of each).
+    #[arg(long, default_value = "mixed", value_parser = ["mixed", "grasp", "handover", "all"])]
+    family: String,
     /// Index of the first case (to continue or split a run).
     #[arg(long, default_value_t = 0)]
     first: u64,
@@ -205,17 +211,29 @@ fn describe(case: &Case) -> String {
     )
 }
 
-/// Every case of the run: its key in `results.csv` and the stem of its files.
+/// The families `--family` names.
+fn families(args: &DifferentialArgs) -> Vec<Family> {
+    Family::from_name(&args.family).map_or_else(|| Family::ALL.to_vec(), |f| vec![f])
+}
+
+/// Every case of the run: its key in `results.csv` (`SEED/INDEX` for the mixed family, as
+/// earlier runs wrote it, `FAMILY/SEED/INDEX` for the others) and the stem of its files.
 fn case_keys(args: &DifferentialArgs) -> Vec<(String, String)> {
     if args.replay.is_empty() {
-        (args.first..args.first + args.cases)
-            .map(|index| {
-                (
-                    format!("{}/{index}", args.seed),
-                    format!("{}-{index}", args.seed),
-                )
-            })
-            .collect()
+        let mut keys = Vec::new();
+        for family in families(args) {
+            let prefix = match family {
+                Family::Mixed => String::new(),
+                other => format!("{}/", other.name()),
+            };
+            for index in args.first..args.first + args.cases {
+                keys.push((
+                    format!("{prefix}{}/{index}", args.seed),
+                    format!("{}{}-{index}", prefix.replace('/', "-"), args.seed),
+                ));
+            }
+        }
+        keys
     } else {
         args.replay
             .iter()
@@ -235,12 +253,16 @@ fn load_case(
     key: &str,
 ) -> anyhow::Result<Option<pickmilp::pipeline::differential::Case>> {
     if args.replay.is_empty() {
-        let index = key
-            .rsplit('/')
-            .next()
-            .and_then(|i| i.parse().ok())
-            .unwrap_or(0);
-        return Ok(adversarial_case(args.seed, index));
+        let parts: Vec<&str> = key.split('/').collect();
+        let (family, index) = match parts.as_slice() {
+            [name, _, index] => (Family::from_name(name), index.parse().ok()),
+            [_, index] => (Some(Family::Mixed), index.parse().ok()),
+            _ => (None, None),
+        };
+        let (Some(family), Some(index)) = (family, index) else {
+            bail!("case key {key} names no family and index");
+        };
+        return Ok(family_case(family, args.seed, index));
     }
     let text = std::fs::read_to_string(key).with_context(|| format!("cannot read {key}"))?;
     let scene = pickmilp::Scene::from_json(&text).with_context(|| key.to_string())?;

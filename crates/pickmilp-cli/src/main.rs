@@ -20,6 +20,7 @@ mod export;
 mod io;
 mod presets;
 mod solve;
+mod why;
 
 use io::Failure;
 
@@ -38,6 +39,9 @@ struct Cli {
 enum Command {
     /// Solve a scene and write the verified plan as JSON.
     Solve(solve::SolveArgs),
+    /// Run the checks before a solve alone: exit 3 with the reasons when one proves that no
+    /// plan exists.
+    Why(why::WhyArgs),
     /// Verify a plan against a scene with the independent verifier.
     Check(check::CheckArgs),
     /// Write the model as an LP or MPS file for any MILP solver.
@@ -56,6 +60,7 @@ enum Command {
 fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Solve(args) => solve::run(args),
+        Command::Why(args) => why::run(args),
         Command::Check(args) => check::run(args),
         Command::Export(args) => export::run(args),
         Command::Counts(args) => counts::run(args),

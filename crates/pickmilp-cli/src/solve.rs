@@ -93,7 +93,8 @@ pub(crate) fn run(args: SolveArgs) -> Result<(), Failure> {
         },
         constructive_start: model.is_fast(),
         lexicographic: model.lexicographic,
-        explain: true,
+        checks_before: model.is_fast(),
+        diagnose: true,
     };
     let plan = pipeline::solve(&scene, &request, &mut |_| {}).map_err(|e| match e {
         PlanError::Scene(e) => Failure::invalid(e),

@@ -12,7 +12,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
 /// Solves per property: enough to meet the unexpected, few enough for the test command.
-const CASES: u32 = 10;
+const CASES: u32 = 14;
 /// Seed of the runner: the same cases on every machine.
 const SEED: [u8; 32] = *b"pickmilp property tests, seed 1!";
 
@@ -110,13 +110,34 @@ fn solve(scene: &Scene, model: Model, solver: SolverKind, fast: bool) -> Plan {
     pickmilp::solve(scene, &request(model, solver, fast), &mut |_| {}).expect("the solve runs")
 }
 
-/// Whether two plans' objectives agree within `relative` (of the first, at least 1).
-fn close(a: &Plan, b: &Plan, relative: f64) -> bool {
-    match (a.objective, b.objective) {
-        (Some(x), Some(y)) => (x - y).abs() <= relative * x.abs().max(1.0),
-        _ => false,
+/// Whether two optimal plans of one model agree, each quantity at its own scale: J_time exactly
+/// (the completion step), J_dist within the absolute gap both solves stopped at
+/// (`SolveOptions::mip_rel_gap` of the objective; J_time equal, the whole gap is J_dist's). J_dist
+/// is a few hundredths of the objective, so a relative tolerance on the objective (1e-3 here once)
+/// let fast and plain differ by several percent of J_dist and pass. `Err` says how they differ.
+fn agree(a: &Plan, b: &Plan) -> Result<(), String> {
+    if a.completion_step != b.completion_step || a.j_time != b.j_time {
+        return Err(format!(
+            "J_time differs: completion {:?} vs {:?}",
+            a.completion_step, b.completion_step
+        ));
     }
+    let (Some(oa), Some(ob), Some(da), Some(db)) = (a.objective, b.objective, a.j_dist, b.j_dist)
+    else {
+        return Err("an objective or J_dist is missing".into());
+    };
+    let gap = SolveOptions::default().mip_rel_gap * oa.abs().max(ob.abs()) + ROW_NOISE;
+    if (da - db).abs() > gap {
+        return Err(format!(
+            "J_dist differs by {:.3e} ({da:.9} vs {db:.9}), more than the gap {gap:.3e}",
+            (da - db).abs()
+        ));
+    }
+    Ok(())
 }
+
+/// What a solver's row tolerances leave in a J_dist computed from its positions.
+const ROW_NOISE: f64 = 1e-7;
 
 /// Every plan with a solution passes the verifier; no status claims a plan it does not have.
 fn assert_sound(plan: &Plan) {
@@ -156,12 +177,8 @@ fn both_backends_agree_on_the_optimum_of_one_delivery() {
             assert_sound(&highs);
             assert_sound(&micro);
             if highs.status == SolveStatus::Optimal && micro.status == SolveStatus::Optimal {
-                prop_assert!(
-                    close(&highs, &micro, 1e-4),
-                    "HiGHS {:?} vs microlp {:?}",
-                    highs.objective,
-                    micro.objective
-                );
+                let verdict = agree(&highs, &micro);
+                prop_assert!(verdict.is_ok(), "HiGHS vs microlp: {:?}", verdict);
             }
             if highs.status == SolveStatus::Infeasible {
                 prop_assert!(
@@ -200,13 +217,8 @@ fn the_fast_mode_keeps_the_hard_optimum_which_the_baseline_never_beats() {
                 );
             }
             if hard.status == SolveStatus::Optimal && fast.status == SolveStatus::Optimal {
-                prop_assert_eq!(hard.completion_step, fast.completion_step);
-                prop_assert!(
-                    close(&hard, &fast, 1e-3),
-                    "plain {:?} vs fast {:?}",
-                    hard.objective,
-                    fast.objective
-                );
+                let verdict = agree(&hard, &fast);
+                prop_assert!(verdict.is_ok(), "plain vs fast: {:?}", verdict);
             }
             // Every plan of Hard is a plan of the Baseline: a Baseline proven infeasible leaves
             // Hard none, and a Hard plan means the Baseline has one. (Not the converse: Hard

@@ -290,3 +290,33 @@ fn every_bundled_preset_is_valid() {
         Scene::from_json(json).unwrap_or_else(|e| panic!("{name}: {e}"));
     }
 }
+
+#[test]
+fn a_gripper_too_slow_to_count_its_steps_is_refused_by_name() {
+    // A positive, finite speed so small that a step count of the bounds would be usize::MAX
+    // (on wasm32, 1e-12 m/s was enough), and the sums over subsets would wrap in release.
+    for speed in [1e-300, 1e-12, 1e-7] {
+        expect(
+            with(
+                base(),
+                "/end_effectors/0/max_speed",
+                json!([0.4, speed, 0.2]),
+            ),
+            K::TooSlow,
+            "end_effectors[0].max_speed",
+        );
+    }
+    // A time step that short does the same, at any speed; named at the gripper.
+    expect(
+        with(base(), "/planning/dt", json!(1e-300)),
+        K::TooSlow,
+        "end_effectors[0].max_speed",
+    );
+    // Slow, but within the supported count (0.6 m in 1e6 steps of 0.5 s): accepted.
+    let slow = with(
+        base(),
+        "/end_effectors/0/max_speed",
+        json!([0.4, 2e-6, 0.2]),
+    );
+    Scene::from_json(&slow.to_string()).expect("slow but countable");
+}

@@ -91,7 +91,8 @@ impl SolveSettings {
             },
             constructive_start: fast,
             lexicographic: false,
-            explain: true,
+            checks_before: fast,
+            diagnose: true,
         }
     }
 

@@ -300,7 +300,8 @@ fn solve_job(
         options: options.clone(),
         constructive_start: job.constructive_start,
         lexicographic: job.lexicographic,
-        explain: true,
+        checks_before: job.constructive_start,
+        diagnose: true,
     };
     let mut progress = Vec::new();
     let plan = pickmilp::solve(&job.scene, &request, &mut |p| {

@@ -7,8 +7,10 @@
 //! may contain a free position, so the free cells over-approximate the free space: any
 //! continuous collision-free motion passes through a chain of free cells that touch (faces,
 //! edges or corners: 26 neighbours). When no such chain joins the start and the goal, no
-//! motion exists, for any horizon and any model. The converse does not hold (a chain may
-//! exist where no straight-segment plan does), so this check says "impossible" or nothing.
+//! motion exists for that body, at any horizon. Whether a model moves the body so is the
+//! caller's to show (`why::explain`: a delivery on its own always, with its gripper on top only
+//! where the model holds it rigidly). The converse does not hold (a chain may exist where no
+//! straight-segment plan does), so this check says "impossible" or nothing.
 //! Deliveries other than the carried one are ignored: they can move, and ignoring them only
 //! adds free space.
 
@@ -46,6 +48,20 @@ pub struct Blocked {
 /// Whether a body made of `parts` can move from reference point `from` to `to` without
 /// entering an obstacle and without leaving the workspace. `Err` proves it cannot.
 pub fn passage(scene: &Scene, parts: &[BodyPart], from: DVec3, to: DVec3) -> Result<(), Blocked> {
+    passage_between(scene, parts, (from, from), (to, to))
+}
+
+/// Whether a body made of `parts` can move from some reference point of the box `from` (min
+/// and max corners) to some point of the box `to` without entering an obstacle and without
+/// leaving the workspace. `Err` proves that no such motion exists. A box of one point is a
+/// position known to be free (its cell counts even where rounding would call it blocked); of a
+/// larger box only the cells that may hold a free position count.
+pub fn passage_between(
+    scene: &Scene,
+    parts: &[BodyPart],
+    from: (DVec3, DVec3),
+    to: (DVec3, DVec3),
+) -> Result<(), Blocked> {
     // Reference points that keep every part inside the workspace.
     let (mut lo, mut hi) = (DVec3::splat(f64::NEG_INFINITY), DVec3::splat(f64::INFINITY));
     for p in parts {
@@ -61,7 +77,9 @@ pub fn passage(scene: &Scene, parts: &[BodyPart], from: DVec3, to: DVec3) -> Res
         return Err(Blocked { obstacles: vec![] });
     }
     let grid = Grid::new(lo, hi);
-    grid.search(scene, parts, grid.cell_of(from), grid.cell_of(to))
+    let starts = grid.cells_of(scene, parts, from);
+    let goals = grid.cells_of(scene, parts, to);
+    grid.search(scene, parts, &starts, &goals)
 }
 
 /// Cells of `cell` metres over the reference points `lo..hi`.
@@ -101,6 +119,31 @@ impl Grid {
         [0, 1, 2].map(|a| (c[a].max(0.0) as usize).min(self.dims[a] - 1))
     }
 
+    /// The cells a set of reference points `(min, max)` may be in: the one cell of a point,
+    /// every unblocked cell that meets a larger box.
+    fn cells_of(
+        &self,
+        scene: &Scene,
+        parts: &[BodyPart],
+        (min, max): (DVec3, DVec3),
+    ) -> Vec<[usize; 3]> {
+        if min == max {
+            return vec![self.cell_of(min)];
+        }
+        let (a, b) = (self.cell_of(min), self.cell_of(max));
+        let mut out = Vec::new();
+        for k in a[2]..=b[2] {
+            for j in a[1]..=b[1] {
+                for i in a[0]..=b[0] {
+                    if self.blocker(scene, parts, [i, j, k]).is_none() {
+                        out.push([i, j, k]);
+                    }
+                }
+            }
+        }
+        out
+    }
+
     /// The obstacle (if any) that contains the whole cell for some part.
     fn blocker(&self, scene: &Scene, parts: &[BodyPart], [i, j, k]: [usize; 3]) -> Option<usize> {
         let cmin = self.lo + DVec3::new(i as f64, j as f64, k as f64) * self.cell;
@@ -130,21 +173,30 @@ impl Grid {
         })
     }
 
-    /// Breadth-first from `start` through cells no obstacle blocks; `Err` with the obstacles
-    /// met when `goal` is out of reach.
+    /// Breadth-first from the `starts` through cells no obstacle blocks; `Err` with the
+    /// obstacles met when no cell of `goals` is in reach.
     fn search(
         &self,
         scene: &Scene,
         parts: &[BodyPart],
-        start: [usize; 3],
-        goal: [usize; 3],
+        starts: &[[usize; 3]],
+        goals: &[[usize; 3]],
     ) -> Result<(), Blocked> {
         let mut seen = vec![false; self.dims.iter().product()];
+        let mut goal = vec![false; seen.len()];
+        for &g in goals {
+            goal[self.index(g)] = true;
+        }
         let mut walls: Vec<usize> = Vec::new();
-        let mut queue = VecDeque::from([start]);
-        seen[self.index(start)] = true;
+        let mut queue = VecDeque::new();
+        for &s in starts {
+            if !seen[self.index(s)] {
+                seen[self.index(s)] = true;
+                queue.push_back(s);
+            }
+        }
         while let Some(c) = queue.pop_front() {
-            if c == goal {
+            if goal[self.index(c)] {
                 return Ok(());
             }
             for n in self.neighbours(c) {
@@ -154,7 +206,7 @@ impl Grid {
                 }
                 seen[at] = true;
                 match self.blocker(scene, parts, n) {
-                    Some(o) if n != goal => {
+                    Some(o) if !goal[at] => {
                         if !walls.contains(&o) {
                             walls.push(o);
                         }

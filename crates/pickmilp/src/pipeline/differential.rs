@@ -18,6 +18,7 @@ use glam::DVec3;
 use super::{PlanError, SolveRequest};
 use crate::formulation::Model;
 use crate::plan::Plan;
+use crate::scene::families::Family;
 use crate::scene::Scene;
 use crate::solver::{SolveOptions, SolveStatus, SolverKind};
 
@@ -96,7 +97,7 @@ fn default_request(case: &Case, options: &HarnessOptions) -> SolveRequest {
 /// bound, no start, no check before the solve.
 fn plain_request(case: &Case, options: &HarnessOptions) -> SolveRequest {
     let mut request = SolveRequest::plain(case.model);
-    request.explain = false;
+    request.diagnose = false;
     request.solver = options.solver;
     request.options = solve_options(options);
     request
@@ -422,8 +423,20 @@ fn reductions(case: &Case) -> Vec<Case> {
 /// and Hard+Soft a quarter each) and lexicographic solving now and then. The same on every
 /// machine; `None` only when no valid scene came out of the generator's draws.
 pub fn adversarial_case(seed: u64, index: u64) -> Option<Case> {
-    let (scene, mut draw) = crate::scene::adversarial::scene(seed, index)?;
-    let model = [Model::Hard, Model::Baseline, Model::HardSoft][draw.weighted(&[2.0, 1.0, 1.0])];
+    family_case(Family::Mixed, seed, index)
+}
+
+/// The case `index` of family `family` ([`crate::scene::families`]) in a run seeded `seed`,
+/// its model and lexicographic solving drawn as [`adversarial_case`] draws them (the mixed
+/// family is exactly that). The grasp family draws the Baseline as often as Hard: under a
+/// shelf the two differ.
+pub fn family_case(family: Family, seed: u64, index: u64) -> Option<Case> {
+    let (scene, mut draw) = crate::scene::families::scene(family, seed, index)?;
+    let weights = match family {
+        Family::Grasp => [1.0, 1.0, 1.0],
+        _ => [2.0, 1.0, 1.0],
+    };
+    let model = [Model::Hard, Model::Baseline, Model::HardSoft][draw.weighted(&weights)];
     let lexicographic = draw.chance(LEXICOGRAPHIC_SHARE);
     Some(Case {
         scene,

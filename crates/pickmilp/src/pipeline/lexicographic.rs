@@ -97,6 +97,14 @@ impl Run<'_> {
             .map(|limit| (limit - self.started.elapsed().as_secs_f64()).max(1e-3))
     }
 
+    /// Whether the limit has passed: no probe starts then (each would overrun the user's
+    /// budget by at least its presolve).
+    fn out_of_time(&self) -> bool {
+        self.options
+            .time_limit_secs
+            .is_some_and(|limit| self.started.elapsed().as_secs_f64() >= limit)
+    }
+
     fn build(&self, horizon: usize) -> Result<Formulation, SceneError> {
         formulation::build(
             self.scene,
@@ -127,7 +135,20 @@ impl Run<'_> {
             } else {
                 lo + (hi - lo) / 2
             };
-            let (probe, result) = self.probe(c, progress)?;
+            let (probe, result) = if self.out_of_time() {
+                let probe = self.build(c)?;
+                let stats = SolveStats::for_model(&probe.milp);
+                let timed_out = MilpSolution {
+                    status: SolveStatus::TimeLimit,
+                    values: None,
+                    objective: None,
+                    stats,
+                    message: None,
+                };
+                (probe, timed_out)
+            } else {
+                self.probe(c, progress)?
+            };
             match result.status {
                 SolveStatus::Optimal | SolveStatus::Feasible => {
                     hi = c;

@@ -46,11 +46,14 @@ pub struct SolveRequest {
     /// Solve in two phases ([`lexicographic`]): the earliest completion step first, then the
     /// distance with the horizon fixed there. Exact.
     pub lexicographic: bool,
-    /// Say why there is no plan: the cheap checks of [`explain`] before the solve (when one
-    /// proves the scene infeasible, no solver runs) and [`diagnose`] after a solver's proof of
-    /// infeasibility. Off for the differential harness's reference side; the checks never run
-    /// for the printed Hard models (they are proofs about the corrected ones).
-    pub explain: bool,
+    /// Run the cheap checks of [`explain`] before the solve: when one proves the scene
+    /// infeasible, no solver runs. On in the fast mode; off for the model as built (`--plain`,
+    /// the differential harness's reference side); never for the printed Hard models (the
+    /// checks are proofs about the corrected ones).
+    pub checks_before: bool,
+    /// Say why there is no plan after a solver's proof of infeasibility ([`diagnose`]: the
+    /// model relaxed, group by group). Not a claim of its own: only words for one.
+    pub diagnose: bool,
 }
 
 impl SolveRequest {
@@ -64,11 +67,13 @@ impl SolveRequest {
                 ..ModelOptions::default()
             },
             constructive_start: true,
+            checks_before: true,
             ..Self::default()
         }
     }
 
-    /// `model` solved as built over the scene's whole horizon (`--plain`).
+    /// `model` solved as built over the scene's whole horizon (`--plain`): no bound, no start,
+    /// no check before the solve.
     pub fn plain(model: Model) -> Self {
         Self {
             model: ModelOptions {
@@ -88,7 +93,8 @@ impl Default for SolveRequest {
             options: SolveOptions::default(),
             constructive_start: false,
             lexicographic: false,
-            explain: true,
+            checks_before: false,
+            diagnose: true,
         }
     }
 }
@@ -100,9 +106,9 @@ pub const OBJECTIVE_CHECK_TOLERANCE: f64 = 1e-6;
 /// whether [`verify()`] accepted it; when it did not, `violations` says why, and such a plan
 /// must not be shown or written as valid.
 ///
-/// Unless the model is a printed Hard one (which reproduces the paper, flaws included), the
-/// cheap checks of [`explain`] run first: when one proves the scene infeasible, the plan comes
-/// back `infeasible` with its reasons and no solver runs.
+/// With `request.checks_before`, unless the model is a printed Hard one (which reproduces the
+/// paper, flaws included), the cheap checks of [`explain`] run first: when one proves the scene
+/// infeasible, the plan comes back `infeasible` with its reasons and no solver runs.
 pub fn solve(
     scene: &Scene,
     request: &SolveRequest,
@@ -133,6 +139,9 @@ pub fn solve_observed(
     progress: &mut dyn FnMut(&solver::Progress),
     incumbent: &mut dyn FnMut(Plan),
 ) -> Result<Plan, PlanError> {
+    // The time limit is the caller's budget for the whole call: the bounds, the start and the
+    // checks before the solve spend it too, and the solver gets what is left.
+    let budget = Budget::start(request.options.time_limit_secs);
     let formulation = formulation::build(scene, request.model)?;
     if let Some(plan) = checks_before(scene, request, &formulation) {
         return Ok(plan);
@@ -147,22 +156,47 @@ pub fn solve_observed(
     if let Some(plan) = &verified_start {
         incumbent(plan.clone());
     }
+    let mut request = request.clone();
+    if budget.is_spent() {
+        let solution = MilpSolution {
+            status: SolveStatus::TimeLimit,
+            values: None,
+            objective: None,
+            stats: solver::SolveStats::for_model(&formulation.milp),
+            message: None,
+        };
+        if let Some(plan) = keep_verified_start(&solution, verified_start.as_ref()) {
+            return Ok(plan);
+        }
+        return Ok(formulation::extract(
+            scene,
+            &formulation,
+            &solution,
+            request.solver,
+        ));
+    }
+    request.options.time_limit_secs = budget.left();
     let (formulation, solution) = run_solver(
         scene,
-        request,
+        &request,
         backend,
         (formulation, start, &step_bounds),
         progress,
     )?;
-    if let Some(plan) = keep_verified_start(&solution, verified_start) {
+    request.options.time_limit_secs = budget.left();
+    if let Some(plan) = keep_verified_start(&solution, verified_start.as_ref()) {
         return Ok(plan);
     }
     let mut plan = formulation::extract(scene, &formulation, &solution, request.solver);
     check_answer(scene, &formulation, &solution, &mut plan);
+    if let Some(kept) = overrule(&solution, &plan, verified_start) {
+        return Ok(kept);
+    }
     if solution.status == SolveStatus::Infeasible
-        && request.explain
+        && request.diagnose
         && plan.reasons.is_empty()
         && !request.model.is_printed_hard()
+        && !budget.is_spent()
     {
         plan.reasons.push(diagnose::diagnose(
             scene,
@@ -175,10 +209,40 @@ pub fn solve_observed(
     Ok(plan)
 }
 
+/// What is left of a time limit given for a whole call ([`solve_observed`]).
+struct Budget {
+    started: web_time::Instant,
+    limit_secs: Option<f64>,
+}
+
+impl Budget {
+    fn start(limit_secs: Option<f64>) -> Self {
+        Self {
+            started: web_time::Instant::now(),
+            limit_secs,
+        }
+    }
+
+    /// The seconds left (`None`: no limit), at least [`MIN_SOLVE_SECS`] while any are.
+    fn left(&self) -> Option<f64> {
+        self.limit_secs
+            .map(|l| (l - self.started.elapsed().as_secs_f64()).max(MIN_SOLVE_SECS))
+    }
+
+    /// Whether the limit has passed.
+    fn is_spent(&self) -> bool {
+        self.limit_secs
+            .is_some_and(|l| self.started.elapsed().as_secs_f64() >= l)
+    }
+}
+
+/// The least time limit handed to a backend (s): the checks of `SolveOptions` refuse 0.
+const MIN_SOLVE_SECS: f64 = 1e-3;
+
 /// The plan `infeasible` with its reasons when a check before the solve proves there is none
 /// (never for the printed Hard models: the checks are proofs about the corrected ones).
 fn checks_before(scene: &Scene, request: &SolveRequest, formulation: &Formulation) -> Option<Plan> {
-    if !request.explain || request.model.is_printed_hard() {
+    if !request.checks_before || request.model.is_printed_hard() {
         return None;
     }
     let reasons = explain::explain(scene);
@@ -289,17 +353,40 @@ fn run_solver(
 
 /// A verified plan is never thrown away: when the solver stopped (a time or node limit,
 /// cancel, a failure) before a plan of its own, the verified start is the result.
-fn keep_verified_start(solution: &MilpSolution, verified_start: Option<Plan>) -> Option<Plan> {
+fn keep_verified_start(solution: &MilpSolution, verified_start: Option<&Plan>) -> Option<Plan> {
     if solution.status.has_solution() || solution.status == SolveStatus::Infeasible {
         return None;
     }
-    let mut plan = verified_start?;
+    let mut plan = verified_start?.clone();
     plan.stats = solution.stats.clone();
     plan.message = Some(format!(
         "the solver stopped ({}) before a plan of its own; this is the verified constructive plan, not proven optimal",
         solution.status.name()
     ));
     Some(plan)
+}
+
+/// Nor when the solver's answer is refused or contradicts it: when the solver's plan failed
+/// our row check or the verifier, or the solver says "infeasible" although the start (checked
+/// against every row of the model before it was handed over) is a plan of it, the verified
+/// start is the result, `feasible`, with the reason as its message. `None`: the solver's
+/// answer stands.
+fn overrule(solution: &MilpSolution, plan: &Plan, verified_start: Option<Plan>) -> Option<Plan> {
+    let why = if solution.status.has_solution() && !plan.verified {
+        format!(
+            "the solver's plan was refused ({}); this is the verified constructive plan, not proven optimal",
+            plan.violations.join("; ")
+        )
+    } else if solution.status == SolveStatus::Infeasible {
+        "the solver reported the model infeasible, but the constructive plan satisfies every row of it and passes the verifier; this is that plan, not proven optimal".to_owned()
+    } else {
+        return None;
+    };
+    let mut kept = verified_start?;
+    kept.status = SolveStatus::Feasible;
+    kept.stats = solution.stats.clone();
+    kept.message = Some(why);
+    Some(kept)
 }
 
 /// Don't trust the solver: its answer must satisfy our own rows before a plan is read from
@@ -336,4 +423,76 @@ fn check_answer(
     plan.violations
         .extend(verdict.violations.iter().map(ToString::to_string));
     plan.verified = plan.violations.is_empty();
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::milp::Milp;
+    use crate::solver::{MilpSolver, Progress, SolveStats, SolverError};
+
+    /// A backend that lies: it answers every model with `answer`, whatever the model says.
+    struct Liar {
+        answer: fn(&Milp) -> MilpSolution,
+    }
+
+    impl MilpSolver for Liar {
+        fn kind(&self) -> SolverKind {
+            SolverKind::Microlp
+        }
+        fn version(&self) -> String {
+            "liar".into()
+        }
+        fn solve(
+            &self,
+            milp: &Milp,
+            _: &SolveOptions,
+            _: &mut dyn FnMut(&Progress),
+        ) -> Result<MilpSolution, SolverError> {
+            Ok((self.answer)(milp))
+        }
+    }
+
+    fn solve_with_liar(answer: fn(&Milp) -> MilpSolution) -> Plan {
+        let scene = crate::test_support::scene("one-delivery");
+        let mut request = SolveRequest::fast(Model::Hard);
+        request.solver = SolverKind::Microlp;
+        solve_with(&scene, &request, &Liar { answer }, &mut |_| {}).expect("runs")
+    }
+
+    #[test]
+    fn a_verified_start_outlives_a_solver_that_calls_the_model_infeasible() {
+        let plan = solve_with_liar(|milp| MilpSolution {
+            status: SolveStatus::Infeasible,
+            values: None,
+            objective: None,
+            stats: SolveStats::for_model(milp),
+            message: None,
+        });
+        assert_eq!(plan.status, SolveStatus::Feasible);
+        assert!(plan.verified, "{:?}", plan.violations);
+        assert!(!plan.steps.is_empty());
+        assert!(plan
+            .message
+            .as_deref()
+            .is_some_and(|m| m.contains("reported the model infeasible")));
+    }
+
+    #[test]
+    fn a_verified_start_outlives_a_solver_answer_that_breaks_the_rows() {
+        // Every column at 0: the gripper at the origin, nothing on its target.
+        let plan = solve_with_liar(|milp| MilpSolution {
+            status: SolveStatus::Optimal,
+            values: Some(vec![0.0; milp.columns.len()]),
+            objective: Some(0.0),
+            stats: SolveStats::for_model(milp),
+            message: None,
+        });
+        assert_eq!(plan.status, SolveStatus::Feasible);
+        assert!(plan.verified, "{:?}", plan.violations);
+        assert!(plan
+            .message
+            .as_deref()
+            .is_some_and(|m| m.contains("was refused")));
+    }
 }

@@ -15,6 +15,10 @@ use super::{Buffer, Delivery, EndEffector, Obstacle, Planning, Scene, Workspace,
 pub struct Draw(SplitMix64);
 
 impl Draw {
+    /// Draws from `rng`.
+    pub(super) fn new(rng: SplitMix64) -> Self {
+        Self(rng)
+    }
     /// Uniform in [0, 1).
     pub fn unit(&mut self) -> f64 {
         self.0.uniform((0.0, 1.0))
@@ -135,7 +139,7 @@ fn with_buffer(scene: &mut Scene, seed: u64, index: u64) {
 const MAX_STEPS_WITH_BUFFER: u64 = 30;
 
 /// The box of an object resting with its bottom at `floor` (m).
-fn resting(x: f64, y: f64, floor: f64, size: DVec3) -> DVec3 {
+pub(super) fn resting(x: f64, y: f64, floor: f64, size: DVec3) -> DVec3 {
     DVec3::new(x, y, floor + 0.5 * size.z)
 }
 

@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 use crate::geometry::Aabb;
 
 pub mod adversarial;
+pub mod families;
 pub mod instances;
 pub mod presets;
 pub mod rearrangement;

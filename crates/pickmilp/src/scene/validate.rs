@@ -25,6 +25,9 @@ pub enum SceneErrorKind {
     NonFinite,
     /// A size, speed or time step that must be positive is not.
     NonPositive,
+    /// A gripper so slow, or a time step so short, that crossing the workspace takes more than
+    /// [`MAX_CROSSING_STEPS`] steps.
+    TooSlow,
     /// A margin or weight that must not be negative is.
     Negative,
     /// `planning.steps` is zero or above [`MAX_STEPS`], or `planning.max_grasps` is zero or
@@ -344,16 +347,37 @@ fn names(scene: &Scene) -> Result<(), SceneError> {
     Ok(())
 }
 
-/// Each gripper: positive size and speeds, a finite start.
+/// The most steps one crossing of the workspace along an axis may take at a gripper's top
+/// speed: far beyond any horizon (`planning.steps` ≤ [`MAX_STEPS`]), and small enough that the
+/// step counts of the bounds, and their sums over every delivery and gripper, stay exact
+/// integers far from overflow (a speed of 1e-300 m/s made a leg `usize::MAX` steps long).
+pub const MAX_CROSSING_STEPS: f64 = 1e6;
+
+/// Each gripper: positive size and speeds, a finite start, and fast enough to cross the
+/// workspace in at most [`MAX_CROSSING_STEPS`] steps along every axis.
 fn grippers(scene: &Scene) -> Result<(), SceneError> {
+    let extent = scene.workspace.max - scene.workspace.min;
+    let dt = scene.planning.dt;
     for (i, e) in scene.end_effectors.iter().enumerate() {
         positive(&format!("end_effectors[{i}].size"), e.size, "size")?;
         finite(&format!("end_effectors[{i}].start"), e.start)?;
-        positive(
-            &format!("end_effectors[{i}].max_speed"),
-            e.max_speed,
-            "max_speed",
-        )?;
+        let field = format!("end_effectors[{i}].max_speed");
+        positive(&field, e.max_speed, "max_speed")?;
+        for (a, axis) in ["x", "y", "z"].iter().enumerate() {
+            let crossing = extent[a] / (e.max_speed[a] * dt);
+            // Written so that NaN (from a refused dt, reported there) passes here.
+            if crossing > MAX_CROSSING_STEPS {
+                return Err(SceneError::new(
+                    SceneErrorKind::TooSlow,
+                    field,
+                    format!(
+                        "at {} m/s along {axis}, crossing the workspace takes {crossing:.3e} steps of planning.dt, more than the {MAX_CROSSING_STEPS:.0e} supported; give at least {:.3e} m/s",
+                        e.max_speed[a],
+                        extent[a] / (MAX_CROSSING_STEPS * dt)
+                    ),
+                ));
+            }
+        }
     }
     Ok(())
 }

@@ -63,21 +63,26 @@ pub fn diagnose(
     backend: &dyn MilpSolver,
     options: &SolveOptions,
 ) -> Reason {
-    let limit = options
-        .time_limit_secs
-        .unwrap_or(MAX_RELAXED_SOLVE_SECS)
-        .min(MAX_RELAXED_SOLVE_SECS);
-    let relaxed_options = SolveOptions {
-        time_limit_secs: Some(limit),
-        mip_start: None,
-        ..options.clone()
-    };
+    // `options.time_limit_secs` is what is left of the user's budget: the relaxed solves share
+    // it, each at most MAX_RELAXED_SOLVE_SECS.
+    let started = web_time::Instant::now();
+    let budget = options.time_limit_secs.unwrap_or(f64::INFINITY);
     let mut undecided = Vec::new();
     for family in FAMILIES {
         let present = milp.rows.iter().any(|r| family.groups.contains(&r.group));
         if !present {
             continue;
         }
+        let left = budget - started.elapsed().as_secs_f64();
+        if left <= 0.0 {
+            undecided.push(family.name);
+            continue;
+        }
+        let relaxed_options = SolveOptions {
+            time_limit_secs: Some(left.min(MAX_RELAXED_SOLVE_SECS)),
+            mip_start: None,
+            ..options.clone()
+        };
         let mut relaxed = milp.clone();
         relaxed.rows.retain(|r| !family.groups.contains(&r.group));
         let status = backend
@@ -122,7 +127,8 @@ pub fn diagnose(
             )
         } else {
             format!(
-                "the solver proved that no plan exists in {steps} steps; which rows rule it out could not be told within {limit:.0} s ({} undecided)",
+                "the solver proved that no plan exists in {steps} steps; which rows rule it out could not be told in the time left ({:.1} s; {} undecided)",
+                started.elapsed().as_secs_f64(),
                 undecided.join(", ")
             )
         },

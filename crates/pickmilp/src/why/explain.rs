@@ -1,23 +1,40 @@
 //! Why there is no plan: cheap checks, run before a solve, that prove a scene infeasible and
 //! say so in words a user can act on, naming the objects involved.
 //!
-//! Each check is a proof, not a guess: it fires only when no plan of the model can exist.
-//! - The horizon is shorter than the lower bound of [`crate::analysis::bounds`] (distance over speed).
-//! - With one gripper, a cycle of targets: A's target is occupied by B at the start, B's by
+//! Each check is a proof, not a guess: it fires only when no plan of the model can exist, under
+//! the rules of every model it runs for (the Baseline, Hard and Hard+Soft as built, with zones
+//! and several grippers; never the printed Hard models, whose pick and place steps confine no
+//! delivery). What each assumes:
+//! - **Grasp positions**: the first grasp of a delivery starts at its start and the last ends
+//!   at its target, with the gripper at b^off (Eqs. 11–12, 14–17, zones included), inside the
+//!   workspace (its column bounds) and outside every obstacle (its own region rows, every
+//!   model). Tolerance: the proof slack, towards "reachable".
+//! - **Passages** ([`crate::analysis::passage`], free space over-approximated on a grid, never
+//!   the body): the delivery on its own must get from start to target (its pairs with the
+//!   obstacles hold at every step, and at every held step it moves along segments in one region
+//!   per pair: Eqs. 20/24 in the Baseline, the held links of 31 in Hard); with its gripper
+//!   straight on top only where the model holds it so throughout (no grasp margin and one body
+//!   for every grasp); and some gripper on its own must get from its start to the grasp
+//!   position (Eqs. 18/22, every model). Other deliveries and grippers are left out: they only
+//!   take space away.
+//! - **Cycles of targets**, with one gripper: A's target is occupied by B at the start, B's by
 //!   A (a swap), or longer chains, and no delivery of the cycle fits a buffer zone (or
 //!   `planning.max_grasps` is 1). Such a delivery is carried once and put down only on its
 //!   target (Eqs. 15–17), and one gripper holds one delivery, so the first delivery of the cycle
 //!   to be placed finds its target still occupied. The message says what would help: a zone,
-//!   and where one fits ([`crate::why::buffer_spot`]), or why the zones there do not.
-//! - A gripper cannot get into grasp position over a delivery, at its start or its target:
-//!   the position is above the workspace, or inside an obstacle.
+//!   and where one fits ([`crate::why::buffer_spot`], a hint, never a claim), or why the zones
+//!   there do not. With several grippers one can hold a delivery up while another places: the
+//!   check does not run.
+//! - **The horizon** is shorter than the completion bound of [`crate::analysis::bounds`], whose
+//!   chains through the obstacle regions hold in these models (the differential harness checks
+//!   them against every verified plan of the model as built).
 
 use glam::DVec3;
 
 pub use crate::plan::{ObjectRef, Reason, ReasonKind};
 
 use crate::analysis::bounds::step_bounds;
-use crate::analysis::passage::{passage, BodyPart};
+use crate::analysis::passage::{passage, passage_between, BodyPart};
 use crate::geometry::Aabb;
 use crate::geometry::PROOF_SLACK_M;
 use crate::scene::{grasp_offset_off, grasp_offset_on, Scene};
@@ -85,8 +102,17 @@ fn obstacle_names(scene: &Scene, obstacles: &[usize]) -> String {
         .join(", ")
 }
 
-/// Deliveries no gripper can carry from start to target, and deliveries no gripper can get
-/// to, through any gap at all ([`crate::analysis::passage`]).
+/// Deliveries that cannot get from start to target through any gap at all, and deliveries no
+/// gripper can get to ([`crate::analysis::passage`]).
+///
+/// What moves is over-approximated, never the body: the delivery on its own always (in every
+/// model but the printed Hard ones, each of its straight segments keeps out of every obstacle,
+/// whoever holds it and however often it is set down in a zone), and the delivery with its
+/// gripper straight on top only where and as the model holds it so ([`rigid_carry_blocked`]):
+/// at the carry steps, from within a step of the start to within a step of the target (with a
+/// grasp margin the gripper sits beside or above the box at the pick and place steps, so a
+/// wide gripper can take a box standing against a wall from the side and slide it out), and
+/// never through a zone, where another gripper of another size can carry it on.
 fn no_passage(scene: &Scene, reasons: &mut Vec<Reason>) {
     for (j, d) in scene
         .deliveries
@@ -94,45 +120,44 @@ fn no_passage(scene: &Scene, reasons: &mut Vec<Reason>) {
         .enumerate()
         .filter(|(_, d)| d.must_move())
     {
-        let mut blocked_by = Vec::new();
-        let mut carried_size = DVec3::ZERO;
-        let carriable = scene.end_effectors.iter().any(|ee| {
-            let parts = [
-                BodyPart {
-                    offset: DVec3::ZERO,
-                    half: d.size * 0.5,
-                },
-                BodyPart {
-                    offset: grasp_offset_on(ee, d),
-                    half: ee.size * 0.5,
-                },
-            ];
-            carried_size = DVec3::new(
-                d.size.x.max(ee.size.x),
-                d.size.y.max(ee.size.y),
-                d.size.z + ee.size.z,
-            );
-            match passage(scene, &parts, d.start, d.target) {
-                Ok(()) => true,
-                Err(b) => {
-                    blocked_by = b.obstacles;
-                    false
-                }
-            }
-        });
-        if !carriable {
-            let mut objects = vec![ObjectRef::Delivery(j)];
-            objects.extend(blocked_by.iter().map(|&k| ObjectRef::Obstacle(k)));
-            reasons.push(Reason {
-                kind: ReasonKind::NoPassage { delivery: Some(j) },
-                message: format!(
-                    "there is no collision-free way to carry \"{}\" from its start to its target: with the gripper on top it is {}, and {} leave no gap that wide or that high",
-                    d.name,
-                    size_text(carried_size),
-                    obstacle_names(scene, &blocked_by)
+        let alone = [BodyPart {
+            offset: DVec3::ZERO,
+            half: d.size * 0.5,
+        }];
+        if let Err(blocked) = passage(scene, &alone, d.start, d.target) {
+            reasons.push(no_way(
+                scene,
+                j,
+                &blocked.obstacles,
+                format!("on its own it is {}", size_text(d.size)),
+            ));
+            continue;
+        }
+        if let Some(blocked) = rigid_carry_blocked(scene, j) {
+            let sizes: Vec<String> = scene
+                .end_effectors
+                .iter()
+                .map(|ee| {
+                    size_text(DVec3::new(
+                        d.size.x.max(ee.size.x),
+                        d.size.y.max(ee.size.y),
+                        d.size.z + ee.size.z,
+                    ))
+                })
+                .collect();
+            let sizes = if sizes.iter().all(|s| *s == sizes[0]) {
+                sizes[0].clone()
+            } else {
+                sizes.join(" or ")
+            };
+            reasons.push(no_way(
+                scene,
+                j,
+                &blocked,
+                format!(
+                    "at every carry step its gripper is straight on top of it, and together they are {sizes}; no such body gets from within a step of its start to within a step of its target"
                 ),
-                objects,
-            });
+            ));
             continue;
         }
         let reachable = scene.end_effectors.iter().any(|ee| {
@@ -155,6 +180,77 @@ fn no_passage(scene: &Scene, reasons: &mut Vec<Reason>) {
             });
         }
     }
+}
+
+/// "There is no collision-free way to carry …": the reason, with what was too large.
+fn no_way(scene: &Scene, j: usize, blocked_by: &[usize], what: String) -> Reason {
+    let mut objects = vec![ObjectRef::Delivery(j)];
+    objects.extend(blocked_by.iter().map(|&k| ObjectRef::Obstacle(k)));
+    Reason {
+        kind: ReasonKind::NoPassage { delivery: Some(j) },
+        message: format!(
+            "there is no collision-free way to carry \"{}\" from its start to its target: {what}, and {} leave no gap that wide or that high",
+            scene.deliveries[j].name,
+            obstacle_names(scene, blocked_by)
+        ),
+        objects,
+    }
+}
+
+/// The obstacles that block delivery `j` with its gripper straight on top (b^on, Eq. 10) for
+/// every gripper, where that body must get through (see [`no_passage`]); `None` when some
+/// gripper can carry it so, or when the model need not move that body at all.
+///
+/// At its carry steps a delivery is held at b^on, box and gripper one rigid body whose every
+/// segment keeps out of the obstacles (each part's own region rows). The pick and place steps
+/// hold the gripper at b^off instead, and in the step after the pick and the one before the
+/// place the delivery moves by at most its gripper's `v̄ Δt` plus the margin on each axis (the
+/// big-M of Eq. 13 says no more). So the rigid body must get from within that reach of the
+/// start to within that reach of the target; with no margin, from the start itself (b^off is
+/// b^on there). Where the reach spans start to target, the pick step may be followed by the
+/// place step and no carry step is needed. Not through a zone: there the body, and where it
+/// rests between grasps, changes.
+fn rigid_carry_blocked(scene: &Scene, j: usize) -> Option<Vec<usize>> {
+    let d = &scene.deliveries[j];
+    if scene.may_regrasp(j) {
+        return None;
+    }
+    let mut blocked_by = Vec::new();
+    for ee in &scene.end_effectors {
+        let reach = ee.max_speed * scene.planning.dt + d.margin + DVec3::splat(PROOF_SLACK_M);
+        let (from, to) = if d.margin == DVec3::ZERO {
+            ((d.start, d.start), (d.target, d.target))
+        } else if (d.target - d.start).abs().cmple(reach).all() {
+            return None;
+        } else {
+            (
+                (d.start - reach, d.start + reach),
+                (d.target - reach, d.target + reach),
+            )
+        };
+        let parts = [
+            BodyPart {
+                offset: DVec3::ZERO,
+                half: d.size * 0.5,
+            },
+            BodyPart {
+                offset: grasp_offset_on(ee, d),
+                half: ee.size * 0.5,
+            },
+        ];
+        match passage_between(scene, &parts, from, to) {
+            Ok(()) => return None,
+            Err(b) => {
+                for k in b.obstacles {
+                    if !blocked_by.contains(&k) {
+                        blocked_by.push(k);
+                    }
+                }
+            }
+        }
+    }
+    blocked_by.sort_unstable();
+    Some(blocked_by)
 }
 
 fn unreachable_grasps(scene: &Scene, reasons: &mut Vec<Reason>) {
@@ -363,6 +459,74 @@ mod tests {
         assert!(explain(&scene).is_empty(), "{:?}", explain(&scene));
         let optimum = crate::test_support::plain_optimum(&scene);
         assert!(step_bounds(&scene, true).completion <= optimum);
+    }
+
+    #[cfg(feature = "highs")]
+    #[test]
+    fn a_side_grasp_under_a_shelf_is_not_called_impossible() {
+        // The gripper on top of the box does not fit under the shelf; with its margin it takes
+        // the box from beside the shelf, and the Baseline as built has a verified plan.
+        let scene = crate::test_support::test_scene("passage-side-grasp-under-shelf");
+        assert!(explain(&scene).is_empty(), "{:?}", explain(&scene));
+        let request = crate::pipeline::SolveRequest::plain(crate::formulation::Model::Baseline);
+        let plan = crate::solve(&scene, &request, &mut |_| {}).expect("runs");
+        assert_eq!(plan.status, crate::solver::SolveStatus::Optimal);
+        assert!(plan.verified, "{:?}", plan.violations);
+    }
+
+    #[test]
+    fn a_load_held_rigidly_is_checked_whole_and_one_with_a_margin_on_its_own() {
+        // Over a 0.33 m wall in a 0.4 m workspace the box passes alone (0.38 m), not with the
+        // gripper on top (0.42 m).
+        let mut scene = crate::test_support::scene("one-delivery");
+        scene.obstacles = vec![crate::scene::Obstacle {
+            name: "wall".into(),
+            center: DVec3::new(0.4, 0.0, 0.165),
+            size: DVec3::new(0.04, 0.6, 0.33),
+        }];
+        scene.end_effectors[0].start.x = 0.2;
+        scene.deliveries[0].margin = DVec3::ZERO;
+        scene.validate().expect("valid");
+        let passage_reasons = |s: &Scene| {
+            explain(s)
+                .into_iter()
+                .filter(|r| r.kind == ReasonKind::NoPassage { delivery: Some(0) })
+                .count()
+        };
+        // No margin: the gripper is on top from pick to place, and that body cannot pass.
+        assert_eq!(passage_reasons(&scene), 1);
+        // A vertical margin: the gripper is higher at the pick and place steps, on top at every
+        // carry step, and the carry must still cross the wall.
+        scene.deliveries[0].margin = DVec3::new(0.0, 0.0, 0.02);
+        assert_eq!(passage_reasons(&scene), 1, "{:?}", explain(&scene));
+        // A margin that spans the way in one step: the pick step may be followed by the place
+        // step, no carry step holds the body whole, and only the box on its own is a proof (it
+        // passes).
+        scene.deliveries[0].margin = DVec3::new(0.25, 0.0, 0.02);
+        assert_eq!(passage_reasons(&scene), 0, "{:?}", explain(&scene));
+    }
+
+    #[test]
+    fn a_box_that_cannot_pass_on_its_own_has_no_way_whatever_holds_it() {
+        // A wall as high as the workspace, across the table: not even the box alone passes,
+        // whatever its margin, however many grippers and zones.
+        let mut scene = crate::test_support::scene("one-delivery");
+        let ws = scene.workspace;
+        scene.obstacles.push(crate::scene::Obstacle {
+            name: "wall".into(),
+            center: DVec3::new(0.5, 0.5 * (ws.min.y + ws.max.y), 0.5 * ws.max.z),
+            size: DVec3::new(0.04, ws.max.y - ws.min.y, ws.max.z),
+        });
+        scene.deliveries[0].margin = DVec3::new(0.0, 0.03, 0.0);
+        scene.end_effectors[0].start.x = 0.2;
+        scene.validate().expect("valid");
+        let reasons = explain(&scene);
+        assert!(
+            reasons
+                .iter()
+                .any(|r| r.kind == ReasonKind::NoPassage { delivery: Some(0) }),
+            "{reasons:?}"
+        );
     }
 
     #[test]
