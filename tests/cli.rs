@@ -305,3 +305,41 @@ fn counts_and_presets_list() {
     let out = pickmilp(&["presets"]);
     assert!(String::from_utf8_lossy(&out.stdout).contains("low-shelf"));
 }
+
+#[test]
+fn plain_is_the_model_as_built_and_why_runs_the_checks_alone() {
+    // A horizon shorter than distance over speed allows: the default mode's check says so at
+    // once; --plain runs no check, and the solver itself proves it.
+    let text = std::fs::read_to_string(repo("assets/scenes/one-delivery.json")).expect("read");
+    let short = temp("plain-short.json");
+    std::fs::write(&short, text.replace("\"steps\": 10", "\"steps\": 3")).expect("write");
+    let short = short.to_str().unwrap_or_default();
+    let out = pickmilp(&["solve", short, "--plain"]);
+    assert_eq!(code(&out), 3, "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("the solver proved")
+            && !stderr(&out).contains("horizon is too short"),
+        "{}",
+        stderr(&out)
+    );
+    let out = pickmilp(&["why", short]);
+    assert_eq!(code(&out), 3, "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("the horizon is too short"),
+        "{}",
+        stderr(&out)
+    );
+    let out = pickmilp(&["why", "--preset", "one-delivery"]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    assert!(stderr(&out).contains("no check before the solve proves it infeasible"));
+    // A box under a shelf taken from the side: no check calls it impossible, and the Baseline
+    // plans it, in the default mode and as built.
+    let shelf = repo("tests/scenes/passage-side-grasp-under-shelf.json");
+    assert_eq!(code(&pickmilp(&["why", &shelf])), 0);
+    for mode in [None, Some("--plain")] {
+        let mut args = vec!["solve", shelf.as_str(), "--model", "baseline"];
+        args.extend(mode);
+        let out = pickmilp(&args);
+        assert_eq!(code(&out), 0, "{mode:?}: {}", stderr(&out));
+    }
+}

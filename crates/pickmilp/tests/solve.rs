@@ -318,13 +318,15 @@ impl pickmilp::solver::MilpSolver for NoPlanBackend<'_> {
 
 #[test]
 fn cheap_checks_explain_a_swap_and_a_short_horizon_without_solving() {
-    let plan = run(
-        &load("swap-without-buffer"),
-        Model::Hard,
-        false,
-        SolverKind::Highs,
-        1e-4,
-    );
+    // The checks before the solve, on the model as built (the fast mode runs them; `--plain`
+    // does not).
+    let checked = |scene: &Scene| {
+        let mut request = SolveRequest::plain(Model::Hard);
+        request.checks_before = true;
+        request.solver = SolverKind::Highs;
+        solve(scene, &request, &mut |_| {}).expect("solve runs")
+    };
+    let plan = checked(&load("swap-without-buffer"));
     assert_eq!(plan.status, SolveStatus::Infeasible);
     let cycle = plan.reasons.iter().find(|r| {
         matches!(
@@ -338,7 +340,7 @@ fn cheap_checks_explain_a_swap_and_a_short_horizon_without_solving() {
 
     let mut scene = load("two-deliveries-wall");
     scene.planning.steps = 6;
-    let plan = run(&scene, Model::Hard, false, SolverKind::Highs, 1e-4);
+    let plan = checked(&scene);
     assert_eq!(plan.status, SolveStatus::Infeasible);
     let short = plan.reasons.iter().find_map(|r| match r.kind {
         pickmilp::why::explain::ReasonKind::HorizonTooShort { needed, given } => {

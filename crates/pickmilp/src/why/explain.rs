@@ -502,8 +502,15 @@ mod tests {
         // A margin that spans the way in one step: the pick step may be followed by the place
         // step, no carry step holds the body whole, and only the box on its own is a proof (it
         // passes).
-        scene.deliveries[0].margin = DVec3::new(0.25, 0.0, 0.02);
-        assert_eq!(passage_reasons(&scene), 0, "{:?}", explain(&scene));
+        scene.end_effectors[0].max_speed.x = 0.8;
+        scene.deliveries[0].margin = DVec3::new(0.0, 0.1, 0.02);
+        scene.validate().expect("valid");
+        let reasons = explain(&scene);
+        assert!(
+            !reasons.iter().any(|r| r.kind == ReasonKind::Unreachable),
+            "the grasp positions are reachable: {reasons:?}"
+        );
+        assert_eq!(passage_reasons(&scene), 0, "{reasons:?}");
     }
 
     #[test]
