@@ -406,6 +406,13 @@ fn test() -> Result {
         ],
     )?;
     run("cargo", &["test", "--workspace"])?;
+    // The microlp-only core, as the browser ships it, natively: its lints and its tests (the
+    // unit tests, validation and the verifier; the HiGHS comparisons need HiGHS).
+    clippy(&["-p", "pickmilp", "--no-default-features", "--all-targets"])?;
+    run(
+        "cargo",
+        &["test", "-p", "pickmilp", "--no-default-features"],
+    )?;
     web::setup()?;
     bundle::build(false, web::E2E_DIST)?;
     web::e2e(web::E2E_DIST, &[])?;

@@ -25,7 +25,7 @@ pub mod start;
 pub mod verify;
 pub mod why;
 
-#[cfg(all(test, feature = "highs"))]
+#[cfg(test)]
 mod test_support;
 
 pub use formulation::{Model, ModelOptions};

@@ -1,7 +1,9 @@
 //! Helpers of the unit tests: optima found by solving, never copied from earlier output.
 
 use crate::scene::presets::preset;
-use crate::{Model, Scene, SolveRequest, SolveStatus};
+use crate::Scene;
+#[cfg(feature = "highs")]
+use crate::{Model, SolveRequest, SolveStatus};
 
 /// The bundled scene `name`.
 pub(crate) fn scene(name: &str) -> Scene {
@@ -10,6 +12,7 @@ pub(crate) fn scene(name: &str) -> Scene {
         .unwrap_or_else(|| panic!("no valid preset {name}"))
 }
 
+#[cfg(feature = "highs")]
 /// The bench's instance `index` of `deliveries` deliveries with `grippers` grippers, drawn with
 /// its seed 1 at a horizon of `steps` (as `pickmilp bench --seed 1` writes `g2-d3-i000-n30`).
 pub(crate) fn bench_instance(
@@ -26,6 +29,7 @@ pub(crate) fn bench_instance(
     )
 }
 
+#[cfg(feature = "highs")]
 /// The fast mode's Hard model of `scene` (bounds applied as column bounds) cut at `horizon`.
 pub(crate) fn tightened_cut(scene: &Scene, horizon: usize) -> crate::formulation::Formulation {
     crate::formulation::build(
@@ -39,6 +43,7 @@ pub(crate) fn tightened_cut(scene: &Scene, horizon: usize) -> crate::formulation
     .expect("builds")
 }
 
+#[cfg(feature = "highs")]
 /// The optimal completion step of the Hard model of `scene`, solved as built with HiGHS.
 pub(crate) fn plain_optimum(scene: &Scene) -> usize {
     let plan = crate::solve(scene, &SolveRequest::plain(Model::Hard), &mut |_| {})

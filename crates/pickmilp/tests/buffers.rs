@@ -3,6 +3,10 @@
 //! and told where a zone would fit, a zone too small or a cap of one grasp is named, zones are
 //! validated as boxes, and a scene without zones builds exactly the paper's model.
 
+// These solve with HiGHS (or compare against it): the microlp-only build (`--no-default-features`,
+// what the browser ships) runs the unit tests, the validation and the verifier tests.
+#![cfg(feature = "highs")]
+
 use pickmilp::formulation::{self, Model, ModelOptions};
 use pickmilp::milp::Group;
 use pickmilp::plan::Action;

@@ -2,6 +2,10 @@
 //! replayed, and a bounded run of fresh generated cases. The long runs are
 //! `cargo xtask differential CASES` (see docs/speed.md and the closing notes for counts).
 
+// These solve with HiGHS (or compare against it): the microlp-only build (`--no-default-features`,
+// what the browser ships) runs the unit tests, the validation and the verifier tests.
+#![cfg(feature = "highs")]
+
 use pickmilp::pipeline::differential::{adversarial_case, compare, Case, HarnessOptions, Verdict};
 use pickmilp::{Model, Scene};
 

@@ -3,6 +3,10 @@
 //! kind of error. Seeded (proptest's default deterministic runner with a fixed seed), so a
 //! failure reproduces.
 
+// These solve with HiGHS (or compare against it): the microlp-only build (`--no-default-features`,
+// what the browser ships) runs the unit tests, the validation and the verifier tests.
+#![cfg(feature = "highs")]
+
 use glam::DVec3;
 use pickmilp::scene::{Delivery, EndEffector, Obstacle, Planning, Workspace, SCENE_FORMAT};
 use pickmilp::{

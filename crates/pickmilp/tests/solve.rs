@@ -2,6 +2,10 @@
 //! J_time, the printed-hard Hard model's gaps are caught by the verifier, infeasibility is
 //! proven, exported files mean what our model means, and solves are deterministic.
 
+// These solve with HiGHS (or compare against it): the microlp-only build (`--no-default-features`,
+// what the browser ships) runs the unit tests, the validation and the verifier tests.
+#![cfg(feature = "highs")]
+
 use pickmilp::formulation::{self, Model, ModelOptions};
 use pickmilp::scene::presets::preset;
 use pickmilp::solver::{SolveOptions, SolveStatus, SolverKind};
