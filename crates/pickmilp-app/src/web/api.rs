@@ -9,12 +9,21 @@
 //! The API's functions run outside the app's frame, so they only queue commands and read what
 //! the app last published, in state shared through a thread local; the app takes the commands
 //! at its next frame ([`before_frame`]) and publishes after it ([`after_frame`]).
+//!
+//! Nothing calls into JavaScript while that state is borrowed: a listener or a promise's
+//! `then` may call the API again (`plan()`, `off(...)`, `solve()`), and a second borrow would
+//! panic and stop the app. The frame's hooks collect the calls to make ([`Call`]: a listener
+//! and its argument, a promise's resolve or reject and its value) while they publish, then
+//! release the state and make them. After a panic (the page's hook sets the flag,
+//! `super::page::stopped`) the app's state is whatever it was at the panic: every function
+//! then throws, or rejects, "the app stopped after an internal error: …" instead of answering
+//! from it, and the promises still waiting are rejected with the same ([`abandon`]).
 
 use std::cell::RefCell;
 use std::collections::VecDeque;
 
 use eframe::egui;
-use pickmilp::solver::SolveOptions;
+use pickmilp::solver::{Progress, SolveOptions};
 use pickmilp::{Model, Plan, Scene, SolverKind};
 use wasm_bindgen::prelude::*;
 
@@ -55,7 +64,7 @@ struct Shared {
     progress_listeners: Vec<js_sys::Function>,
     plan_listeners: Vec<js_sys::Function>,
     /// The progress last told to the listeners.
-    told_progress: Option<pickmilp::solver::Progress>,
+    told_progress: Option<Progress>,
     /// `rejection()`: the rejected plan of the scene on screen, as JSON (its reasons, not its
     /// steps), or none.
     rejection_json: Option<String>,
@@ -75,8 +84,103 @@ fn js_error(message: &str) -> JsValue {
     js_sys::Error::new(message).into()
 }
 
+/// The error every API function throws (or rejects with) once the app has panicked: its state
+/// is what it was at the panic, so nothing it would answer could be trusted.
+fn alive() -> Result<(), JsValue> {
+    match super::page::stopped() {
+        Some(why) => Err(js_error(&format!(
+            "the app stopped after an internal error: {why}"
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// The events, one list of listeners each.
+#[derive(Clone, Copy)]
+enum Event {
+    Progress,
+    Plan,
+}
+
+/// What a call into JavaScript is given, made into a JavaScript value only when the call is
+/// made (a value's making may run the page's code too: a setter on `Object.prototype`).
+enum Arg {
+    /// JSON text, passed as the object it parses to.
+    Object(String),
+    /// JSON text, passed as a string.
+    Text(String),
+    /// An `Error` with this message.
+    Error(String),
+    /// A progress report as `{seconds, primalBound, dualBound, nodes}`.
+    Progress(Progress),
+}
+
+impl Arg {
+    fn to_js(&self) -> JsValue {
+        match self {
+            Arg::Object(json) => parsed(json),
+            Arg::Text(text) => JsValue::from_str(text),
+            Arg::Error(message) => js_error(message),
+            Arg::Progress(p) => progress_report(p),
+        }
+    }
+}
+
+/// A call into JavaScript, collected while the shared state is borrowed and made after it is
+/// released: a listener or a promise's function may call the API again (`plan()`, `off`, …),
+/// which borrows the state itself.
+enum Call {
+    /// Tells `listeners` of `event` `arg` (one value for all of them), each only if it is
+    /// still registered when its turn comes (one may take another back with `off`).
+    Tell {
+        event: Event,
+        listeners: Vec<js_sys::Function>,
+        arg: Arg,
+    },
+    /// Settles a promise: `function` is its resolve or its reject.
+    Settle {
+        function: js_sys::Function,
+        arg: Arg,
+    },
+}
+
+/// Makes `calls` in order. The shared state must not be borrowed: each call may use the API.
+/// A listener that throws does not keep the others from hearing.
+fn make(calls: Vec<Call>) {
+    for call in calls {
+        match call {
+            Call::Tell {
+                event,
+                listeners,
+                arg,
+            } => {
+                let value = arg.to_js();
+                for listener in listeners {
+                    let registered = SHARED.with(|s| {
+                        let s = s.borrow();
+                        match event {
+                            Event::Progress => &s.progress_listeners,
+                            Event::Plan => &s.plan_listeners,
+                        }
+                        .contains(&listener)
+                    });
+                    if registered {
+                        let _ = listener.call1(&JsValue::NULL, &value);
+                    }
+                }
+            }
+            Call::Settle { function, arg } => {
+                let _ = function.call1(&JsValue::NULL, &arg.to_js());
+            }
+        }
+    }
+}
+
 /// Before the app's frame: install the API once and do what the API asked for.
 pub(super) fn before_frame(app: &mut PickApp, ctx: &egui::Context) {
+    if super::page::stopped().is_some() {
+        return;
+    }
     let first = SHARED.with(|s| !s.borrow().installed);
     if first {
         if let Err(e) = install(ctx) {
@@ -85,6 +189,7 @@ pub(super) fn before_frame(app: &mut PickApp, ctx: &egui::Context) {
         SHARED.with(|s| s.borrow_mut().installed = true);
     }
     let commands = SHARED.with(|s| std::mem::take(&mut s.borrow_mut().commands));
+    let mut calls = Vec::new();
     for command in commands {
         match command {
             Command::Load(json) => {
@@ -101,9 +206,10 @@ pub(super) fn before_frame(app: &mut PickApp, ctx: &egui::Context) {
                 reject,
             } => match app.start_comparison_with(ctx, settings, printed) {
                 Ok(()) => SHARED.with(|s| s.borrow_mut().compare_waiting = Some((resolve, reject))),
-                Err(e) => {
-                    let _ = reject.call1(&JsValue::NULL, &js_error(&format!("compare: {e}")));
-                }
+                Err(e) => calls.push(Call::Settle {
+                    function: reject,
+                    arg: Arg::Error(format!("compare: {e}")),
+                }),
             },
             Command::Solve {
                 settings,
@@ -111,55 +217,108 @@ pub(super) fn before_frame(app: &mut PickApp, ctx: &egui::Context) {
                 reject,
             } => match app.start_solve(ctx, settings) {
                 Ok(()) => SHARED.with(|s| s.borrow_mut().waiting.push_back((resolve, reject))),
-                Err(e) => {
-                    let _ = reject.call1(&JsValue::NULL, &js_error(&e));
-                }
+                Err(e) => calls.push(Call::Settle {
+                    function: reject,
+                    arg: Arg::Error(e),
+                }),
             },
         }
     }
+    make(calls);
 }
 
-/// After the app's frame: publish the scene, the plan and the frame count, and settle the
-/// promises of finished solves.
+/// After the app's frame: publish the scene, the plan and the frame count, then (the state
+/// published and released) tell the listeners and settle the promises of finished solves.
 pub(super) fn after_frame(app: &mut PickApp) {
+    if super::page::stopped().is_some() {
+        return;
+    }
     let finished: Vec<Result<Plan, String>> = std::mem::take(&mut app.rt.finished);
-    SHARED.with(|s| {
-        let mut s = s.borrow_mut();
-        if s.scene.as_ref() != Some(&app.scene) {
-            s.scene_json = app.scene.to_json();
-            s.scene = Some(app.scene.clone());
-        }
-        // The verified plan of the scene on screen only: after an edit, none.
-        let shown = app.current_plan();
-        if s.plan.as_ref() != shown {
-            // Serialised only when it changes, not every frame.
-            s.plan_json = shown.map(Plan::to_json);
-            s.plan = shown.cloned();
-            if let Some(json) = &s.plan_json {
-                let plan = parsed(json);
-                for listener in &s.plan_listeners {
-                    let _ = listener.call1(&JsValue::NULL, &plan);
-                }
+    let calls = SHARED.with(|s| publish(&mut s.borrow_mut(), app, finished));
+    make(calls);
+}
+
+/// Publishes the frame's state into `s` and returns the calls it asks for, in order: the
+/// `plan` listeners, a finished `compare()`, the `progress` listeners, the finished solves.
+fn publish(s: &mut Shared, app: &PickApp, finished: Vec<Result<Plan, String>>) -> Vec<Call> {
+    let mut calls = Vec::new();
+    if s.scene.as_ref() != Some(&app.scene) {
+        s.scene_json = app.scene.to_json();
+        s.scene = Some(app.scene.clone());
+    }
+    // The verified plan of the scene on screen only: after an edit, none.
+    let shown = app.current_plan();
+    if s.plan.as_ref() != shown {
+        // Serialised only when it changes, not every frame.
+        s.plan_json = shown.map(Plan::to_json);
+        s.plan = shown.cloned();
+        if let Some(json) = &s.plan_json {
+            if !s.plan_listeners.is_empty() {
+                calls.push(Call::Tell {
+                    event: Event::Plan,
+                    listeners: s.plan_listeners.clone(),
+                    arg: Arg::Object(json.clone()),
+                });
             }
         }
-        s.frames = app.rt.frames;
-        s.rejection_json = rejection_json(app);
-        if let Some(c) = app.rt.comparison.as_ref().filter(|c| c.is_done()) {
-            if let Some((resolve, _)) = s.compare_waiting.take() {
-                let _ = resolve.call1(&JsValue::NULL, &parsed(&comparison_json(c)));
+    }
+    s.frames = app.rt.frames;
+    s.rejection_json = rejection_json(app);
+    if let Some(c) = app.rt.comparison.as_ref().filter(|c| c.is_done()) {
+        if let Some((resolve, _)) = s.compare_waiting.take() {
+            calls.push(Call::Settle {
+                function: resolve,
+                arg: Arg::Object(comparison_json(c)),
+            });
+        }
+    }
+    calls.extend(tell_progress(s, app));
+    for result in finished {
+        let Some((resolve, reject)) = s.waiting.pop_front() else {
+            continue;
+        };
+        calls.push(match result {
+            Ok(plan) => Call::Settle {
+                function: resolve,
+                arg: Arg::Text(plan.to_json()),
+            },
+            Err(e) => Call::Settle {
+                function: reject,
+                arg: Arg::Error(e),
+            },
+        });
+    }
+    calls
+}
+
+/// After a panic: rejects every promise still waiting (a queued or running `solve()` or
+/// `compare()`), so that no page waits forever for an app that has stopped. Called by the
+/// panic hook; when the panic came while the shared state was borrowed, the promises cannot be
+/// reached and stay pending (every later call still throws, [`alive`]).
+pub(super) fn abandon(why: &str) {
+    let Some(rejects) = SHARED.with(|s| {
+        let mut s = s.try_borrow_mut().ok()?;
+        let mut rejects: Vec<js_sys::Function> = s.waiting.drain(..).map(|(_, r)| r).collect();
+        rejects.extend(s.compare_waiting.take().map(|(_, r)| r));
+        for command in std::mem::take(&mut s.commands) {
+            if let Command::Solve { reject, .. } | Command::Compare { reject, .. } = command {
+                rejects.push(reject);
             }
         }
-        tell_listeners(&mut s, app);
-        for result in finished {
-            let Some((resolve, reject)) = s.waiting.pop_front() else {
-                continue;
-            };
-            let _ = match result {
-                Ok(plan) => resolve.call1(&JsValue::NULL, &JsValue::from_str(&plan.to_json())),
-                Err(e) => reject.call1(&JsValue::NULL, &js_error(&e)),
-            };
-        }
-    });
+        Some(rejects)
+    }) else {
+        return;
+    };
+    let message = format!("the app stopped after an internal error: {why}");
+    make(
+        rejects
+            .into_iter()
+            .map(|function| Call::Settle {
+                function,
+                arg: Arg::Error(message.clone()),
+            })
+            .collect(),
+    );
 }
 
 /// The rejected plan of the scene on screen as `rejection()` reports it: whether it is being
@@ -225,18 +384,25 @@ fn parsed(json: &str) -> JsValue {
     js_sys::JSON::parse(json).unwrap_or(JsValue::NULL)
 }
 
-/// Tells the `progress` listeners the latest report, once per report, as an object
-/// `{seconds, primalBound, dualBound, nodes}` (`null` where the backend cannot say): the running
-/// solve's, or the last one of a solve that ended since the last frame (a solve whose reports
-/// all arrive with its end is heard too).
-fn tell_listeners(s: &mut Shared, app: &PickApp) {
-    let Some(progress) = app.rt.last_progress else {
-        return;
-    };
+/// The call that tells the `progress` listeners the latest report, once per report: the
+/// running solve's, or the last one of a solve that ended since the last frame (a solve whose
+/// reports all arrive with its end is heard too).
+fn tell_progress(s: &mut Shared, app: &PickApp) -> Option<Call> {
+    let progress = app.rt.last_progress?;
     if s.told_progress == Some(progress) || s.progress_listeners.is_empty() {
-        return;
+        return None;
     }
     s.told_progress = Some(progress);
+    Some(Call::Tell {
+        event: Event::Progress,
+        listeners: s.progress_listeners.clone(),
+        arg: Arg::Progress(progress),
+    })
+}
+
+/// A progress report as the `progress` listeners get it, `{seconds, primalBound, dualBound,
+/// nodes}` (`null` where the backend cannot say).
+fn progress_report(progress: &Progress) -> JsValue {
     let report = js_sys::Object::new();
     let number = |v: Option<f64>| v.map_or(JsValue::NULL, JsValue::from_f64);
     for (key, value) in [
@@ -247,9 +413,7 @@ fn tell_listeners(s: &mut Shared, app: &PickApp) {
     ] {
         let _ = js_sys::Reflect::set(&report, &JsValue::from_str(key), &value);
     }
-    for listener in &s.progress_listeners {
-        let _ = listener.call1(&JsValue::NULL, &report);
-    }
+    report.into()
 }
 
 /// The options `solve(opts)` reads; any other key is an error.
@@ -351,6 +515,12 @@ fn install(ctx: &egui::Context) -> Result<(), JsValue> {
     set("inspectRejected", &inspect_rejected_fn(ctx))?;
     set("frameCount", &frame_count_fn())?;
     js_sys::Reflect::set(&window, &JsValue::from_str("pickmilp"), &api)?;
+    #[cfg(debug_assertions)]
+    js_sys::Reflect::set(
+        &window,
+        &JsValue::from_str("pickmilpTestPanic"),
+        &test_panic_fn(),
+    )?;
     Ok(())
 }
 
@@ -359,6 +529,7 @@ fn install(ctx: &egui::Context) -> Result<(), JsValue> {
 fn load_scene_fn(ctx: &egui::Context) -> JsValue {
     let repaint = ctx.clone();
     Closure::<dyn Fn(JsValue) -> Result<(), JsValue>>::new(move |json: JsValue| {
+        alive()?;
         let text = if json.is_object() {
             js_sys::JSON::stringify(&json)
                 .ok()
@@ -393,8 +564,11 @@ fn load_scene_fn(ctx: &egui::Context) -> JsValue {
 
 /// `scene()`: the app's scene as JSON.
 fn scene_fn() -> JsValue {
-    Closure::<dyn Fn() -> String>::new(|| SHARED.with(|s| s.borrow().scene_json.clone()))
-        .into_js_value()
+    Closure::<dyn Fn() -> Result<String, JsValue>>::new(|| {
+        alive()?;
+        Ok(SHARED.with(|s| s.borrow().scene_json.clone()))
+    })
+    .into_js_value()
 }
 
 /// `solve(opts)`: a promise, queued for the app's next frame, that settles when the solve
@@ -416,12 +590,16 @@ fn solve_fn(ctx: &egui::Context) -> JsValue {
 }
 
 /// A promise whose command (made by `command` from `parsed`'s value and the promise's
-/// functions) is queued for the app's next frame, or that rejects at once with `parsed`'s error.
+/// functions) is queued for the app's next frame, or that rejects at once with `parsed`'s error
+/// (or because the app has stopped).
 fn queued_promise<T: Clone>(
     parsed: &Result<T, String>,
     repaint: &egui::Context,
     command: impl Fn(T, js_sys::Function, js_sys::Function) -> Command,
 ) -> js_sys::Promise {
+    if let Err(stopped) = alive() {
+        return js_sys::Promise::reject(&stopped);
+    }
     js_sys::Promise::new(&mut |resolve, reject| match parsed {
         Ok(value) => {
             SHARED.with(|s| {
@@ -441,9 +619,11 @@ fn queued_promise<T: Clone>(
 /// promise then resolves with the best verified plan found so far (status `cancelled`).
 fn cancel_fn(ctx: &egui::Context) -> JsValue {
     let repaint = ctx.clone();
-    Closure::<dyn Fn()>::new(move || {
+    Closure::<dyn Fn() -> Result<(), JsValue>>::new(move || {
+        alive()?;
         SHARED.with(|s| s.borrow_mut().commands.push(Command::Cancel));
         repaint.request_repaint();
+        Ok(())
     })
     .into_js_value()
 }
@@ -451,32 +631,30 @@ fn cancel_fn(ctx: &egui::Context) -> JsValue {
 /// `plan()`: the verified plan of the scene on screen as JSON, or null (none yet, or the scene
 /// was edited since).
 fn plan_fn() -> JsValue {
-    Closure::<dyn Fn() -> JsValue>::new(|| {
-        SHARED.with(|s| {
-            s.borrow()
-                .plan_json
-                .clone()
-                .map_or(JsValue::NULL, |p| JsValue::from_str(&p))
-        })
+    Closure::<dyn Fn() -> Result<JsValue, JsValue>>::new(|| {
+        alive()?;
+        let json = SHARED.with(|s| s.borrow().plan_json.clone());
+        Ok(json.map_or(JsValue::NULL, |p| JsValue::from_str(&p)))
     })
     .into_js_value()
 }
 
 /// `sceneObject()`: the app's scene as an object.
 fn scene_object_fn() -> JsValue {
-    Closure::<dyn Fn() -> JsValue>::new(|| SHARED.with(|s| parsed(&s.borrow().scene_json)))
-        .into_js_value()
+    Closure::<dyn Fn() -> Result<JsValue, JsValue>>::new(|| {
+        alive()?;
+        let json = SHARED.with(|s| s.borrow().scene_json.clone());
+        Ok(parsed(&json))
+    })
+    .into_js_value()
 }
 
 /// `planObject()`: `plan()` as an object, or null.
 fn plan_object_fn() -> JsValue {
-    Closure::<dyn Fn() -> JsValue>::new(|| {
-        SHARED.with(|s| {
-            s.borrow()
-                .plan_json
-                .as_deref()
-                .map_or(JsValue::NULL, parsed)
-        })
+    Closure::<dyn Fn() -> Result<JsValue, JsValue>>::new(|| {
+        alive()?;
+        let json = SHARED.with(|s| s.borrow().plan_json.clone());
+        Ok(json.as_deref().map_or(JsValue::NULL, parsed))
     })
     .into_js_value()
 }
@@ -488,6 +666,7 @@ fn listener_fn(add: bool) -> JsValue {
     let name = if add { "on" } else { "off" };
     Closure::<dyn Fn(JsValue, JsValue) -> Result<(), JsValue>>::new(
         move |event: JsValue, listener: JsValue| {
+            alive()?;
             let event = event.as_string().unwrap_or_default();
             if !EVENTS.contains(&event.as_str()) {
                 return Err(js_error(&format!(
@@ -568,13 +747,10 @@ fn compare_settings(opts: &JsValue) -> Result<(SolveSettings, bool), String> {
 /// `rejection()`: the rejected plan of the scene on screen (`{inspecting, violations}`), or
 /// null when the last solve of this scene gave none.
 fn rejection_fn() -> JsValue {
-    Closure::<dyn Fn() -> JsValue>::new(|| {
-        SHARED.with(|s| {
-            s.borrow()
-                .rejection_json
-                .as_deref()
-                .map_or(JsValue::NULL, parsed)
-        })
+    Closure::<dyn Fn() -> Result<JsValue, JsValue>>::new(|| {
+        alive()?;
+        let json = SHARED.with(|s| s.borrow().rejection_json.clone());
+        Ok(json.as_deref().map_or(JsValue::NULL, parsed))
     })
     .into_js_value()
 }
@@ -583,7 +759,8 @@ fn rejection_fn() -> JsValue {
 /// app's next frame; returns whether there is a rejected plan of the scene on screen.
 fn inspect_rejected_fn(ctx: &egui::Context) -> JsValue {
     let repaint = ctx.clone();
-    Closure::<dyn Fn(JsValue) -> bool>::new(move |on: JsValue| {
+    Closure::<dyn Fn(JsValue) -> Result<bool, JsValue>>::new(move |on: JsValue| {
+        alive()?;
         let on = on.as_bool().unwrap_or(true);
         let there = SHARED.with(|s| {
             let mut s = s.borrow_mut();
@@ -591,12 +768,24 @@ fn inspect_rejected_fn(ctx: &egui::Context) -> JsValue {
             s.rejection_json.is_some()
         });
         repaint.request_repaint();
-        there
+        Ok(there)
     })
     .into_js_value()
 }
 
 /// `frameCount()`: frames the app has painted.
 fn frame_count_fn() -> JsValue {
-    Closure::<dyn Fn() -> f64>::new(|| SHARED.with(|s| s.borrow().frames as f64)).into_js_value()
+    Closure::<dyn Fn() -> Result<f64, JsValue>>::new(|| {
+        alive()?;
+        Ok(SHARED.with(|s| s.borrow().frames as f64))
+    })
+    .into_js_value()
+}
+
+/// `window.pickmilpTestPanic()`, in debug builds only (the browser test's): panics inside the
+/// app, so that the test can see what a page gets from the API after an internal error. Not
+/// part of the API, and absent from a release build.
+#[cfg(debug_assertions)]
+fn test_panic_fn() -> JsValue {
+    Closure::<dyn Fn()>::new(|| panic!("a panic asked for by pickmilpTestPanic()")).into_js_value()
 }

@@ -55,5 +55,5 @@ impl eframe::App for WebApp {
 /// Starts the app on the page's canvas; shows a readable error instead of a dead canvas
 /// if anything goes wrong, now or later.
 pub fn start() {
-    page::start(|cc| Box::new(WebApp::new(cc)));
+    page::start(|cc| Box::new(WebApp::new(cc)), api::abandon);
 }

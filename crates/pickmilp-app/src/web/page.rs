@@ -1,17 +1,37 @@
 //! The page around the canvas: start-up, the panic hook, and the loading and error messages of
 //! `web/index.html` (`pickmilp_loading`, `pickmilp_error`).
+//!
+//! A panic in WebAssembly does not unwind: the app stops where it was, its state half-updated
+//! (a `RefCell` may stay borrowed for ever). The hook records that it happened ([`stopped`]),
+//! so that the JS API can refuse to answer from that state rather than hand out stale answers
+//! or panic again.
+
+use std::sync::OnceLock;
 
 use wasm_bindgen::prelude::*;
 
 /// Makes the app eframe runs.
 type MakeApp = fn(&eframe::CreationContext<'_>) -> Box<dyn eframe::App>;
 
+/// The panic that stopped the app, once there has been one (set by the panic hook).
+static STOPPED: OnceLock<String> = OnceLock::new();
+
+/// What stopped the app, if it has panicked: its state is then whatever it was at the panic,
+/// so nothing may be answered from it (the JS API checks this before every call).
+pub(super) fn stopped() -> Option<&'static str> {
+    STOPPED.get().map(String::as_str)
+}
+
 /// Installs the panic hook and the logger, then starts `make_app` on the canvas
-/// `pickmilp_canvas`.
-pub(super) fn start(make_app: MakeApp) {
-    std::panic::set_hook(Box::new(|info| {
-        let message = format!("PickMILP stopped: {info}");
+/// `pickmilp_canvas`. The hook marks the app stopped ([`stopped`]), then calls `on_panic` with
+/// the panic's message (the JS API rejects its waiting promises), then shows the message.
+pub(super) fn start(make_app: MakeApp, on_panic: fn(&str)) {
+    std::panic::set_hook(Box::new(move |info| {
+        let why = info.to_string();
+        let _ = STOPPED.set(why.clone());
+        let message = format!("PickMILP stopped: {why}");
         web_sys::console::error_1(&JsValue::from_str(&message));
+        on_panic(&why);
         show_error(&format!(
             "{message}\n\nYour scene was saved a moment ago: reload the page to go on."
         ));
