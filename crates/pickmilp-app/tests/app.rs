@@ -5,7 +5,9 @@ use egui_kittest::kittest::{NodeT as _, Queryable as _};
 use egui_kittest::Harness;
 use glam::Vec2;
 use pickmilp::{Action, SolveStatus, SolverKind};
+use pickmilp_app::app::{RightTab, ShownPlan};
 use pickmilp_app::document::Item;
+use pickmilp_app::solve::job::SolveSettings;
 use pickmilp_app::ui::timeline;
 use pickmilp_app::view3d::camera::Projection;
 use pickmilp_app::PickApp;
@@ -714,10 +716,31 @@ fn screenshots_of_every_view_show_what_each_view_is_about() {
 
     h.get_by_label("Formulation").click();
     h.run_steps(3);
-    h.render()
-        .expect("renders")
+    let formulation_view = h.render().expect("renders");
+    formulation_view
         .save(dir.join("formulation.png"))
         .expect("written");
+    assert_eq!(h.state().right_tab, RightTab::Formulation);
+    assert!(
+        h.query_by_label_contains("Where this project reads the paper differently")
+            .is_some(),
+        "the Formulation tab's text is on screen"
+    );
+    // The picture is the tab, not the Plan view again: the right panel is another panel.
+    let (w, height) = (formulation_view.width(), formulation_view.height());
+    let (mut samples, mut changed) = (0, 0);
+    for y in (0..height).step_by(4) {
+        for x in (w * 2 / 3..w).step_by(4) {
+            samples += 1;
+            if plan_view.get_pixel(x, y) != formulation_view.get_pixel(x, y) {
+                changed += 1;
+            }
+        }
+    }
+    assert!(
+        changed * 10 > samples,
+        "the right panel changed with the tab ({changed} of {samples} samples)"
+    );
 
     let mut h = lift_through(h);
     start_comparison_with_printed(&mut h);
@@ -759,4 +782,131 @@ fn screenshots_of_every_view_show_what_each_view_is_about() {
         "the red banner"
     );
     eprintln!("screenshots: {}", dir.display());
+}
+
+/// eframe's storage in memory, as the browser's local storage or the native file would hold it.
+#[derive(Default)]
+struct MemoryStorage(std::collections::HashMap<String, String>);
+
+impl eframe::Storage for MemoryStorage {
+    fn get_string(&self, key: &str) -> Option<String> {
+        self.0.get(key).cloned()
+    }
+    fn set_string(&mut self, key: &str, value: String) {
+        self.0.insert(key.to_owned(), value);
+    }
+    fn remove_string(&mut self, key: &str) {
+        self.0.remove(key);
+    }
+    fn flush(&mut self) {}
+}
+
+/// The app on the preset one-delivery with its verified plan on screen, as a solve leaves it.
+fn app_with_its_plan() -> PickApp {
+    let mut app = PickApp::fresh(false);
+    app.import(preset("one-delivery"), "one-delivery")
+        .expect("valid preset");
+    let settings = SolveSettings {
+        solver: SolverKind::Highs,
+        ..SolveSettings::default()
+    };
+    let plan = pickmilp::solve(&app.scene, &settings.request(), &mut |_| {}).expect("solves");
+    assert!(plan.verified && !plan.steps.is_empty());
+    app.shown = Some(ShownPlan {
+        plan,
+        scene: app.scene.clone(),
+        search: Vec::new(),
+    });
+    assert!(app.current_plan().is_some());
+    app
+}
+
+/// `app` saved as eframe saves it, then restored as the next session starts.
+fn saved_and_restored(app: &mut PickApp) -> PickApp {
+    let mut storage = MemoryStorage::default();
+    eframe::App::save(app, &mut storage);
+    PickApp::restored(Some(&storage))
+}
+
+#[test]
+fn a_stored_plan_is_verified_again_on_restore_and_a_tampered_one_is_dropped() {
+    // A plan that holds comes back as it was.
+    let mut app = app_with_its_plan();
+    let restored = saved_and_restored(&mut app);
+    assert_eq!(
+        restored.current_plan(),
+        app.current_plan(),
+        "a good plan is kept"
+    );
+
+    // A plan changed in storage, still flagged verified: a gripper jumps 0.3 m in one step.
+    let mut app = app_with_its_plan();
+    if let Some(shown) = &mut app.shown {
+        let middle = shown.plan.steps.len() / 2;
+        shown.plan.steps[middle].end_effectors[0].position.x += 0.3;
+        assert!(shown.plan.verified, "the flag still claims it");
+        assert!(
+            !pickmilp::verify::verify(&shown.scene, &shown.plan).is_valid(),
+            "the tampered plan breaks a rule"
+        );
+    }
+    let restored = saved_and_restored(&mut app);
+    assert!(
+        restored.current_plan().is_none(),
+        "a tampered plan is not shown as the verified plan"
+    );
+    assert!(
+        restored.shown.as_ref().is_none_or(|s| !s.plan.verified),
+        "nor kept as verified"
+    );
+    assert_eq!(restored.scene, app.scene, "the scene itself is restored");
+}
+
+#[test]
+fn cancel_after_the_fast_modes_first_plan_ends_with_that_verified_plan() {
+    // The ring of three in the fast mode with microlp: the constructive plan comes at once, the
+    // search for the optimum takes far longer than the test waits.
+    let mut h = harness();
+    h.state_mut()
+        .import(preset("ring"), "ring")
+        .expect("valid preset");
+    h.state_mut().settings.solver = SolverKind::Microlp;
+    h.state_mut().settings.fast = true;
+    h.state_mut().settings.time_limit_secs = 600.0;
+    h.run_steps(2);
+    h.get_by_label("Solve").click();
+    h.run_steps(1);
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+    while h.state().current_plan().is_none() {
+        assert!(std::time::Instant::now() < deadline, "the first plan shows");
+        assert!(h.state().rt.solve.is_some(), "the solve is still running");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.step();
+    }
+    let first = h.state().current_plan().cloned().expect("shown");
+    assert!(first.verified && !first.steps.is_empty());
+    assert!(h.state().rt.solve.is_some(), "cancelled while it runs");
+    let ended_before = h.state().rt.finished.len();
+    h.get_by_label("Cancel").click();
+    wait_for_solve(&mut h, 60, "the solve stops soon after Cancel");
+    h.run_steps(1);
+    assert_eq!(h.state().rt.finished.len(), ended_before + 1, "one end");
+    let ended = h.state_mut().rt.finished.pop();
+    let plan = match ended {
+        Some(Ok(plan)) => plan,
+        other => panic!("the solve ends with a plan, not {other:?}"),
+    };
+    assert!(plan.verified && !plan.steps.is_empty(), "{plan:?}");
+    assert!(plan.status.has_solution(), "status {}", plan.status.name());
+    assert!(
+        plan.objective
+            .zip(first.objective)
+            .is_some_and(|(end, start)| end <= start + 1e-6),
+        "no worse than the first plan"
+    );
+    assert_eq!(
+        h.state().current_plan(),
+        Some(&plan),
+        "what is handed out is what is on screen"
+    );
 }

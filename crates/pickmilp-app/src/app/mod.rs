@@ -3,7 +3,9 @@
 //! State that describes the user's work (the scene, the view, the solve settings, the plan and
 //! the playhead) derives serde and is saved by eframe every second and on exit, so a reload or
 //! a restart restores it. Everything that only lives while the app runs (the undo history,
-//! the running solve, the cached model) sits in [`Runtime`].
+//! the running solve, the cached model) sits in [`Runtime`]. What is restored is not trusted
+//! for more than the user's work: a stored plan's `verified` flag is a claim of the storage, so
+//! the plan is verified again against its scene before it is shown ([`PickApp::restored`]).
 //!
 //! [`PickApp`] is the one place that owns state; the layers below it (the document, the
 //! solve, the 3D view, the panels) get what they need as arguments. Its parts, each an
@@ -175,12 +177,9 @@ impl Default for PickApp {
 }
 
 impl PickApp {
-    /// Creates the app, restoring the last session when there is one.
+    /// Creates the app, restoring the last session when there is one ([`PickApp::restored`]).
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
-        let mut app: PickApp = cc
-            .storage
-            .and_then(|s| eframe::get_value(s, eframe::APP_KEY))
-            .unwrap_or_default();
+        let mut app = PickApp::restored(cc.storage);
         if let Some(render_state) = &cc.wgpu_render_state {
             SceneRenderer::install(render_state);
             app.rt.wgpu = true;
@@ -191,6 +190,43 @@ impl PickApp {
         app.rt.workers.warm_up(&cc.egui_ctx);
         cc.egui_ctx.set_theme(egui::Theme::Light);
         app
+    }
+
+    /// The app saved in `storage` by the last session, or a fresh one when there is none (or
+    /// it does not read). Its plan is verified again against the scene stored with it
+    /// ([`PickApp::reverify_stored_plan`]).
+    pub fn restored(storage: Option<&dyn eframe::Storage>) -> Self {
+        let mut app: PickApp = storage
+            .and_then(|s| eframe::get_value(s, eframe::APP_KEY))
+            .unwrap_or_default();
+        app.reverify_stored_plan();
+        app
+    }
+
+    /// Verifies the plan on screen again against the scene it belongs to, and drops it when
+    /// the verifier refuses it. A restored plan's `verified` flag is only what the storage says
+    /// (an older version's, an edited or damaged file, another page of the same origin): the
+    /// app shows, plays and hands out verified plans only, so it checks for itself.
+    pub fn reverify_stored_plan(&mut self) {
+        let Some(shown) = &self.shown else {
+            return;
+        };
+        if !shown.plan.verified {
+            // Never played or handed out; its steps are not kept either.
+            if let Some(shown) = &mut self.shown {
+                shown.plan.steps.clear();
+            }
+            return;
+        }
+        let holds = shown.scene.validate().is_ok()
+            && pickmilp::verify::verify(&shown.scene, &shown.plan).is_valid();
+        if !holds {
+            self.shown = None;
+            self.notify(
+                "the stored plan failed verification against its scene and was dropped".into(),
+                true,
+            );
+        }
     }
 
     /// A fresh app on the default scene (tests, and the first start).

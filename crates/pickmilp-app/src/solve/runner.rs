@@ -3,7 +3,9 @@
 //! Natively Cancel sets the backend's cancel flag and the solve returns what it has (status
 //! `cancelled`, with its best verified plan if it found one). A Web Worker cannot look at a
 //! flag while it computes, so in the browser Cancel terminates the worker and starts a fresh
-//! one: the solve ends without a plan.
+//! one: the backend returns nothing ([`Outcome::Cancelled`]), and what the solve has is the
+//! best verified plan it reported on the way ([`RunningSolve::best`], the fast mode's first
+//! plan), which the app ends with.
 
 use pickmilp::solver::Progress;
 use web_time::Instant;
@@ -49,6 +51,9 @@ pub struct RunningSolve {
     pub cancel_requested: bool,
     /// A verified plan that arrived while solving and is not yet shown.
     pub incumbent: Option<pickmilp::Plan>,
+    /// The last verified plan that arrived while solving, kept after it is shown: what the
+    /// solve ends with when it is cancelled and the backend returns no plan of its own.
+    pub best: Option<pickmilp::Plan>,
     backend: imp::Backend,
 }
 
@@ -67,6 +72,7 @@ impl RunningSolve {
             history: Vec::new(),
             cancel_requested: false,
             incumbent: None,
+            best: None,
             backend,
         })
     }
@@ -84,7 +90,12 @@ impl RunningSolve {
                     self.progress = Some(p);
                     record(&mut self.history, p);
                 }
-                JobEvent::Incumbent { plan } => self.incumbent = Some(*plan),
+                JobEvent::Incumbent { plan } => {
+                    if plan.verified {
+                        self.best = Some((*plan).clone());
+                    }
+                    self.incumbent = Some(*plan);
+                }
                 other => return Some(Outcome::Finished(other)),
             }
         }
