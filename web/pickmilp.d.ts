@@ -109,6 +109,11 @@ export interface PickmilpRejection {
   violations: PickmilpViolation[];
 }
 
+/**
+ * `window.pickmilp`. Listeners may call any of these functions. After an internal error of the
+ * app every function throws (`solve()` and `compare()` reject) an Error whose message begins
+ * "the app stopped after an internal error:".
+ */
 export interface PickmilpApi {
   /** The app's version. */
   readonly version: string;
@@ -120,7 +125,7 @@ export interface PickmilpApi {
   sceneObject(): object;
   /** Solves the app's scene; resolves with the outcome as plan JSON (any status); rejects on bad options, a running solve, an invalid scene, a backend that could not run, or a cancel before any plan. */
   solve(options?: PickmilpSolveOptions): Promise<string>;
-  /** Stops the running solve: its promise resolves with status 'cancelled' and the best verified plan, or rejects when it had none. */
+  /** Stops the running solve: its promise resolves with the best verified plan it reported (its own status, 'feasible' for the fast mode's first plan; its message says it was stopped), or rejects when it had none. */
   cancel(): void;
   /** The verified plan of the scene on screen as JSON, or null (none yet, or the scene was edited since). */
   plan(): string | null;
@@ -129,7 +134,7 @@ export interface PickmilpApi {
   /** Adds a listener: 'progress' gets each report of a running solve, 'plan' each new verified plan of the scene on screen (as an object). Throws on an unknown event. */
   on(event: 'progress', listener: (report: PickmilpProgress) => void): void;
   on(event: 'plan', listener: (plan: PickmilpPlan) => void): void;
-  /** Removes a listener added with `on`. */
+  /** Removes a listener added with `on` (it is not called again, not even later in the event being told). */
   off(event: 'progress' | 'plan', listener: (value: never) => void): void;
   /** Solves the scene with every model in turn (and the Hard models as printed with `printedHard: true`); resolves with one row per model. */
   compare(options?: Omit<PickmilpSolveOptions, 'model'>): Promise<PickmilpCompareRow[]>;
