@@ -8,12 +8,16 @@
 // throws without killing the page,
 // a reload restores the work and share links open their scene, and examples/embed.html drives
 // the app from a page of its own; the printed Hard model's refused plan is inspectable but
-// never handed out, and compare()'s numbers equal the CLI's (PICKMILP_CLI, by default
-// target/debug/pickmilp). Screenshots go to OUT for a human to look at.
+// never handed out, and compare()'s numbers and a solve's equal the CLI's (PICKMILP_CLI, by
+// default target/debug/pickmilp). Listeners that call the API from inside their call leave the
+// app painting and answering; cancel() after the fast mode's first plan resolves with that
+// plan; after an internal error (a panic asked for in the debug build) every call throws
+// instead of answering from stale state. Screenshots go to OUT for a human to look at.
 //
 // usage: node web/e2e/app.test.mjs DIST OUT [SCENE...]
+// (SCENE: files to load through loadScene; by default the bundled and the tests' scenes)
 
-import { readFile, mkdir, writeFile } from 'node:fs/promises';
+import { readFile, readdir, mkdir, writeFile } from 'node:fs/promises';
 import { spawnSync } from 'node:child_process';
 import { join, resolve } from 'node:path';
 import { PNG } from 'pngjs';
@@ -26,10 +30,18 @@ if (!dist || !out) {
 }
 const here = new URL('.', import.meta.url).pathname;
 const root = resolve(here, '..', '..');
+if (corpus.length === 0) {
+  for (const dir of ['assets/scenes', 'tests/scenes']) {
+    const names = await readdir(join(root, dir)).catch(() => []);
+    corpus.push(...names.filter((n) => n.endsWith('.json')).sort().map((n) => join(root, dir, n)));
+  }
+}
 const server = await serve(dist);
 const url = server.url;
 
 const failures = [];
+/** Two optima of the same model by two builds of HiGHS: equal within the MIP gap (1e-4, relative). */
+const close = (a, b) => typeof a === 'number' && typeof b === 'number' && Math.abs(a - b) <= 1e-4 * Math.max(1, Math.abs(a), Math.abs(b));
 const check = (ok, what) => {
   console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
   if (!ok) failures.push(what);
@@ -103,6 +115,72 @@ try {
   check(run.steps.length > 0, 'the plan has its steps');
   check(current !== null && JSON.parse(current).objective === run.objective, 'plan() returns the plan the app shows');
 
+  // Listeners that use the API from inside their call: a plan and a progress listener call
+  // every function that answers at once, one listener takes itself back with off() and adds
+  // another with on(). The app must go on painting and answering, the solve's promise must
+  // resolve, and each listener must see the state of the frame that called it.
+  await page.evaluate(() => {
+    const api = window.pickmilp;
+    window.stress = { plans: [], progress: [], selfOff: 0, added: 0, errors: [] };
+    const noop = () => {};
+    const callAll = (where) => {
+      try {
+        const answers = {
+          version: api.version, plan: api.plan(), planObject: api.planObject(), scene: api.scene(),
+          sceneObject: api.sceneObject(), frames: api.frameCount(), rejection: api.rejection(),
+          inspectable: api.inspectRejected(false),
+        };
+        api.on('plan', noop); api.off('plan', noop);
+        api.on('progress', noop); api.off('progress', noop);
+        return answers;
+      } catch (e) { window.stress.errors.push(`${where}: ${e.message}`); return null; }
+    };
+    window.stressPlan = (p) => {
+      const a = callAll('plan listener');
+      if (a) {
+        window.stress.plans.push({ event: p.objective, plan: a.plan && JSON.parse(a.plan).objective,
+          object: a.planObject && a.planObject.objective, scene: a.sceneObject.name,
+          sceneText: JSON.parse(a.scene).name, frames: a.frames });
+      }
+    };
+    window.stressProgress = () => { const a = callAll('progress listener'); if (a) window.stress.progress.push(a.frames); };
+    window.addedByListener = () => { window.stress.added += 1; };
+    window.selfOff = () => {
+      window.stress.selfOff += 1;
+      api.off('plan', window.selfOff);
+      api.on('plan', window.addedByListener);
+    };
+    api.on('plan', window.stressPlan);
+    api.on('progress', window.stressProgress);
+    api.on('plan', window.selfOff);
+  });
+  const stressed = await page.evaluate(async (secs) => {
+    const limit = () => new Promise((_, reject) => setTimeout(() => reject(new Error(`solve() still pending after ${secs} s`)), secs * 1000));
+    const framesBefore = window.pickmilp.frameCount();
+    const outcomes = [];
+    try {
+      // Two solves, of two models: each ends with a new plan, so selfOff (gone after its
+      // first call) would be heard twice without its off(), and the listener it added hears
+      // the second.
+      for (const model of ['hard', 'baseline']) {
+        outcomes.push(JSON.parse(await Promise.race([window.pickmilp.solve({ solver: 'microlp', model, timeLimitSecs: 60 }), limit()])));
+      }
+    } catch (e) { return { error: e.message }; }
+    await new Promise((r) => setTimeout(r, 500));
+    return { outcomes: outcomes.map((o) => [o.status, o.verified, o.objective]), framesBefore, framesAfter: window.pickmilp.frameCount(),
+      scene: JSON.parse(window.pickmilp.scene()).name, plan: JSON.parse(window.pickmilp.plan() || 'null') };
+  }, 120).catch((e) => ({ error: e.message }));
+  const stress = await page.evaluate(() => window.stress);
+  check(stressed.error === undefined && stressed.outcomes.every(([status, verified]) => status === 'optimal' && verified === true),
+    `solve() resolves while listeners call the API (${stressed.error || JSON.stringify(stressed.outcomes)})`);
+  check(stress.errors.length === 0, `listeners can call every function of the API (${stress.errors.slice(0, 3).join('; ') || 'no error'})`);
+  check(stress.plans.length >= 2 && stress.plans.every((p) => p.plan === p.event && p.object === p.event && p.scene === JSON.parse(oneDelivery).name && p.sceneText === p.scene),
+    `a plan listener sees the plan and the scene of its own frame through plan(), planObject() and sceneObject() (${stress.plans.length} events)`);
+  check(stress.selfOff === 1 && stress.added >= 1, `a listener that calls off() on itself is heard once, the one it adds with on() hears later plans (${stress.selfOff}, ${stress.added})`);
+  check(stressed.error === undefined && stressed.framesAfter > stressed.framesBefore && stressed.scene === JSON.parse(oneDelivery).name
+    && stressed.plan !== null && stressed.plan.verified === true && stressed.plan.objective === stressed.outcomes[1][2],
+    `afterwards the app paints and answers: frames ${stressed.framesBefore} → ${stressed.framesAfter}, scene() is the scene, plan() the verified plan`);
+
   // solve() options are validated like scenes: a misspelt key is an error, not ignored.
   const misspelt = await page.evaluate(async () => {
     try { await window.pickmilp.solve({ solvr: 'microlp' }); return null; } catch (e) { return e.message; }
@@ -132,16 +210,30 @@ try {
     const tick = () => { ticks += 1; if (!done) requestAnimationFrame(tick); };
     requestAnimationFrame(tick);
     const framesBefore = window.pickmilp.frameCount();
-    const plan = JSON.parse(await window.pickmilp.solve({ solver: 'microlp', timeLimitSecs: 3, fast: false }));
+    const limit = new Promise((_, reject) => setTimeout(() => reject(new Error('solve() still pending after 60 s')), 60_000));
+    let status;
+    try {
+      status = JSON.parse(await Promise.race([window.pickmilp.solve({ solver: 'microlp', timeLimitSecs: 3, fast: false }), limit])).status;
+    } catch (e) { status = e.message; }
     done = true;
-    return { status: plan.status, ticks, frames: window.pickmilp.frameCount() - framesBefore };
+    return { status, ticks, frames: window.pickmilp.frameCount() - framesBefore };
   });
   if (fullSize) await page.setViewportSize(fullSize);
-  check(live.status !== 'optimal', `the long solve ran to its limit (status ${live.status})`);
+  // At its limit a solve has a plan not proven optimal or none: any other status (an error,
+  // optimal, infeasible) means it did not run as this test needs.
+  check(live.status === 'time_limit' || live.status === 'feasible', `the long solve ran to its limit (status ${live.status})`);
   // microlp reports between its slices of branch and bound; the listener hears them, the last
   // one too when it comes with the solve's end.
   const progressHeard = await page.evaluate(() => window.heard.progress);
   check(progressHeard >= 1, `progress listeners hear the reports of a running solve (${progressHeard} reports)`);
+  const stressProgress = await page.evaluate(() => ({ heard: window.stress.progress, errors: window.stress.errors }));
+  check(stressProgress.heard.length >= 1 && stressProgress.errors.length === 0,
+    `a progress listener that calls the API (frameCount() among them) leaves the solve to end (${stressProgress.heard.length} reports)`);
+  await page.evaluate(() => {
+    for (const [event, listener] of [['plan', window.stressPlan], ['progress', window.stressProgress], ['plan', window.addedByListener]]) {
+      window.pickmilp.off(event, listener);
+    }
+  });
   // off() takes a listener back: the plan listener hears nothing of the next solve.
   await page.evaluate(() => { window.pickmilp.off('plan', window.heardPlan); window.heard.plans = []; });
   // cancel() stops a solve that would run for a minute: as built, microlp has no plan after a
@@ -237,14 +329,43 @@ try {
     if (ran.status !== 0) { mismatches.push(`${row.label}: the CLI exited ${ran.status}`); continue; }
     const plan = JSON.parse(await readFile(planFile, 'utf8'));
     const same = plan.stats.binaries === row.binaries && plan.stats.constraints === row.rows
-      && plan.verified === row.verified && Math.abs(plan.j_time - row.jTime) < 1e-6;
-    if (!same) mismatches.push(`${row.label}: app ${row.binaries}/${row.rows}/${row.jTime}, CLI ${plan.stats.binaries}/${plan.stats.constraints}/${plan.j_time}`);
+      && plan.verified === row.verified && Math.abs(plan.j_time - row.jTime) < 1e-6
+      && close(plan.objective, row.objective) && close(plan.j_dist, row.jDist);
+    if (!same) {
+      mismatches.push(`${row.label}: app ${row.binaries}/${row.rows}/${row.jTime}/${row.objective}/${row.jDist}, `
+        + `CLI ${plan.stats.binaries}/${plan.stats.constraints}/${plan.j_time}/${plan.objective}/${plan.j_dist}`);
+    }
   }
-  check((rows || []).length === 5 && mismatches.length === 0, `the comparison's numbers are the CLI's (${mismatches.join('; ') || 'binaries, rows, verdict and J_time of every model'})`);
+  check((rows || []).length === 5 && mismatches.length === 0, `the comparison's numbers are the CLI's (${mismatches.join('; ') || 'binaries, rows, verdict, J_time, objective and J_dist of every model'})`);
   await page.screenshot({ path: join(out, 'compare.png') });
 
   // HiGHS in WebAssembly, the browser's default solver, on the default two-delivery scene.
-  const wall = await readFile(join(root, 'assets/scenes/two-deliveries-wall.json'), 'utf8');
+  const wallFile = join(root, 'assets/scenes/two-deliveries-wall.json');
+  const wall = await readFile(wallFile, 'utf8');
+  // cancel() after the fast mode's first plan: on the ring of three microlp shows the
+  // constructive plan at once and goes on for far longer than the test waits; the promise
+  // resolves with that verified plan, the one on screen, as docs/js-api.md says (status
+  // feasible: not proven optimal).
+  const ring = await readFile(join(root, 'assets/scenes/ring.json'), 'utf8');
+  await page.evaluate((json) => window.pickmilp.loadScene(json), ring);
+  check(await appTakes(JSON.parse(ring).name), 'the ring is loaded');
+  const early = await page.evaluate(async () => {
+    const api = window.pickmilp;
+    const pending = api.solve({ solver: 'microlp', timeLimitSecs: 120 });
+    const until = performance.now() + 60_000;
+    while (api.planObject() === null && performance.now() < until) await new Promise((r) => setTimeout(r, 20));
+    const shown = api.planObject();
+    api.cancel();
+    try {
+      const plan = JSON.parse(await pending);
+      await new Promise((r) => setTimeout(r, 300));
+      return { shown: shown && shown.objective, plan, onScreen: api.planObject() };
+    } catch (e) { return { shown: shown && shown.objective, error: e.message }; }
+  });
+  check(early.error === undefined && early.shown !== null && early.plan.verified === true && early.plan.steps.length > 0
+    && early.plan.status === 'feasible' && (early.plan.message || '').includes('cancelled')
+    && early.onScreen !== null && early.onScreen.objective === early.plan.objective,
+    `cancel() after the fast mode's first plan resolves with the verified plan on screen (${early.error || `status ${early.plan.status}: ${early.plan.message}`})`);
   await page.evaluate((json) => window.pickmilp.loadScene(json), wall);
   // microlp cannot prove it optimal in a few seconds, but it must end with the fast mode's
   // start, verified (it once dropped the start in WebAssembly when its first slice was short).
@@ -257,6 +378,14 @@ try {
   });
   console.log(`     highs-wasm: ${highs.plan.status} in ${highs.seconds.toFixed(2)} s, first plan after ${highs.plan.stats.first_plan_seconds}`);
   check(highs.plan.verified === true && highs.plan.status === 'optimal', `highs-wasm solves the default scene to a verified optimum (status ${highs.plan.status})`);
+  // The same solve by the CLI (native HiGHS, the fast mode, the model as the app builds it).
+  const wallPlanFile = join(out, 'cli-two-deliveries-wall.json');
+  const cliRun = spawnSync(cli, ['solve', wallFile, '--solver', 'highs', '--time-limit', '120', '--out', wallPlanFile], { encoding: 'utf8' });
+  const cliPlan = cliRun.status === 0 ? JSON.parse(await readFile(wallPlanFile, 'utf8')) : null;
+  check(cliPlan !== null && cliPlan.status === highs.plan.status && cliPlan.verified === true
+    && cliPlan.stats.binaries === highs.plan.stats.binaries && Math.abs(cliPlan.j_time - highs.plan.j_time) < 1e-6
+    && close(cliPlan.objective, highs.plan.objective) && close(cliPlan.j_dist, highs.plan.j_dist),
+    `the browser's solve of the default scene is the CLI's (${cliPlan ? `objective ${highs.plan.objective} / ${cliPlan.objective}, J_dist ${highs.plan.j_dist} / ${cliPlan.j_dist}` : `the CLI exited ${cliRun.status}: ${cliRun.stderr || cliRun.error}`})`);
   await page.waitForTimeout(1500);
   await page.screenshot({ path: join(out, 'solved-highs-wasm.png') });
 
@@ -275,9 +404,12 @@ try {
   // answers (a wasm panic would leave every later call throwing), and the app's scene is the
   // last one taken.
   let survived = 0;
+  const unreadable = [];
   let lastTaken = JSON.parse(wall).name;
   for (const file of corpus) {
-    const text = await readFile(file, 'utf8').catch(() => '');
+    const text = await readFile(file, 'utf8').catch(() => null);
+    // A file the test cannot read was not tried: it is a failure, not a survival.
+    if (text === null) { unreadable.push(file); continue; }
     const taken = await page.evaluate((t) => { try { window.pickmilp.loadScene(t); return true; } catch { return false; } }, text);
     if (taken) {
       lastTaken = JSON.parse(text).name;
@@ -287,9 +419,13 @@ try {
     if (!alive) break;
     survived += 1;
   }
-  check(survived === corpus.length, `the page took ${corpus.length} corpus files through loadScene and still answers`);
+  check(corpus.length > 0 && survived === corpus.length && unreadable.length === 0,
+    `the page took ${survived} of ${corpus.length} corpus files through loadScene and still answers${unreadable.length ? ` (unreadable: ${unreadable.join(', ')})` : ''}`);
 
+  // The app paints when there is something to paint (egui is reactive): the pointer moving
+  // over the canvas is, so an idle app must still paint.
   const before = await page.evaluate(() => window.pickmilp.frameCount());
+  for (const [x, y] of [[600, 400], [640, 420], [680, 440]]) await page.mouse.move(x, y);
   await page.waitForTimeout(500);
   const after = await page.evaluate(() => window.pickmilp.frameCount());
   check(after > before, `the page is alive afterwards (frames ${before} → ${after})`);
@@ -342,6 +478,49 @@ try {
   const embedded = await page.evaluate(() => document.getElementById('result').textContent);
   check(embedded.startsWith('Plan optimal, verified'), `the embed example loads its scene and solves it (${embedded})`);
   await page.screenshot({ path: join(out, 'embed.png') });
+
+  // After an internal error the app's state is whatever it was at the panic: every call must
+  // throw (or reject) saying so, never answer from it, and a waiting solve() must reject. The
+  // debug build (this test's) has window.pickmilpTestPanic() to panic inside the app; it runs
+  // in a page of its own, whose console errors are expected.
+  const doomed = await context.newPage();
+  await openApp(doomed, url);
+  const afterPanic = await doomed.evaluate(async (long) => {
+    const api = window.pickmilp;
+    if (typeof window.pickmilpTestPanic !== 'function') return { error: 'no pickmilpTestPanic in this build' };
+    // Three deliveries as built: microlp runs to its limit, so the solve is still waiting.
+    api.loadScene(long);
+    const waiting = api.solve({ solver: 'microlp', timeLimitSecs: 120, fast: false }).then(() => 'resolved', (e) => e.message);
+    await new Promise((r) => setTimeout(r, 500));
+    let panicked = false;
+    try { window.pickmilpTestPanic(); } catch { panicked = true; }
+    const thrown = {};
+    const calls = {
+      scene: () => api.scene(), sceneObject: () => api.sceneObject(), plan: () => api.plan(), planObject: () => api.planObject(),
+      frameCount: () => api.frameCount(), rejection: () => api.rejection(), inspectRejected: () => api.inspectRejected(true),
+      cancel: () => api.cancel(), loadScene: () => api.loadScene(api.scene), on: () => api.on('plan', () => {}),
+      off: () => api.off('plan', () => {}),
+    };
+    for (const [name, call] of Object.entries(calls)) {
+      try { call(); thrown[name] = null; } catch (e) { thrown[name] = e.message; }
+    }
+    // A promise that never settles is a failure too, not a hang.
+    const settled = (p) => Promise.race([p, new Promise((r) => setTimeout(() => r('still pending'), 5000))]);
+    for (const name of ['solve', 'compare']) {
+      try {
+        thrown[name] = await settled(api[name]().then(() => null, (e) => e.message));
+      } catch (e) { thrown[name] = e.message; }
+    }
+    const pending = await settled(waiting);
+    const shown = getComputedStyle(document.getElementById('pickmilp_error')).display !== 'none';
+    return { panicked, thrown, pending, shown };
+  }, three);
+  const said = (m) => typeof m === 'string' && m.startsWith('the app stopped after an internal error:') && m.includes('pickmilpTestPanic');
+  const quiet = Object.entries(afterPanic.thrown || {}).filter(([, m]) => !said(m)).map(([name, m]) => `${name}: ${m}`);
+  check(afterPanic.error === undefined && afterPanic.panicked && quiet.length === 0 && afterPanic.shown,
+    `after an internal error every call throws or rejects saying so (${afterPanic.error || quiet.join('; ') || Object.keys(afterPanic.thrown).join(', ')})`);
+  check(said(afterPanic.pending), `after an internal error a waiting solve() rejects (${afterPanic.pending})`);
+  await doomed.close();
 } catch (e) {
   check(false, `the test ran to its end: ${e.message}`);
   await page.screenshot({ path: join(out, 'failure.png') }).catch(() => {});
