@@ -31,6 +31,12 @@ impl Draw {
     pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
         self.0.uniform((lo, hi))
     }
+    /// Each axis uniform in its own [lo, hi), drawn x, then y, then z.
+    pub fn vec3(&mut self, x: (f64, f64), y: (f64, f64), z: (f64, f64)) -> DVec3 {
+        let x = self.range(x.0, x.1);
+        let y = self.range(y.0, y.1);
+        DVec3::new(x, y, self.range(z.0, z.1))
+    }
     /// An index drawn with the given weights.
     pub fn weighted(&mut self, weights: &[f64]) -> usize {
         let total: f64 = weights.iter().sum();

@@ -192,11 +192,7 @@ fn grasp_scene(draw: &mut Draw, seed: u64, index: u64) -> Scene {
     let n_ee = if draw.chance(0.75) { 1 } else { 2 };
     let end_effectors: Vec<EndEffector> = (0..n_ee)
         .map(|i| {
-            let size = DVec3::new(
-                draw.range(0.03, 0.09),
-                draw.range(0.03, 0.09),
-                draw.range(0.03, 0.12),
-            );
+            let size = draw.vec3((0.03, 0.09), (0.03, 0.09), (0.03, 0.12));
             let (x, y) = (draw.range(0.1, 0.7), draw.range(-0.2, 0.2));
             let speed = [1.0, 1.5, 0.75][draw.weighted(&[3.0, 1.0, 1.0])];
             gripper(format!("gripper {i}"), size, x, y, &ws, speed)
@@ -210,11 +206,7 @@ fn grasp_scene(draw: &mut Draw, seed: u64, index: u64) -> Scene {
     let mut obstacles = Vec::new();
     let mut deliveries = Vec::new();
     for j in 0..n_dlv {
-        let size = DVec3::new(
-            draw.range(0.03, 0.05),
-            draw.range(0.03, 0.05),
-            draw.range(0.03, 0.05),
-        );
+        let size = draw.vec3((0.03, 0.05), (0.03, 0.05), (0.03, 0.05));
         let side = if j == 0 { 1.0 } else { -1.0 };
         let start = resting(draw.range(0.1, 0.3), side * draw.range(0.0, 0.2), 0.0, size);
         let target = resting(draw.range(0.5, 0.7), side * draw.range(0.0, 0.2), 0.0, size);
@@ -254,16 +246,8 @@ fn grasp_scene(draw: &mut Draw, seed: u64, index: u64) -> Scene {
 /// start or in a slot near its target, and a buffer zone between them.
 fn handover_scene(draw: &mut Draw, seed: u64, index: u64) -> Scene {
     let ws = workspace(draw);
-    let flat = DVec3::new(
-        draw.range(0.06, 0.09),
-        draw.range(0.06, 0.09),
-        draw.range(0.02, 0.035),
-    );
-    let narrow = DVec3::new(
-        draw.range(0.025, 0.035),
-        draw.range(0.025, 0.035),
-        draw.range(0.07, 0.12),
-    );
+    let flat = draw.vec3((0.06, 0.09), (0.06, 0.09), (0.02, 0.035));
+    let narrow = draw.vec3((0.025, 0.035), (0.025, 0.035), (0.07, 0.12));
     let mut end_effectors = vec![
         gripper(
             "flat".into(),
@@ -292,11 +276,7 @@ fn handover_scene(draw: &mut Draw, seed: u64, index: u64) -> Scene {
             [1.0, 1.5][draw.weighted(&[1.0, 1.0])],
         ));
     }
-    let size = DVec3::new(
-        draw.range(0.025, 0.04),
-        draw.range(0.025, 0.04),
-        draw.range(0.02, 0.04),
-    );
+    let size = draw.vec3((0.025, 0.04), (0.025, 0.04), (0.02, 0.04));
     let start = resting(draw.range(0.08, 0.2), draw.range(-0.15, 0.15), 0.0, size);
     let target = resting(draw.range(0.6, 0.72), draw.range(-0.15, 0.15), 0.0, size);
     let mut obstacles = Vec::new();
