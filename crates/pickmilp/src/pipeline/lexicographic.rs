@@ -138,14 +138,10 @@ impl Run<'_> {
             let (probe, result) = if self.out_of_time() {
                 let probe = self.build(c)?;
                 let stats = SolveStats::for_model(&probe.milp);
-                let timed_out = MilpSolution {
-                    status: SolveStatus::TimeLimit,
-                    values: None,
-                    objective: None,
-                    stats,
-                    message: None,
-                };
-                (probe, timed_out)
+                (
+                    probe,
+                    MilpSolution::without_values(SolveStatus::TimeLimit, stats),
+                )
             } else {
                 self.probe(c, progress)?
             };

@@ -158,13 +158,8 @@ pub fn solve_observed(
     }
     let mut request = request.clone();
     if budget.is_spent() {
-        let solution = MilpSolution {
-            status: SolveStatus::TimeLimit,
-            values: None,
-            objective: None,
-            stats: solver::SolveStats::for_model(&formulation.milp),
-            message: None,
-        };
+        let stats = solver::SolveStats::for_model(&formulation.milp);
+        let solution = MilpSolution::without_values(SolveStatus::TimeLimit, stats);
         if let Some(plan) = keep_verified_start(&solution, verified_start.as_ref()) {
             return Ok(plan);
         }
@@ -249,13 +244,8 @@ fn checks_before(scene: &Scene, request: &SolveRequest, formulation: &Formulatio
     if reasons.is_empty() {
         return None;
     }
-    let solution = MilpSolution {
-        status: SolveStatus::Infeasible,
-        values: None,
-        objective: None,
-        stats: solver::SolveStats::for_model(&formulation.milp),
-        message: None,
-    };
+    let stats = solver::SolveStats::for_model(&formulation.milp);
+    let solution = MilpSolution::without_values(SolveStatus::Infeasible, stats);
     let mut plan = formulation::extract(scene, formulation, &solution, request.solver);
     plan.reasons = reasons;
     Some(plan)
@@ -462,12 +452,8 @@ mod tests {
 
     #[test]
     fn a_verified_start_outlives_a_solver_that_calls_the_model_infeasible() {
-        let plan = solve_with_liar(|milp| MilpSolution {
-            status: SolveStatus::Infeasible,
-            values: None,
-            objective: None,
-            stats: SolveStats::for_model(milp),
-            message: None,
+        let plan = solve_with_liar(|milp| {
+            MilpSolution::without_values(SolveStatus::Infeasible, SolveStats::for_model(milp))
         });
         assert_eq!(plan.status, SolveStatus::Feasible);
         assert!(plan.verified, "{:?}", plan.violations);

@@ -248,24 +248,12 @@ fn handover_scene(draw: &mut Draw, seed: u64, index: u64) -> Scene {
     let ws = workspace(draw);
     let flat = draw.vec3((0.06, 0.09), (0.06, 0.09), (0.02, 0.035));
     let narrow = draw.vec3((0.025, 0.035), (0.025, 0.035), (0.07, 0.12));
-    let mut end_effectors = vec![
-        gripper(
-            "flat".into(),
-            flat,
-            draw.range(0.05, 0.3),
-            draw.range(-0.2, 0.2),
-            &ws,
-            1.0,
-        ),
-        gripper(
-            "narrow".into(),
-            narrow,
-            draw.range(0.5, 0.75),
-            draw.range(-0.2, 0.2),
-            &ws,
-            1.0,
-        ),
-    ];
+    // The flat one on the start's side, the narrow one on the target's (drawn in that order).
+    let mut end_effectors = Vec::new();
+    for (name, size, x) in [("flat", flat, (0.05, 0.3)), ("narrow", narrow, (0.5, 0.75))] {
+        let (x, y) = (draw.range(x.0, x.1), draw.range(-0.2, 0.2));
+        end_effectors.push(gripper(name.into(), size, x, y, &ws, 1.0));
+    }
     if draw.chance(0.3) {
         end_effectors.push(gripper(
             "third".into(),

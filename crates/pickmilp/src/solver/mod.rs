@@ -281,6 +281,17 @@ pub struct MilpSolution {
 }
 
 impl MilpSolution {
+    /// An end without values (infeasible, a limit, cancelled) and what was measured.
+    pub fn without_values(status: SolveStatus, stats: SolveStats) -> Self {
+        Self {
+            status,
+            values: None,
+            objective: None,
+            stats,
+            message: None,
+        }
+    }
+
     /// A solve that ended in a backend error, with what it measured and why.
     pub fn error(stats: SolveStats, message: String) -> Self {
         Self {
