@@ -134,7 +134,7 @@ fn no_passage(scene: &Scene, reasons: &mut Vec<Reason>) {
             continue;
         }
         if let Some(blocked) = rigid_carry_blocked(scene, j) {
-            let sizes: Vec<String> = scene
+            let mut sizes: Vec<String> = scene
                 .end_effectors
                 .iter()
                 .map(|ee| {
@@ -145,11 +145,9 @@ fn no_passage(scene: &Scene, reasons: &mut Vec<Reason>) {
                     ))
                 })
                 .collect();
-            let sizes = if sizes.iter().all(|s| *s == sizes[0]) {
-                sizes[0].clone()
-            } else {
-                sizes.join(" or ")
-            };
+            sizes.sort();
+            sizes.dedup();
+            let sizes = sizes.join(" or ");
             reasons.push(no_way(
                 scene,
                 j,
