@@ -157,34 +157,26 @@ pub fn solve_observed(
         incumbent(plan.clone());
     }
     let mut request = request.clone();
-    if budget.is_spent() {
+    let (formulation, solution) = if budget.is_spent() {
         let stats = solver::SolveStats::for_model(&formulation.milp);
-        let solution = MilpSolution::without_values(SolveStatus::TimeLimit, stats);
-        if let Some(plan) = keep_verified_start(&solution, verified_start.as_ref()) {
-            return Ok(plan);
-        }
-        return Ok(formulation::extract(
+        (
+            formulation,
+            MilpSolution::without_values(SolveStatus::TimeLimit, stats),
+        )
+    } else {
+        request.options.time_limit_secs = budget.left();
+        run_solver(
             scene,
-            &formulation,
-            &solution,
-            request.solver,
-        ));
-    }
+            &request,
+            backend,
+            (formulation, start, &step_bounds),
+            progress,
+        )?
+    };
     request.options.time_limit_secs = budget.left();
-    let (formulation, solution) = run_solver(
-        scene,
-        &request,
-        backend,
-        (formulation, start, &step_bounds),
-        progress,
-    )?;
-    request.options.time_limit_secs = budget.left();
-    if let Some(plan) = keep_verified_start(&solution, verified_start.as_ref()) {
-        return Ok(plan);
-    }
     let mut plan = formulation::extract(scene, &formulation, &solution, request.solver);
     check_answer(scene, &formulation, &solution, &mut plan);
-    if let Some(kept) = overrule(&solution, &plan, verified_start) {
+    if let Some(kept) = keep_verified_start(&solution, &plan, verified_start) {
         return Ok(kept);
     }
     if solution.status == SolveStatus::Infeasible
@@ -341,28 +333,20 @@ fn run_solver(
     Ok((formulation, solution))
 }
 
-/// A verified plan is never thrown away: when the solver stopped (a time or node limit,
-/// cancel, a failure) before a plan of its own, the verified start is the result.
-fn keep_verified_start(solution: &MilpSolution, verified_start: Option<&Plan>) -> Option<Plan> {
-    if solution.status.has_solution() || solution.status == SolveStatus::Infeasible {
-        return None;
-    }
-    let mut plan = verified_start?.clone();
-    plan.stats = solution.stats.clone();
-    plan.message = Some(format!(
-        "the solver stopped ({}) before a plan of its own; this is the verified constructive plan, not proven optimal",
-        solution.status.name()
-    ));
-    Some(plan)
-}
-
-/// Nor when the solver's answer is refused or contradicts it: when the solver's plan failed
-/// our row check or the verifier, or the solver says "infeasible" although the start (checked
-/// against every row of the model before it was handed over) is a plan of it, the verified
-/// start is the result, `feasible`, with the reason as its message. `None`: the solver's
-/// answer stands.
-fn overrule(solution: &MilpSolution, plan: &Plan, verified_start: Option<Plan>) -> Option<Plan> {
-    let why = if solution.status.has_solution() && !plan.verified {
+/// A verified plan is never thrown away: the verified start is the result, `feasible`, with
+/// the reason as its message, when the solver stopped (a time or node limit, cancel, a
+/// failure) before a plan of its own, when its plan failed our row check or the verifier, or
+/// when it says "infeasible" although the start (checked against every row of the model before
+/// it was handed over) is a plan of it. `None`: the solver's answer stands.
+fn keep_verified_start(
+    solution: &MilpSolution,
+    plan: &Plan,
+    verified_start: Option<Plan>,
+) -> Option<Plan> {
+    let why = if solution.status.has_solution() {
+        if plan.verified {
+            return None;
+        }
         format!(
             "the solver's plan was refused ({}); this is the verified constructive plan, not proven optimal",
             plan.violations.join("; ")
@@ -370,7 +354,10 @@ fn overrule(solution: &MilpSolution, plan: &Plan, verified_start: Option<Plan>) 
     } else if solution.status == SolveStatus::Infeasible {
         "the solver reported the model infeasible, but the constructive plan satisfies every row of it and passes the verifier; this is that plan, not proven optimal".to_owned()
     } else {
-        return None;
+        format!(
+            "the solver stopped ({}) before a plan of its own; this is the verified constructive plan, not proven optimal",
+            solution.status.name()
+        )
     };
     let mut kept = verified_start?;
     kept.status = SolveStatus::Feasible;
