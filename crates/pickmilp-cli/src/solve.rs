@@ -46,6 +46,10 @@ pub(crate) struct SolveArgs {
     /// (time_s, step, gripper, x_m, y_m, z_m, action, delivery).
     #[arg(long)]
     pub(crate) csv: Option<PathBuf>,
+    /// Print each better plan to standard error as it is found: the time, its objective, the
+    /// lower bound where there is one, and how far apart they are.
+    #[arg(long)]
+    pub(crate) progress: bool,
 }
 
 /// Solves and writes the plan when it is verified; every other outcome is a [`Failure`] with
@@ -62,6 +66,7 @@ pub(crate) fn run(args: SolveArgs) -> Result<(), Failure> {
         mip_gap,
         out,
         csv,
+        progress,
     } = args;
     let scene = scene_or_default(scene.as_deref(), preset.as_deref())?;
     check_printed(model.model, model.printed_hard)?;
@@ -95,8 +100,17 @@ pub(crate) fn run(args: SolveArgs) -> Result<(), Failure> {
         lexicographic: model.lexicographic,
         checks_before: model.is_fast(),
         diagnose: true,
+        known_plan: None,
     };
-    let plan = pipeline::solve(&scene, &request, &mut |_| {}).map_err(|e| match e {
+    let mut last_printed: Option<f64> = None;
+    let mut report = |p: &pickmilp::solver::Progress| {
+        if !progress || p.primal_bound.is_none() || p.primal_bound == last_printed {
+            return;
+        }
+        last_printed = p.primal_bound;
+        eprintln!("{}", progress_line(p));
+    };
+    let plan = pipeline::solve(&scene, &request, &mut report).map_err(|e| match e {
         PlanError::Scene(e) => Failure::invalid(e),
         PlanError::Solver(e) => Failure::invalid(e),
     })?;
@@ -200,17 +214,16 @@ fn summary(scene: &Scene, plan: &Plan) {
         plan.solver.name(),
         plan.status.name()
     );
-    eprintln!(
-        "model: {} binaries, {} continuous, {} rows; solve {:.3} s, first plan {}, {} nodes, {} LP iterations, gap {}",
-        s.binaries,
-        s.continuous,
-        s.constraints,
-        s.seconds,
-        s.first_plan_seconds.map_or("n/a".into(), |x| format!("{x:.3} s")),
-        fmt_opt(s.nodes),
-        fmt_opt(s.lp_iterations),
-        s.mip_gap.map_or("n/a".into(), |g| format!("{g:.2e}")),
-    );
+    if let Some(bound) = s.objective_bound.filter(|_| s.constraints == 0) {
+        eprintln!(
+            "planned window by window (no whole model); solve {:.3} s, first plan {}, lower bound {bound:.6}, gap {}",
+            s.seconds,
+            s.first_plan_seconds.map_or("n/a".into(), |x| format!("{x:.3} s")),
+            s.mip_gap.map_or("n/a".into(), |g| format!("{g:.2e}")),
+        );
+    } else {
+        model_line(s);
+    }
     if plan.status.has_solution() {
         for line in plan.action_lines(scene) {
             eprintln!("  {line}");
@@ -229,8 +242,36 @@ fn summary(scene: &Scene, plan: &Plan) {
         if let Some(message) = &plan.message {
             eprintln!("note: {message}");
         }
-        if plan.status == SolveStatus::Feasible {
+        if plan.status == SolveStatus::Feasible && plan.stats.objective_bound.is_none() {
             eprintln!("note: the solve stopped (at its time or node limit, or cancelled) before optimality was proven; this plan is feasible, not proven optimal");
         }
     }
+}
+
+/// One line of `--progress`: "  12.3 s  plan 0.612345  bound 0.583210  (within 4.8 %)".
+fn progress_line(p: &pickmilp::solver::Progress) -> String {
+    let mut line = format!("{:8.2} s  plan", p.seconds);
+    if let Some(primal) = p.primal_bound {
+        line.push_str(&format!(" {primal:.6}"));
+        if let Some(dual) = p.dual_bound {
+            let gap = ((primal - dual) / primal.abs().max(f64::MIN_POSITIVE)).max(0.0);
+            line.push_str(&format!("  bound {dual:.6}  (within {:.1} %)", 100.0 * gap));
+        }
+    }
+    line
+}
+
+/// The whole model's size and the solve's counters.
+fn model_line(s: &pickmilp::solver::SolveStats) {
+    eprintln!(
+        "model: {} binaries, {} continuous, {} rows; solve {:.3} s, first plan {}, {} nodes, {} LP iterations, gap {}",
+        s.binaries,
+        s.continuous,
+        s.constraints,
+        s.seconds,
+        s.first_plan_seconds.map_or("n/a".into(), |x| format!("{x:.3} s")),
+        fmt_opt(s.nodes),
+        fmt_opt(s.lp_iterations),
+        s.mip_gap.map_or("n/a".into(), |g| format!("{g:.2e}")),
+    );
 }

@@ -93,6 +93,7 @@ impl SolveSettings {
             lexicographic: false,
             checks_before: fast,
             diagnose: true,
+            known_plan: None,
         }
     }
 

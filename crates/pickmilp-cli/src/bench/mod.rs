@@ -25,6 +25,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use pickmilp::formulation::{Model, ModelOptions};
 use pickmilp::scene::instances::{MAX_INSTANCE_GRIPPERS, STEPS_PER_DELIVERY};
 use pickmilp::scene::rearrangement::Family;
+use pickmilp::scene::tables::{MAX_TABLE_DELIVERIES, MAX_TABLE_GRIPPERS};
 use pickmilp::solver::{SolveOptions, SolverKind, DEFAULT_MIP_REL_GAP};
 use pickmilp::SolveRequest;
 
@@ -69,7 +70,9 @@ pub struct BenchArgs {
     /// table with one buffer zone: `swap` (two boxes trade places), `ring` (three, each on the
     /// next one's target), `blocked` (a box on another's target beside an ordinary delivery).
     /// A family fixes the number of deliveries (2, 3, 3) and ignores `--deliveries` and
-    /// `--grippers`; its instances are named `swap-i000`, ….
+    /// `--grippers`; its instances are named `swap-i000`, …. `table`: the paper's layout set
+    /// with many boxes (`--deliveries` up to 64, `--grippers` up to 4), on a grid in each area;
+    /// named `table-g1-d30-i000`, ….
     #[arg(long, value_enum, default_value = "paper")]
     family: FamilyArg,
     /// Models, comma-separated.
@@ -135,6 +138,8 @@ enum FamilyArg {
     Ring,
     /// A blocked target beside an ordinary delivery.
     Blocked,
+    /// Large tables: many boxes on a grid in the paper's areas, up to four grippers.
+    Table,
 }
 
 impl FamilyArg {
@@ -144,6 +149,7 @@ impl FamilyArg {
             FamilyArg::Swap => Some(Family::Swap),
             FamilyArg::Ring => Some(Family::Ring),
             FamilyArg::Blocked => Some(Family::Blocked),
+            FamilyArg::Table => None,
         }
     }
 }
@@ -223,6 +229,8 @@ pub struct Settings {
     pub grippers: usize,
     /// The rearrangement family, or `None` for the paper's instances.
     pub family: Option<Family>,
+    /// Whether the instances are the large tables (`--family table`).
+    pub table: bool,
 }
 
 fn parse_sweep(text: &str) -> anyhow::Result<Vec<u64>> {
@@ -302,6 +310,7 @@ fn solve_job(
         lexicographic: job.lexicographic,
         checks_before: job.constructive_start,
         diagnose: true,
+        known_plan: None,
     };
     let mut progress = Vec::new();
     let plan = pickmilp::solve(&job.scene, &request, &mut |p| {
@@ -373,10 +382,27 @@ fn prepare(args: &BenchArgs) -> anyhow::Result<Prepared> {
             args.mip_gap
         );
     }
-    if args.deliveries.is_empty() || args.deliveries.iter().any(|&d| d == 0 || d > 8) {
-        bail!("--deliveries: each must be between 1 and 8");
+    let table = args.family == FamilyArg::Table;
+    let (most_deliveries, most_grippers) = if table {
+        (MAX_TABLE_DELIVERIES, MAX_TABLE_GRIPPERS)
+    } else {
+        (8, MAX_INSTANCE_GRIPPERS)
+    };
+    if args.deliveries.is_empty()
+        || args
+            .deliveries
+            .iter()
+            .any(|&d| d == 0 || d > most_deliveries)
+    {
+        bail!("--deliveries: each must be between 1 and {most_deliveries}");
     }
-    if !(1..=MAX_INSTANCE_GRIPPERS).contains(&args.grippers) {
+    if table && !(1..=most_grippers).contains(&args.grippers) {
+        bail!(
+            "--grippers must be between 1 and {most_grippers} for tables, got {}",
+            args.grippers
+        );
+    }
+    if !table && !(1..=MAX_INSTANCE_GRIPPERS).contains(&args.grippers) {
         bail!(
             "--grippers must be 1 or {MAX_INSTANCE_GRIPPERS}, got {}",
             args.grippers
@@ -391,7 +417,11 @@ fn prepare(args: &BenchArgs) -> anyhow::Result<Prepared> {
     let sweep = args.sweep_steps.as_deref().map(parse_sweep).transpose()?;
     let family = args.family.family();
     let spec = RunSpec {
-        family: family.map_or("paper", Family::name).into(),
+        family: if table {
+            spec::TABLE_FAMILY.into()
+        } else {
+            family.map_or("paper", Family::name).into()
+        },
         deliveries: family.map_or_else(|| args.deliveries.clone(), |f| vec![f.deliveries()]),
         instances: args.instances,
         grippers: if family.is_some() { 1 } else { args.grippers },
@@ -530,6 +560,7 @@ fn settings_of(
         mip_gap: spec.mip_gap,
         grippers: spec.grippers,
         family: spec::family_of(&spec.family)?,
+        table: spec.family == spec::TABLE_FAMILY,
         jobs: record.jobs,
         seed: spec.seed,
         sweep: spec.sweep_steps.is_some(),

@@ -15,6 +15,7 @@ use anyhow::{bail, Context};
 use pickmilp::formulation::{Model, ModelOptions};
 use pickmilp::scene::instances::{generate, instance_seed, with_grippers, PAPER_RANGES};
 use pickmilp::scene::rearrangement::{self, Family};
+use pickmilp::scene::tables::{self, MAX_TABLE_DELIVERIES, MAX_TABLE_GRIPPERS};
 use serde::{Deserialize, Serialize};
 
 use super::rows::Key;
@@ -27,7 +28,7 @@ pub const RUN_FORMAT: &str = "pickmilp-bench-run/1";
 /// solve the same instances with the same models, limits and backend.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunSpec {
-    /// `paper`, or a rearrangement family's name.
+    /// `paper`, `table`, or a rearrangement family's name.
     pub family: String,
     /// Numbers of deliveries (a family's own for a family).
     pub deliveries: Vec<usize>,
@@ -82,6 +83,16 @@ impl Slot {
 
     /// Its instance's scene, drawn again from the seed.
     pub fn scene(&self, spec: &RunSpec) -> anyhow::Result<pickmilp::Scene> {
+        if spec.family == TABLE_FAMILY {
+            let mut scene = tables::generate(self.deliveries, spec.grippers, self.instance_seed)
+                .with_context(|| {
+                    format!(
+                        "a table has 1 to {MAX_TABLE_DELIVERIES} deliveries and 1 to {MAX_TABLE_GRIPPERS} grippers"
+                    )
+                })?;
+            scene.planning.steps = self.key.steps;
+            return Ok(scene);
+        }
         Ok(match family_of(&spec.family)? {
             Some(f) => rearrangement::generate(f, self.instance_seed, self.key.steps),
             None => with_grippers(
@@ -107,10 +118,13 @@ impl Slot {
     }
 }
 
-/// The family named `name` (`None` for `paper`).
+/// The name of the large tables' family ([`tables`]): the paper's layout set with many boxes.
+pub const TABLE_FAMILY: &str = "table";
+
+/// The rearrangement family named `name` (`None` for `paper` and [`TABLE_FAMILY`]).
 pub fn family_of(name: &str) -> anyhow::Result<Option<Family>> {
     match name {
-        "paper" => Ok(None),
+        "paper" | TABLE_FAMILY => Ok(None),
         other => [Family::Swap, Family::Ring, Family::Blocked]
             .into_iter()
             .find(|f| f.name() == other)
@@ -147,6 +161,9 @@ impl RunSpec {
             for i in 0..self.instances {
                 let seed = instance_seed(self.seed, d, i);
                 let instance = match family {
+                    None if self.family == TABLE_FAMILY => {
+                        format!("table-g{}-d{d}-i{i:03}", self.grippers)
+                    }
                     Some(f) => format!("{}-i{i:03}", f.name()),
                     None if self.grippers == 1 => format!("d{d}-i{i:03}"),
                     None => format!("g{}-d{d}-i{i:03}", self.grippers),

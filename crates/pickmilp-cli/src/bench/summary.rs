@@ -235,6 +235,8 @@ fn write_settings(md: &mut String, settings: &Settings) {
     );
     if let Some(family) = settings.family {
         let _ = writeln!(md, "- Instances: seed {}; the rearrangement family `{}` ({} deliveries of 5 cm on the open table, x ∈ [0.1, 0.7], |y| ≤ 0.2 m, at least 2 cm apart, one buffer zone of 8 × 8 cm drawn the same way); the gripper and workspace of the default scene; dt 0.5 s, speed bound (0.40, 0.20, 0.20) m/s, α = 1, at most 2 grasps per delivery", settings.seed, family.name(), family.deliveries());
+    } else if settings.table {
+        let _ = writeln!(md, "- Instances: seed {}; large tables (`--family table`): {} gripper(s), boxes of 4 cm (3 cm past 45) on a jittered grid, starts x ∈ [0.05, 0.32], targets x ∈ [0.48, 0.75], |y| ≤ 0.24 m, at least 1 cm apart; the wall and workspace of the default scene; dt 0.5 s, speed bound (0.40, 0.20, 0.20) m/s, α = 1. Scenes too large for one MILP are planned window by window (the objective then is J_time + J_dist, J_route left out)", settings.seed, settings.grippers);
     } else {
         let _ = writeln!(md, "- Instances: seed {}; starts x ∈ [0.05, 0.30], targets x ∈ [0.50, 0.75], |y| ≤ 0.20 m, boxes 5 cm at least 1 cm apart; {}, wall and workspace of the default scene; dt 0.5 s, speed bound (0.40, 0.20, 0.20) m/s, α = 1", settings.seed, if settings.grippers == 2 { "two grippers, at (0.2, 0.15, 0.3) and (0.6, −0.15, 0.3), each like the default scene's" } else { "the gripper" });
     }

@@ -85,15 +85,7 @@ pub fn step_bounds(scene: &Scene, held_chains: bool) -> StepBounds {
     let dt = scene.planning.dt;
     // Only deliveries that every plan must move count (`Delivery::must_move`).
     let must_move = |j: usize| scene.deliveries[j].must_move();
-    let held: Vec<usize> = (0..scene.deliveries.len())
-        .map(|j| {
-            if !must_move(j) || !held_chains {
-                0
-            } else {
-                super::reach::held_steps_lower_bound(scene, j, scene.steps())
-            }
-        })
-        .collect();
+    let held = held_steps(scene, held_chains);
     let earliest_grasp: Vec<Vec<usize>> = scene
         .end_effectors
         .iter()
@@ -170,6 +162,12 @@ pub fn step_bounds(scene: &Scene, held_chains: bool) -> StepBounds {
             bounds.completion = bounds.completion.max(c);
         }
     }
+    if to_move.len() > MAX_SCHEDULED_DELIVERIES && !scene.has_regrasps() {
+        let legs: Vec<Legs> = (0..scene.end_effectors.len())
+            .map(|i| gripper_legs(scene, &held, &bounds.earliest_grasp[i], i, &to_move))
+            .collect();
+        bounds.completion = bounds.completion.max(relaxed_completion(&legs));
+    }
     if !to_move.is_empty() && to_move.len() <= MAX_SCHEDULED_DELIVERIES && !scene.has_regrasps() {
         let legs: Vec<Legs> = (0..scene.end_effectors.len())
             .map(|i| gripper_legs(scene, &held, &bounds.earliest_grasp[i], i, &to_move))
@@ -192,6 +190,68 @@ pub fn step_bounds(scene: &Scene, held_chains: bool) -> StepBounds {
         bounds.legs = Some(legs);
     }
     bounds
+}
+
+/// A bound on completion for any number of deliveries (no regrasps), where the orders are too
+/// many to enumerate. A gripper's end is the sum of its legs (Eq. 6: one grasp at a time):
+/// for each delivery it moves, the empty leg from its predecessor (the gripper's start or the
+/// delivery it placed before) and the carry. So the grippers' sequences together give every
+/// delivery one predecessor, each start and each delivery used at most once: an assignment
+/// ([`super::assignment`]), whose least cost (each leg at the cheapest gripper's bound) the
+/// grippers' ends add up to at least; the latest end is at least that shared evenly.
+pub(crate) fn relaxed_completion(legs: &[Legs]) -> usize {
+    let Some(to_move) = legs.first().map(|l| &l.to_move) else {
+        return 0;
+    };
+    let (g, n) = (legs.len(), to_move.len());
+    // Rows: the grippers' starts, then the deliveries as predecessors; columns: the deliveries
+    // as successors, then one end per gripper (a sequence's last delivery, or none).
+    let mut cost = vec![vec![Some(0u64); n + g]; g + n];
+    for (col, &b) in to_move.iter().enumerate() {
+        for (i, l) in legs.iter().enumerate() {
+            cost[i][col] = Some((l.first[b] + l.carry[b]) as u64);
+        }
+        for (row, &a) in to_move.iter().enumerate() {
+            cost[g + row][col] = (a != b).then(|| {
+                legs.iter()
+                    .map(|l| (l.between[a][b] + l.carry[b]) as u64)
+                    .min()
+                    .unwrap_or(0)
+            });
+        }
+    }
+    let total = super::assignment::least_assignment(&cost).unwrap_or(0) as usize;
+    total.div_ceil(g)
+}
+
+/// The legs of every gripper among the deliveries that must move, for any number of them (the
+/// large-table planner orders the deliveries by them); `None` with buffer zones, whose
+/// deliveries may be carried in several legs.
+pub fn all_legs(scene: &Scene, bounds: &StepBounds, held_chains: bool) -> Option<Vec<Legs>> {
+    if scene.has_regrasps() {
+        return None;
+    }
+    let held = held_steps(scene, held_chains);
+    let to_move = scene.deliveries_that_must_move();
+    Some(
+        (0..scene.end_effectors.len())
+            .map(|i| gripper_legs(scene, &held, &bounds.earliest_grasp[i], i, &to_move))
+            .collect(),
+    )
+}
+
+/// `held[j]`: the least steps delivery j is held, around the obstacles (0 for one that need
+/// not move, or without `held_chains`).
+fn held_steps(scene: &Scene, held_chains: bool) -> Vec<usize> {
+    (0..scene.deliveries.len())
+        .map(|j| {
+            if !scene.deliveries[j].must_move() || !held_chains {
+                0
+            } else {
+                super::reach::held_steps_lower_bound(scene, j, scene.steps())
+            }
+        })
+        .collect()
 }
 
 /// The legs of gripper `i` among the deliveries `to_move`.
@@ -420,6 +480,34 @@ mod tests {
             step_bounds(&open, true).completion < optimum,
             "the wall is what costs"
         );
+    }
+
+    #[test]
+    fn the_assignment_bound_never_exceeds_the_enumerated_one() {
+        use crate::scene::instances::{generate, instance_seed, with_grippers, PAPER_RANGES};
+        for deliveries in 2..=6 {
+            for index in 0..6 {
+                for grippers in [1, 2] {
+                    let seed = instance_seed(3, deliveries, index);
+                    let scene =
+                        with_grippers(generate(deliveries, seed, None, &PAPER_RANGES), grippers);
+                    let bounds = step_bounds(&scene, true);
+                    let legs = all_legs(&scene, &bounds, true).expect("no zones");
+                    let relaxed = relaxed_completion(&legs);
+                    // Every order is one assignment: the least over orders is at least it.
+                    let case = format!("{deliveries} deliveries, {grippers} grippers, #{index}");
+                    assert!(
+                        relaxed <= bounds.completion,
+                        "{case}: {relaxed} > {}",
+                        bounds.completion
+                    );
+                    assert!(
+                        relaxed * 2 > bounds.completion,
+                        "{case}: {relaxed} is far too weak"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

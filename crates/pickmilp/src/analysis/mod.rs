@@ -2,8 +2,10 @@
 //! reachable sets through them, the lower bounds on when things can happen and the schedules
 //! they allow, how far a path must go round the obstacles, and whether any passage exists at all. Nothing here builds or reads a model.
 
+pub mod assignment;
 pub mod bounds;
 pub mod detour;
+pub mod lower;
 pub mod passage;
 pub mod reach;
 pub mod regions;

@@ -62,24 +62,193 @@ pub fn passage_between(
     from: (DVec3, DVec3),
     to: (DVec3, DVec3),
 ) -> Result<(), Blocked> {
-    // Reference points that keep every part inside the workspace.
-    let (mut lo, mut hi) = (DVec3::splat(f64::NEG_INFINITY), DVec3::splat(f64::INFINITY));
-    for p in parts {
-        lo = lo.max(scene.workspace.min + p.half - p.offset);
-        hi = hi.min(scene.workspace.max - p.half - p.offset);
+    match FreeSpace::new(scene, parts) {
+        Some(space) => space.between(scene, parts, from, to),
+        None => Err(Blocked { obstacles: vec![] }),
     }
-    // Widened by the slack: a body that fits up to a solver's rounding fits.
-    let (lo, hi) = (
-        lo - DVec3::splat(INSIDE_MARGIN_M),
-        hi + DVec3::splat(INSIDE_MARGIN_M),
-    );
-    if lo.cmpgt(hi).any() {
-        return Err(Blocked { obstacles: vec![] });
+}
+
+/// The free space of each body asked about, built once: a scene's deliveries and grippers
+/// mostly share a few sizes, and each check of one body is then a look-up of its components.
+#[derive(Default)]
+pub struct Passages {
+    spaces: Vec<(Vec<[u64; 6]>, Option<FreeSpace>)>,
+}
+
+impl Passages {
+    /// [`passage_between`], with the free space of `parts` built on first use.
+    pub fn between(
+        &mut self,
+        scene: &Scene,
+        parts: &[BodyPart],
+        from: (DVec3, DVec3),
+        to: (DVec3, DVec3),
+    ) -> Result<(), Blocked> {
+        let key: Vec<[u64; 6]> = parts
+            .iter()
+            .map(|p| {
+                let [a, b, c] = p.offset.to_array().map(f64::to_bits);
+                let [d, e, f] = p.half.to_array().map(f64::to_bits);
+                [a, b, c, d, e, f]
+            })
+            .collect();
+        let at = match self.spaces.iter().position(|(k, _)| *k == key) {
+            Some(at) => at,
+            None => {
+                self.spaces.push((key, FreeSpace::new(scene, parts)));
+                self.spaces.len() - 1
+            }
+        };
+        match &self.spaces[at].1 {
+            Some(space) => space.between(scene, parts, from, to),
+            None => Err(Blocked { obstacles: vec![] }),
+        }
     }
-    let grid = Grid::new(lo, hi);
-    let starts = grid.cells_of(scene, parts, from);
-    let goals = grid.cells_of(scene, parts, to);
-    grid.search(scene, parts, &starts, &goals)
+
+    /// [`passage`], through the same cache.
+    pub fn point_to_point(
+        &mut self,
+        scene: &Scene,
+        parts: &[BodyPart],
+        from: DVec3,
+        to: DVec3,
+    ) -> Result<(), Blocked> {
+        self.between(scene, parts, (from, from), (to, to))
+    }
+}
+
+/// Marks a cell no obstacle blocks in [`FreeSpace::blocked_by`].
+const FREE: u32 = u32::MAX;
+
+/// The grid of one body with its free cells labelled by connected component (26 neighbours),
+/// and for each component the obstacles of the blocked cells around it.
+pub struct FreeSpace {
+    grid: Grid,
+    /// The obstacle that blocks each cell, or [`FREE`].
+    blocked_by: Vec<u32>,
+    /// The component of each free cell.
+    component: Vec<u32>,
+    /// The obstacles around each component, sorted.
+    walls: Vec<Vec<usize>>,
+}
+
+impl FreeSpace {
+    /// The free space of the body `parts`; `None` when no reference point keeps it inside the
+    /// workspace.
+    pub fn new(scene: &Scene, parts: &[BodyPart]) -> Option<Self> {
+        // Reference points that keep every part inside the workspace.
+        let (mut lo, mut hi) = (DVec3::splat(f64::NEG_INFINITY), DVec3::splat(f64::INFINITY));
+        for p in parts {
+            lo = lo.max(scene.workspace.min + p.half - p.offset);
+            hi = hi.min(scene.workspace.max - p.half - p.offset);
+        }
+        // Widened by the slack: a body that fits up to a solver's rounding fits.
+        let (lo, hi) = (
+            lo - DVec3::splat(INSIDE_MARGIN_M),
+            hi + DVec3::splat(INSIDE_MARGIN_M),
+        );
+        if lo.cmpgt(hi).any() {
+            return None;
+        }
+        let grid = Grid::new(lo, hi);
+        let cells = grid.dims.iter().product::<usize>();
+        let mut blocked_by = vec![FREE; cells];
+        for k in 0..grid.dims[2] {
+            for j in 0..grid.dims[1] {
+                for i in 0..grid.dims[0] {
+                    if let Some(o) = grid.blocker(scene, parts, [i, j, k]) {
+                        blocked_by[grid.index([i, j, k])] = o as u32;
+                    }
+                }
+            }
+        }
+        let mut component = vec![FREE; cells];
+        let mut walls: Vec<Vec<usize>> = Vec::new();
+        let mut queue = VecDeque::new();
+        for seed in 0..cells {
+            if blocked_by[seed] != FREE || component[seed] != FREE {
+                continue;
+            }
+            let label = walls.len() as u32;
+            let mut around: Vec<usize> = Vec::new();
+            component[seed] = label;
+            queue.push_back(grid.cell_at(seed));
+            while let Some(c) = queue.pop_front() {
+                for n in grid.neighbours(c) {
+                    let at = grid.index(n);
+                    if blocked_by[at] != FREE {
+                        let o = blocked_by[at] as usize;
+                        if !around.contains(&o) {
+                            around.push(o);
+                        }
+                    } else if component[at] == FREE {
+                        component[at] = label;
+                        queue.push_back(n);
+                    }
+                }
+            }
+            around.sort_unstable();
+            walls.push(around);
+        }
+        Some(Self {
+            grid,
+            blocked_by,
+            component,
+            walls,
+        })
+    }
+
+    /// [`passage_between`] in this free space (`parts` the body it was built for): a motion
+    /// from a start cell to a goal cell through touching free cells, where a start of one
+    /// point may sit in a blocked cell (it is known free) and a goal cell may be blocked when a
+    /// free cell it touches is reached.
+    pub fn between(
+        &self,
+        scene: &Scene,
+        parts: &[BodyPart],
+        from: (DVec3, DVec3),
+        to: (DVec3, DVec3),
+    ) -> Result<(), Blocked> {
+        let grid = &self.grid;
+        let free = |at: usize| self.blocked_by[at] == FREE;
+        let mut reached: Vec<u32> = Vec::new();
+        let mut next_to_start: Vec<usize> = Vec::new();
+        let mut walls: Vec<usize> = Vec::new();
+        for s in grid.cells_of(scene, parts, from) {
+            let at = grid.index(s);
+            if free(at) {
+                reached.push(self.component[at]);
+                continue;
+            }
+            // A blocked start (a point known free): its neighbours are one move away.
+            next_to_start.push(at);
+            for n in grid.neighbours(s) {
+                let nat = grid.index(n);
+                next_to_start.push(nat);
+                if free(nat) {
+                    reached.push(self.component[nat]);
+                } else {
+                    walls.push(self.blocked_by[nat] as usize);
+                }
+            }
+        }
+        let in_reach = |at: usize| free(at) && reached.contains(&self.component[at]);
+        for g in grid.cells_of(scene, parts, to) {
+            let at = grid.index(g);
+            if in_reach(at)
+                || next_to_start.contains(&at)
+                || (!free(at) && grid.neighbours(g).any(|n| in_reach(grid.index(n))))
+            {
+                return Ok(());
+            }
+        }
+        for &c in &reached {
+            walls.extend_from_slice(&self.walls[c as usize]);
+        }
+        walls.sort_unstable();
+        walls.dedup();
+        Err(Blocked { obstacles: walls })
+    }
 }
 
 /// Cells of `cell` metres over the reference points `lo..hi`.
@@ -112,6 +281,12 @@ impl Grid {
 
     fn index(&self, [i, j, k]: [usize; 3]) -> usize {
         (k * self.dims[1] + j) * self.dims[0] + i
+    }
+
+    /// The cell of index `at` (the inverse of [`Grid::index`]).
+    fn cell_at(&self, at: usize) -> [usize; 3] {
+        let (i, rest) = (at % self.dims[0], at / self.dims[0]);
+        [i, rest % self.dims[1], rest / self.dims[1]]
     }
 
     fn cell_of(&self, p: DVec3) -> [usize; 3] {
@@ -171,52 +346,6 @@ impl Grid {
             }
             Some(out)
         })
-    }
-
-    /// Breadth-first from the `starts` through cells no obstacle blocks; `Err` with the
-    /// obstacles met when no cell of `goals` is in reach.
-    fn search(
-        &self,
-        scene: &Scene,
-        parts: &[BodyPart],
-        starts: &[[usize; 3]],
-        goals: &[[usize; 3]],
-    ) -> Result<(), Blocked> {
-        let mut seen = vec![false; self.dims.iter().product()];
-        let mut goal = vec![false; seen.len()];
-        for &g in goals {
-            goal[self.index(g)] = true;
-        }
-        let mut walls: Vec<usize> = Vec::new();
-        let mut queue = VecDeque::new();
-        for &s in starts {
-            if !seen[self.index(s)] {
-                seen[self.index(s)] = true;
-                queue.push_back(s);
-            }
-        }
-        while let Some(c) = queue.pop_front() {
-            if goal[self.index(c)] {
-                return Ok(());
-            }
-            for n in self.neighbours(c) {
-                let at = self.index(n);
-                if seen[at] {
-                    continue;
-                }
-                seen[at] = true;
-                match self.blocker(scene, parts, n) {
-                    Some(o) if !goal[at] => {
-                        if !walls.contains(&o) {
-                            walls.push(o);
-                        }
-                    }
-                    _ => queue.push_back(n),
-                }
-            }
-        }
-        walls.sort_unstable();
-        Err(Blocked { obstacles: walls })
     }
 }
 

@@ -243,6 +243,32 @@ pub fn bound_violations(scene: &Scene, plan: &Plan, held_chains: bool) -> Vec<St
             bounds.completion
         ));
     }
+    // The large tables' bounds hold for every plan, though they run only past the enumerable:
+    // the assignment bound on completion, and the objective's and J_dist's own lower bounds
+    // (each compared at its own scale).
+    let legs = crate::analysis::bounds::all_legs(scene, &bounds, held_chains);
+    if let Some(relaxed) = legs.map(|l| crate::analysis::bounds::relaxed_completion(&l)) {
+        if let Some(c) = plan.completion_step.filter(|&c| c < relaxed) {
+            out.push(format!(
+                "completes at {c}, before the assignment bound {relaxed}"
+            ));
+        }
+    }
+    if let (Some(t), Some(d)) = (plan.j_time, plan.j_dist) {
+        let least_dist = crate::analysis::lower::distance_lower_bound(scene);
+        if least_dist > d + DISTANCE_BOUND_TOLERANCE * d.max(least_dist) {
+            out.push(format!(
+                "travels J_dist {d:.9}, below the distance lower bound {least_dist:.9}"
+            ));
+        }
+        let own = t + d + plan.j_route.unwrap_or(0.0);
+        let least = crate::analysis::lower::objective_lower_bound(scene, &bounds);
+        if least > own + DISTANCE_BOUND_TOLERANCE * own.max(least) {
+            out.push(format!(
+                "has objective {own:.9}, below the objective lower bound {least:.9}"
+            ));
+        }
+    }
     let index = |name: &Option<String>| {
         name.as_deref()
             .and_then(|n| scene.deliveries.iter().position(|d| d.name == n))

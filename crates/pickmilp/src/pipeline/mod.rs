@@ -6,6 +6,7 @@
 pub mod decompose;
 pub mod differential;
 pub mod lexicographic;
+pub mod rolling;
 pub mod schedule_rows;
 mod split;
 
@@ -54,6 +55,11 @@ pub struct SolveRequest {
     /// Say why there is no plan after a solver's proof of infeasibility ([`diagnose`]: the
     /// model relaxed, group by group). Not a claim of its own: only words for one.
     pub diagnose: bool,
+    /// A plan of the scene to start from (its states t = 0..=N), tried with the constructive
+    /// plans (with `constructive_start`): when it completes earliest and the model can represent
+    /// it, it is the MIP start and cuts the horizon, verified first like the others. The
+    /// large-table planner hands a window its current steps so.
+    pub known_plan: Option<Vec<crate::plan::PlanStep>>,
 }
 
 impl SolveRequest {
@@ -95,6 +101,7 @@ impl Default for SolveRequest {
             lexicographic: false,
             checks_before: false,
             diagnose: true,
+            known_plan: None,
         }
     }
 }
@@ -141,6 +148,11 @@ pub fn solve_observed(
 ) -> Result<Plan, PlanError> {
     // The time limit is the caller's budget for the whole call: the bounds, the start and the
     // checks before the solve spend it too, and the solver gets what is left.
+    if request.constructive_start && !request.model.is_printed_hard() && rolling::needed(scene) {
+        // Too large for the whole-scene model: planned window by window, never refused.
+        scene.validate()?;
+        return rolling::solve(scene, request, backend, progress, incumbent);
+    }
     let budget = Budget::start(request.options.time_limit_secs);
     let formulation = formulation::build(scene, request.model)?;
     if let Some(plan) = checks_before(scene, request, &formulation) {
@@ -148,7 +160,13 @@ pub fn solve_observed(
     }
     let step_bounds = bounds::step_bounds(scene, request.model.ties_held_deliveries());
     let start = if request.constructive_start {
-        start::constructive_start(scene, &formulation, &step_bounds)?
+        // Many deliveries: the window-by-window first plan is one start more.
+        let known = request.known_plan.clone().or_else(|| {
+            (scene.deliveries.len() >= rolling::FIRST_PLAN_FROM_DELIVERIES)
+                .then(|| rolling::first_plan(scene, request, backend))
+                .flatten()
+        });
+        start::constructive_start(scene, &formulation, &step_bounds, known.as_deref())?
     } else {
         None
     };
@@ -214,6 +232,11 @@ impl Budget {
     fn left(&self) -> Option<f64> {
         self.limit_secs
             .map(|l| (l - self.started.elapsed().as_secs_f64()).max(MIN_SOLVE_SECS))
+    }
+
+    /// Seconds since the call started.
+    fn elapsed(&self) -> f64 {
+        self.started.elapsed().as_secs_f64()
     }
 
     /// Whether the limit has passed.

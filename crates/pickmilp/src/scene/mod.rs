@@ -15,6 +15,7 @@ pub mod families;
 pub mod instances;
 pub mod presets;
 pub mod rearrangement;
+pub mod tables;
 mod validate;
 
 pub use validate::{SceneError, SceneErrorKind};
@@ -22,18 +23,20 @@ pub use validate::{SceneError, SceneErrorKind};
 /// The format tag every scene file carries.
 pub const SCENE_FORMAT: &str = "pickmilp-scene/1";
 
-/// The largest `planning.steps` accepted. The MILP grows linearly in the step count; past
-/// this it would not be solved in any reasonable time, and refusing early keeps a typo such
-/// as `3000000` from allocating gigabytes.
-pub const MAX_STEPS: u64 = 400;
+/// The largest `planning.steps` accepted: enough for 64 deliveries at the paper's 15 steps
+/// each. The whole-scene MILP is capped on its own ([`crate::formulation::MAX_MILP_COLUMNS`]);
+/// past that cap a scene is planned window by window, in memory linear in the steps, and
+/// refusing early keeps a typo such as `3000000` from allocating gigabytes.
+pub const MAX_STEPS: u64 = 2000;
 
 /// The most grippers, deliveries and obstacles a scene may have, for the same reason:
-/// collision pairs grow quadratically.
+/// collision pairs grow quadratically. The cap on deliveries is the planner's, not the whole
+/// model's: a table too large for one MILP is planned window by window.
 pub const MAX_END_EFFECTORS: usize = 8;
 /// See [`MAX_END_EFFECTORS`].
-pub const MAX_DELIVERIES: usize = 24;
+pub const MAX_DELIVERIES: usize = 64;
 /// See [`MAX_END_EFFECTORS`].
-pub const MAX_OBSTACLES: usize = 64;
+pub const MAX_OBSTACLES: usize = 128;
 /// See [`MAX_END_EFFECTORS`].
 pub const MAX_BUFFERS: usize = 8;
 

@@ -34,13 +34,19 @@ pub struct Start {
 }
 
 /// The constructive start, or `None` when there is no such plan or the model cannot represent
-/// it.
+/// it. `known`: a plan of the scene given by the caller (states t = 0..=N), one candidate more.
 pub fn constructive_start(
     scene: &Scene,
     full: &Formulation,
     bounds: &StepBounds,
+    known: Option<&[PlanStep]>,
 ) -> Result<Option<Start>, SceneError> {
     let mut candidates: Vec<_> = shared::shared_plans(scene, full, bounds);
+    if let Some(steps) = known.filter(|s| s.len() == scene.steps() + 1) {
+        if let Some(c) = crate::plan::completion_step(scene, steps) {
+            candidates.push((steps.to_vec(), c));
+        }
+    }
     candidates.extend(
         [
             fastest::fastest_plan(scene, full),

@@ -34,7 +34,7 @@ use glam::DVec3;
 pub use crate::plan::{ObjectRef, Reason, ReasonKind};
 
 use crate::analysis::bounds::step_bounds;
-use crate::analysis::passage::{passage, passage_between, BodyPart};
+use crate::analysis::passage::{BodyPart, Passages};
 use crate::geometry::Aabb;
 use crate::geometry::PROOF_SLACK_M;
 use crate::scene::{grasp_offset_off, grasp_offset_on, Scene};
@@ -114,6 +114,8 @@ fn obstacle_names(scene: &Scene, obstacles: &[usize]) -> String {
 /// wide gripper can take a box standing against a wall from the side and slide it out), and
 /// never through a zone, where another gripper of another size can carry it on.
 fn no_passage(scene: &Scene, reasons: &mut Vec<Reason>) {
+    // Many deliveries and grippers share a size: each body's free space is built once.
+    let mut passages = Passages::default();
     for (j, d) in scene
         .deliveries
         .iter()
@@ -124,7 +126,7 @@ fn no_passage(scene: &Scene, reasons: &mut Vec<Reason>) {
             offset: DVec3::ZERO,
             half: d.size * 0.5,
         }];
-        if let Err(blocked) = passage(scene, &alone, d.start, d.target) {
+        if let Err(blocked) = passages.point_to_point(scene, &alone, d.start, d.target) {
             reasons.push(no_way(
                 scene,
                 j,
@@ -133,7 +135,7 @@ fn no_passage(scene: &Scene, reasons: &mut Vec<Reason>) {
             ));
             continue;
         }
-        if let Some(blocked) = rigid_carry_blocked(scene, j) {
+        if let Some(blocked) = rigid_carry_blocked(scene, j, &mut passages) {
             let mut sizes: Vec<String> = scene
                 .end_effectors
                 .iter()
@@ -163,7 +165,9 @@ fn no_passage(scene: &Scene, reasons: &mut Vec<Reason>) {
                 offset: DVec3::ZERO,
                 half: ee.size * 0.5,
             }];
-            passage(scene, &parts, ee.start, d.start + grasp_offset_off(ee, d)).is_ok()
+            passages
+                .point_to_point(scene, &parts, ee.start, d.start + grasp_offset_off(ee, d))
+                .is_ok()
         });
         if !reachable {
             reasons.push(Reason {
@@ -208,7 +212,7 @@ fn no_way(scene: &Scene, j: usize, blocked_by: &[usize], what: String) -> Reason
 /// b^on there). Where the reach spans start to target, the pick step may be followed by the
 /// place step and no carry step is needed. Not through a zone: there the body, and where it
 /// rests between grasps, changes.
-fn rigid_carry_blocked(scene: &Scene, j: usize) -> Option<Vec<usize>> {
+fn rigid_carry_blocked(scene: &Scene, j: usize, passages: &mut Passages) -> Option<Vec<usize>> {
     let d = &scene.deliveries[j];
     if scene.may_regrasp(j) {
         return None;
@@ -236,7 +240,7 @@ fn rigid_carry_blocked(scene: &Scene, j: usize) -> Option<Vec<usize>> {
                 half: ee.size * 0.5,
             },
         ];
-        match passage_between(scene, &parts, from, to) {
+        match passages.between(scene, &parts, from, to) {
             Ok(()) => return None,
             Err(b) => {
                 for k in b.obstacles {
