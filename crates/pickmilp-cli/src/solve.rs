@@ -202,8 +202,14 @@ fn fmt_opt<T: std::fmt::Display>(v: Option<T>) -> String {
 
 fn summary(scene: &Scene, plan: &Plan) {
     let s = &plan.stats;
+    let within = match (plan.status, s.mip_gap) {
+        (SolveStatus::Feasible, Some(g)) if g.is_finite() => {
+            format!(", within {:.1} % of the best possible", 100.0 * g)
+        }
+        _ => String::new(),
+    };
     eprintln!(
-        "{}: model {}{}, solver {}, status {}",
+        "{}: model {}{}, solver {}, status {}{within}",
         scene.name,
         plan.model.name(),
         if plan.printed_hard {

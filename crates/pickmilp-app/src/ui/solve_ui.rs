@@ -103,7 +103,9 @@ fn limits_ui(ui: &mut egui::Ui, settings: &mut SolveSettings) {
         ui.checkbox(&mut settings.fast, "Fast exact mode")
             .on_hover_text(
                 "Tightened bounds, a constructive plan as MIP start and the horizon cut to its \
-                 completion; the optimum is the same as without. The printed Hard models always solve plain.",
+                 completion; the optimum is the same as without. A table too large for one MILP is \
+                 planned window by window instead: a plan at once, better ones as they are found, and \
+                 the status says how far from the best it can be. The printed Hard models always solve plain.",
             );
     });
 }
@@ -245,6 +247,13 @@ pub fn plan_summary_ui(ui: &mut egui::Ui, plan: &Plan, stale: bool) {
 
 /// The verdict in colour, what solved which model, and the objective of a verified plan.
 fn verdict_ui(ui: &mut egui::Ui, plan: &Plan, stale: bool) {
+    // A feasible plan with a proven bound says how far from the best it can be.
+    let within = plan.stats.mip_gap.filter(|g| g.is_finite()).map(|g| {
+        format!(
+            "feasible plan, verified: within {:.1} % of the best possible",
+            100.0 * g
+        )
+    });
     let (text, color) = match (plan.status, plan.verified) {
         (_, true) if stale => (
             "plan of an earlier version of the scene (stale)",
@@ -252,7 +261,9 @@ fn verdict_ui(ui: &mut egui::Ui, plan: &Plan, stale: bool) {
         ),
         (SolveStatus::Optimal, true) => ("optimal plan, verified", Color32::from_rgb(0, 140, 60)),
         (_, true) => (
-            "feasible plan, verified (not proven optimal)",
+            within
+                .as_deref()
+                .unwrap_or("feasible plan, verified (not proven optimal)"),
             Color32::from_rgb(0, 120, 160),
         ),
         (s, false) if s.has_solution() => ("the solver's answer FAILED verification", Color32::RED),
@@ -312,6 +323,11 @@ fn stats_ui(ui: &mut egui::Ui, plan: &Plan) {
                     "MIP gap",
                     s.mip_gap
                         .map_or("–".to_owned(), |g| format!("{:.2} %", g * 100.0)),
+                ),
+                (
+                    "lower bound",
+                    s.objective_bound
+                        .map_or("–".to_owned(), |b| format!("{b:.6}")),
                 ),
             ] {
                 ui.label(k);

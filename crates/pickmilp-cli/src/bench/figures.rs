@@ -315,6 +315,78 @@ pub fn gap_over_time(
     Ok(())
 }
 
+/// One solve's anytime curve: its incumbent's objective and its lower bound over time, each a
+/// list of (seconds, value).
+pub struct Anytime<'a> {
+    /// Legend label (the instance).
+    pub label: &'a str,
+    /// The incumbent's objective.
+    pub incumbent: Vec<(f64, f64)>,
+    /// The lower bound.
+    pub bound: Vec<(f64, f64)>,
+}
+
+/// Earliest time on the anytime figure's log axis (s).
+const ANYTIME_FROM_SECS: f64 = 0.01;
+
+/// The anytime curves of a few solves: the incumbent (solid) and the bound (thin) against
+/// time on a log axis, one colour per solve, each held to `horizon_secs`.
+pub fn anytime(path: &Path, title: &str, curves: &[Anytime<'_>], horizon_secs: f64) -> DrawResult {
+    let root = SVGBackend::new(path, SIZE).into_drawing_area();
+    root.fill(&WHITE)?;
+    let values = curves
+        .iter()
+        .flat_map(|c| c.incumbent.iter().chain(&c.bound).map(|p| p.1));
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    let (lo, hi) = if lo.is_finite() {
+        (lo, hi.max(lo + 1e-6))
+    } else {
+        (0.0, 1.0)
+    };
+    let pad = 0.05 * (hi - lo);
+    let end = horizon_secs.max(ANYTIME_FROM_SECS * 10.0);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, TITLE)
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(80)
+        .build_cartesian_2d((ANYTIME_FROM_SECS..end).log_scale(), (lo - pad)..(hi + pad))?;
+    chart
+        .configure_mesh()
+        .x_desc("time (s, log)")
+        .y_desc("objective")
+        .draw()?;
+    // A step function held from each report to the next, and to the end.
+    let steps = |points: &[(f64, f64)]| -> Vec<(f64, f64)> {
+        let mut out = Vec::new();
+        for (k, &(t, v)) in points.iter().enumerate() {
+            let t = t.max(ANYTIME_FROM_SECS);
+            out.push((t, v));
+            let next = points
+                .get(k + 1)
+                .map_or(end, |p| p.0.max(ANYTIME_FROM_SECS));
+            out.push((next, v));
+        }
+        out
+    };
+    for (i, c) in curves.iter().enumerate() {
+        let colour = colour(i);
+        chart
+            .draw_series(LineSeries::new(steps(&c.incumbent), colour.stroke_width(2)))?
+            .label(c.label)
+            .legend(move |(x, y)| legend_line(x, y, colour));
+        chart.draw_series(LineSeries::new(
+            steps(&c.bound),
+            colour.mix(0.6).stroke_width(1),
+        ))?;
+    }
+    draw_legend(&mut chart)?;
+    root.present()?;
+    Ok(())
+}
+
 /// Bar chart of the mean per series with 99 % confidence intervals (Fig. 6/7, panels 4–5).
 pub fn bars_ci(path: &Path, title: &str, y_desc: &str, series: &[Series<'_>]) -> DrawResult {
     let root = SVGBackend::new(path, SIZE).into_drawing_area();

@@ -200,6 +200,10 @@ pub fn write_report(
         if group.per_label.contains_key("baseline") {
             versus.extend(write_reductions(&mut md, &group));
         }
+        if settings.table {
+            write_anytime_table(&mut md, &group, &by_key);
+            write_anytime_figure(&mut md, &fig_dir, &group, &by_key, settings.time_limit)?;
+        }
         write_figures(&mut md, &fig_dir, &group, &by_key)?;
         if settings.sweep && group.counts.len() > 1 {
             write_sweep(&mut md, &fig_dir, &group)?;
@@ -217,6 +221,108 @@ pub fn write_report(
         let _ = writeln!(md, "Main figure: [the median time of each model against the Baseline, beside the paper's claimed reductions](figures/{file}) (a bar is missing where the paper claims nothing, or where fewer than half of either side's solves were optimal).\n");
     }
     std::fs::write(out.join("summary.md"), md).context("cannot write summary.md")?;
+    Ok(())
+}
+
+/// The moments of a solve at which the anytime table reads its plan (s).
+const ANYTIME_SECS: [f64; 3] = [1.0, 10.0, 60.0];
+
+/// The large tables' anytime table: per solve, when its first verified plan came, the best
+/// objective at 1, 10 and 60 s (from its progress; the final one once it has ended), the lower
+/// bound and the final gap between them.
+fn write_anytime_table(
+    md: &mut String,
+    group: &Group<'_>,
+    by_key: &BTreeMap<Key, Vec<&ProgressRow>>,
+) {
+    let _ = writeln!(md, "Anytime ({} deliveries): the best verified plan's objective at each moment, the lower bound, and how far apart they ended.
+", group.deliveries);
+    let _ = writeln!(
+        md,
+        "| solve | status | first plan (s) | at 1 s | at 10 s | at 60 s | bound | final gap |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|");
+    for r in &group.main {
+        let points = by_key.get(&r.key).map_or(&[][..], Vec::as_slice);
+        let at = |t: f64| {
+            if t >= r.seconds {
+                return r.objective;
+            }
+            points
+                .iter()
+                .filter(|p| p.seconds <= t)
+                .filter_map(|p| p.primal_bound)
+                .fold(None, |best: Option<f64>, v| {
+                    Some(best.map_or(v, |b| b.min(v)))
+                })
+        };
+        let bound = points
+            .iter()
+            .filter_map(|p| p.dual_bound)
+            .fold(None, |best: Option<f64>, v| {
+                Some(best.map_or(v, |b| b.max(v)))
+            });
+        let [one, ten, sixty] = ANYTIME_SECS.map(|t| fmt(at(t), 6));
+        let _ = writeln!(
+            md,
+            "| {} {} | {} | {} | {one} | {ten} | {sixty} | {} | {} |",
+            r.key.instance,
+            r.key.model,
+            r.status,
+            fmt(r.first_plan_seconds, 2),
+            fmt(bound, 6),
+            r.mip_gap
+                .map_or("–".to_owned(), |g| format!("{:.1} %", 100.0 * g)),
+        );
+    }
+    md.push('\n');
+}
+
+/// The large tables' anytime figure of one number of deliveries: each solve's incumbent and
+/// bound against time, log axis.
+fn write_anytime_figure(
+    md: &mut String,
+    fig_dir: &Path,
+    group: &Group<'_>,
+    by_key: &BTreeMap<Key, Vec<&ProgressRow>>,
+    horizon_secs: f64,
+) -> anyhow::Result<()> {
+    let labels: Vec<String> = group
+        .main
+        .iter()
+        .map(|r| format!("{} {}", r.key.instance, r.key.model))
+        .collect();
+    let curves: Vec<figures::Anytime<'_>> = group
+        .main
+        .iter()
+        .zip(&labels)
+        .map(|(r, label)| {
+            let points = by_key.get(&r.key).map_or(&[][..], Vec::as_slice);
+            figures::Anytime {
+                label,
+                incumbent: points
+                    .iter()
+                    .filter_map(|p| Some((p.seconds, p.primal_bound?)))
+                    .collect(),
+                bound: points
+                    .iter()
+                    .filter_map(|p| Some((p.seconds, p.dual_bound?)))
+                    .collect(),
+            }
+        })
+        .collect();
+    let file = format!("anytime-{}.svg", group.deliveries);
+    figures::anytime(
+        &fig_dir.join(&file),
+        &format!(
+            "{}: incumbent and lower bound over time",
+            deliveries_name(group.deliveries)
+        ),
+        &curves,
+        horizon_secs,
+    )
+    .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+    let _ = writeln!(md, "Figure: [the incumbent (thick) and the lower bound (thin) of each solve over time, log axis](figures/{file}).\n");
     Ok(())
 }
 

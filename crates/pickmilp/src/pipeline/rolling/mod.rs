@@ -38,6 +38,9 @@ use super::{Budget, PlanError, SolveRequest};
 /// few deliveries, little enough that a sweep moves on.
 const WINDOW_SECS: f64 = 2.0;
 
+/// The most seconds a window's MILP gets once rounds of shorter ones found nothing better.
+const MAX_WINDOW_SECS: f64 = 16.0;
+
 /// The most deliveries per gripper in a repair window: past about four the window's MILP
 /// rarely closes within [`WINDOW_SECS`].
 const MAX_WINDOW_PER_GRIPPER: usize = 4;
@@ -83,6 +86,7 @@ pub(super) fn first_plan(
         budget: Budget::start(request.options.time_limit_secs),
         bound: 0.0,
         best: None,
+        window_secs: WINDOW_SECS,
     };
     let steps = planner.first_plan(&step_bounds).ok()?;
     planner.finish(steps).map(|p| p.steps)
@@ -110,6 +114,7 @@ pub(super) fn solve(
         budget,
         bound,
         best: None,
+        window_secs: WINDOW_SECS,
     };
     if request.checks_before {
         let reasons = crate::why::explain::explain(scene);
@@ -139,6 +144,9 @@ struct Planner<'a> {
     bound: f64,
     /// The best verified plan so far, with its objective.
     best: Option<(Plan, f64)>,
+    /// The time limit of each window's MILP: [`WINDOW_SECS`], doubled by each round of
+    /// repairs that found nothing, up to [`MAX_WINDOW_SECS`].
+    window_secs: f64,
 }
 
 impl Planner<'_> {
@@ -257,7 +265,7 @@ impl Planner<'_> {
         ))
     }
 
-    /// The window's scene solved by the fast exact mode, within [`WINDOW_SECS`] and what is
+    /// The window's scene solved by the fast exact mode, within `window_secs` and what is
     /// left of the budget.
     fn solve_window(&self, sub: &Scene, known: Option<Vec<PlanStep>>) -> Result<Plan, PlanError> {
         let mut request = SolveRequest::fast(self.request.model.model);
@@ -274,7 +282,7 @@ impl Planner<'_> {
             time_limit_secs: Some(
                 self.budget
                     .left()
-                    .map_or(WINDOW_SECS, |l| l.min(WINDOW_SECS)),
+                    .map_or(self.window_secs, |l| l.min(self.window_secs)),
             ),
             mip_start: None,
             objective_cutoff: None,
@@ -357,32 +365,46 @@ impl Planner<'_> {
     /// from its start; a sweep that finds nothing better moves to larger windows.
     fn improve(&mut self, progress: &mut dyn FnMut(&Progress), incumbent: &mut dyn FnMut(Plan)) {
         let grippers = self.scene.end_effectors.len();
-        let mut size = grippers;
-        while size <= MAX_WINDOW_PER_GRIPPER * grippers {
-            let mut improved = false;
-            let mut k = 0;
-            loop {
-                if self.stopped() {
-                    return;
+        // A round: every window size, each swept until it finds nothing. When a whole round
+        // finds nothing, the windows get twice the time, while there is time.
+        while self.window_secs <= MAX_WINDOW_SECS {
+            let mut size = grippers;
+            while size <= MAX_WINDOW_PER_GRIPPER * grippers {
+                match self.sweep(size, progress, incumbent) {
+                    None => return,
+                    Some(true) => {}
+                    Some(false) => size += 1,
                 }
-                let Some((best, _)) = &self.best else {
-                    return;
-                };
-                let steps = best.steps.clone();
-                let completion = best.completion_step.unwrap_or(steps.len() - 1);
-                let marks = window::boundaries(&steps, completion);
-                let Some(span) = window_at(self.scene, &steps, &marks, k, size) else {
-                    break;
-                };
-                if let Some(plan) = self.repair(&steps, span) {
-                    improved |= self.offer(plan, progress, incumbent);
-                }
-                k += 1;
             }
-            if !improved {
-                size += 1;
+            self.window_secs *= 2.0;
+        }
+    }
+
+    /// One sweep of the plan by windows of `size` deliveries: whether any was better; `None`
+    /// when the solve must stop.
+    fn sweep(
+        &mut self,
+        size: usize,
+        progress: &mut dyn FnMut(&Progress),
+        incumbent: &mut dyn FnMut(Plan),
+    ) -> Option<bool> {
+        let mut improved = false;
+        for k in 0.. {
+            if self.stopped() {
+                return None;
+            }
+            let (best, _) = self.best.as_ref()?;
+            let steps = best.steps.clone();
+            let completion = best.completion_step.unwrap_or(steps.len() - 1);
+            let marks = window::boundaries(&steps, completion);
+            let Some(span) = window_at(self.scene, &steps, &marks, k, size) else {
+                break;
+            };
+            if let Some(plan) = self.repair(&steps, span) {
+                improved |= self.offer(plan, progress, incumbent);
             }
         }
+        Some(improved)
     }
 
     /// The plan `steps` with the window between the boundaries `span` solved again; `None`
