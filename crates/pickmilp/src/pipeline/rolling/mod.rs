@@ -422,10 +422,15 @@ impl Planner<'_> {
         self.budget.is_spent() || self.request.options.is_cancelled()
     }
 
-    /// The best plan, or a plan without steps when there is none.
+    /// The best plan (its `seconds` those of the whole solve), or a plan without steps when
+    /// there is none.
     fn result(self) -> Plan {
+        let seconds = self.budget.elapsed();
         match self.best {
-            Some((plan, _)) => plan,
+            Some((mut plan, _)) => {
+                plan.stats.seconds = seconds;
+                plan
+            }
             None => self.no_plan("no plan".into()),
         }
     }
