@@ -64,6 +64,7 @@ pub struct BenchArgs {
     instances: usize,
     /// Grippers of every instance: 1 (the paper's layout) or 2 (one on each side of the wall,
     /// at (0.2, 0.15, 0.3) and (0.6, −0.15, 0.3)); instances of two grippers are named `g2-…`.
+    /// Tables (`--family table`) take 1 to 4, alternating sides of the wall.
     #[arg(long, default_value_t = 1)]
     grippers: usize,
     /// The instances: the paper's evaluation (`paper`), or a rearrangement family on an open

@@ -235,7 +235,7 @@ fn write_anytime_table(
     group: &Group<'_>,
     by_key: &BTreeMap<Key, Vec<&ProgressRow>>,
 ) {
-    let _ = writeln!(md, "Anytime ({} deliveries): the best verified plan's objective at each moment, the lower bound, and how far apart they ended.
+    let _ = writeln!(md, "\nAnytime ({} deliveries): the best verified plan's objective at each moment, the lower bound, and how far apart they ended.
 ", group.deliveries);
     let _ = writeln!(
         md,
