@@ -198,6 +198,85 @@ fn tiny_run_writes_the_whole_report_and_resumes() {
 }
 
 #[test]
+fn a_large_table_gets_its_plan_and_the_anytime_table_and_figure() {
+    // Thirteen deliveries are past the whole model: the window-by-window planner's first plan
+    // comes whatever the limit, its progress carries the bound, and the report reads it.
+    let out = out_dir("table");
+    let args = [
+        "bench",
+        "--family",
+        "table",
+        "--deliveries",
+        "13",
+        "--instances",
+        "1",
+        "--models",
+        "hard",
+        "--variants",
+        "tight",
+        "--time-limit",
+        "1",
+        "--out",
+        out.to_str().unwrap_or_default(),
+    ];
+    let output = pickmilp(&args);
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let (header, rows) = csv(&out.join("results.csv"));
+    let col = |name: &str| header.iter().position(|h| h == name).expect(name);
+    assert_eq!(rows.len(), 1);
+    assert_eq!(rows[0][col("instance")], "table-g1-d13-i000");
+    assert_eq!(rows[0][col("verified")], "true");
+    let gap: f64 = rows[0][col("mip_gap")]
+        .parse()
+        .expect("a gap against the bound");
+    assert!((0.0..1.0).contains(&gap), "{gap}");
+    let (_, progress) = csv(&out.join("progress.csv"));
+    assert!(
+        progress
+            .iter()
+            .all(|p| p.last().is_some_and(|b| !b.is_empty())),
+        "every report has the bound"
+    );
+    let summary = std::fs::read_to_string(out.join("summary.md")).expect("summary");
+    assert!(
+        summary.contains("large tables")
+            && summary.contains("| table-g1-d13-i000 hard | feasible |"),
+        "{summary}"
+    );
+    let texts = svg_texts(&out.join("figures/anytime-13.svg"));
+    assert!(
+        texts
+            .iter()
+            .any(|t| t.contains("incumbent and lower bound")),
+        "{texts:?}"
+    );
+    // Too many for a table, and too many grippers, are refused by name.
+    for (flag, value, says) in [
+        ("--deliveries", "65", "--deliveries"),
+        ("--grippers", "5", "--grippers"),
+    ] {
+        let mut bad = args.to_vec();
+        let at = bad
+            .iter()
+            .position(|a| *a == flag)
+            .map_or(bad.len(), |k| k + 1);
+        if at < bad.len() {
+            bad[at] = value;
+        } else {
+            bad.extend([flag, value]);
+        }
+        let output = pickmilp(&bad);
+        assert_eq!(output.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&output.stderr).contains(says));
+    }
+}
+
+#[test]
 fn a_sweep_draws_the_sensitivity_figures() {
     let out = out_dir("sweep");
     bench(
