@@ -62,21 +62,53 @@ pub fn passage_between(
     from: (DVec3, DVec3),
     to: (DVec3, DVec3),
 ) -> Result<(), Blocked> {
-    match FreeSpace::new(scene, parts) {
-        Some(space) => space.between(scene, parts, from, to),
-        None => Err(Blocked { obstacles: vec![] }),
-    }
+    let Some((lo, hi)) = reference_range(scene, parts) else {
+        return Err(Blocked { obstacles: vec![] });
+    };
+    let grid = Grid::new(lo, hi);
+    let starts = grid.cells_of(scene, parts, from);
+    let goals = grid.cells_of(scene, parts, to);
+    grid.search(scene, parts, &starts, &goals)
 }
 
-/// The free space of each body asked about, built once: a scene's deliveries and grippers
-/// mostly share a few sizes, and each check of one body is then a look-up of its components.
+/// The reference points that keep every part of the body inside the workspace, widened by the
+/// slack (a body that fits up to a solver's rounding fits); `None` when there are none.
+fn reference_range(scene: &Scene, parts: &[BodyPart]) -> Option<(DVec3, DVec3)> {
+    let (mut lo, mut hi) = (DVec3::splat(f64::NEG_INFINITY), DVec3::splat(f64::INFINITY));
+    for p in parts {
+        lo = lo.max(scene.workspace.min + p.half - p.offset);
+        hi = hi.min(scene.workspace.max - p.half - p.offset);
+    }
+    let (lo, hi) = (
+        lo - DVec3::splat(INSIDE_MARGIN_M),
+        hi + DVec3::splat(INSIDE_MARGIN_M),
+    );
+    (!lo.cmpgt(hi).any()).then_some((lo, hi))
+}
+
+/// The free space of each body asked about often, built once: a scene's deliveries and
+/// grippers mostly share a few sizes, and each further check of one body is then a look-up of
+/// its components. The first [`SEARCHES_BEFORE_BUILDING`] checks of a body are searches from
+/// its start (which stop at the goal), as [`passage_between`] does: building the whole free
+/// space costs more than a few of those (two boxes of one size: 75 ms more per solve).
 #[derive(Default)]
 pub struct Passages {
-    spaces: Vec<(Vec<[u64; 6]>, Option<FreeSpace>)>,
+    spaces: Vec<(BodyKey, usize, BuiltSpace)>,
 }
 
+/// How many checks of one body are searched before its free space is built.
+const SEARCHES_BEFORE_BUILDING: usize = 3;
+
+/// A body's parts as bits, to know it again.
+type BodyKey = Vec<[u64; 6]>;
+
+/// A body's free space: not built yet (searched so far), or built (`None` inside when
+/// the body fits nowhere in the workspace).
+type BuiltSpace = Option<Option<FreeSpace>>;
+
 impl Passages {
-    /// [`passage_between`], with the free space of `parts` built on first use.
+    /// [`passage_between`], with the free space of `parts` built once it has been searched
+    /// [`SEARCHES_BEFORE_BUILDING`] times.
     pub fn between(
         &mut self,
         scene: &Scene,
@@ -84,7 +116,7 @@ impl Passages {
         from: (DVec3, DVec3),
         to: (DVec3, DVec3),
     ) -> Result<(), Blocked> {
-        let key: Vec<[u64; 6]> = parts
+        let key: BodyKey = parts
             .iter()
             .map(|p| {
                 let [a, b, c] = p.offset.to_array().map(f64::to_bits);
@@ -92,14 +124,20 @@ impl Passages {
                 [a, b, c, d, e, f]
             })
             .collect();
-        let at = match self.spaces.iter().position(|(k, _)| *k == key) {
+        let at = match self.spaces.iter().position(|(k, _, _)| *k == key) {
             Some(at) => at,
             None => {
-                self.spaces.push((key, FreeSpace::new(scene, parts)));
+                self.spaces.push((key, 0, None));
                 self.spaces.len() - 1
             }
         };
-        match &self.spaces[at].1 {
+        let (_, searched, built) = &mut self.spaces[at];
+        if built.is_none() && *searched < SEARCHES_BEFORE_BUILDING {
+            *searched += 1;
+            return passage_between(scene, parts, from, to);
+        }
+        let space = built.get_or_insert_with(|| FreeSpace::new(scene, parts));
+        match space {
             Some(space) => space.between(scene, parts, from, to),
             None => Err(Blocked { obstacles: vec![] }),
         }
@@ -136,20 +174,7 @@ impl FreeSpace {
     /// The free space of the body `parts`; `None` when no reference point keeps it inside the
     /// workspace.
     pub fn new(scene: &Scene, parts: &[BodyPart]) -> Option<Self> {
-        // Reference points that keep every part inside the workspace.
-        let (mut lo, mut hi) = (DVec3::splat(f64::NEG_INFINITY), DVec3::splat(f64::INFINITY));
-        for p in parts {
-            lo = lo.max(scene.workspace.min + p.half - p.offset);
-            hi = hi.min(scene.workspace.max - p.half - p.offset);
-        }
-        // Widened by the slack: a body that fits up to a solver's rounding fits.
-        let (lo, hi) = (
-            lo - DVec3::splat(INSIDE_MARGIN_M),
-            hi + DVec3::splat(INSIDE_MARGIN_M),
-        );
-        if lo.cmpgt(hi).any() {
-            return None;
-        }
+        let (lo, hi) = reference_range(scene, parts)?;
         let grid = Grid::new(lo, hi);
         let cells = grid.dims.iter().product::<usize>();
         let mut blocked_by = vec![FREE; cells];
@@ -347,6 +372,52 @@ impl Grid {
             Some(out)
         })
     }
+
+    /// Breadth-first from the `starts` through cells no obstacle blocks; `Err` with the
+    /// obstacles met when no cell of `goals` is in reach.
+    fn search(
+        &self,
+        scene: &Scene,
+        parts: &[BodyPart],
+        starts: &[[usize; 3]],
+        goals: &[[usize; 3]],
+    ) -> Result<(), Blocked> {
+        let mut seen = vec![false; self.dims.iter().product()];
+        let mut goal = vec![false; seen.len()];
+        for &g in goals {
+            goal[self.index(g)] = true;
+        }
+        let mut walls: Vec<usize> = Vec::new();
+        let mut queue = VecDeque::new();
+        for &s in starts {
+            if !seen[self.index(s)] {
+                seen[self.index(s)] = true;
+                queue.push_back(s);
+            }
+        }
+        while let Some(c) = queue.pop_front() {
+            if goal[self.index(c)] {
+                return Ok(());
+            }
+            for n in self.neighbours(c) {
+                let at = self.index(n);
+                if seen[at] {
+                    continue;
+                }
+                seen[at] = true;
+                match self.blocker(scene, parts, n) {
+                    Some(o) if !goal[at] => {
+                        if !walls.contains(&o) {
+                            walls.push(o);
+                        }
+                    }
+                    _ => queue.push_back(n),
+                }
+            }
+        }
+        walls.sort_unstable();
+        Err(Blocked { obstacles: walls })
+    }
 }
 
 #[cfg(test)]
@@ -404,6 +475,44 @@ mod tests {
             let reasons = crate::why::explain::explain(&s);
             assert!(reasons.is_empty(), "{name}: {reasons:?}");
         }
+    }
+
+    #[test]
+    fn the_free_space_built_once_answers_as_the_search_does() {
+        // Walls of every height (the tallest closes the way), points and boxes on either side
+        // and inside the wall: the components say what the breadth-first search says, with the
+        // same obstacles.
+        let mut rng = crate::scene::instances::SplitMix64::new(9);
+        let mut blocked = 0;
+        for wall in [0.1, 0.25, 0.33, 0.4] {
+            let s = scene(wall);
+            let body = carried(&s);
+            let space = FreeSpace::new(&s, &body).expect("fits somewhere");
+            for _ in 0..40 {
+                let mut point = || {
+                    DVec3::new(
+                        rng.uniform((0.0, 0.8)),
+                        rng.uniform((-0.3, 0.3)),
+                        rng.uniform((0.0, 0.4)),
+                    )
+                };
+                let (a, b) = (point(), point());
+                let spread = DVec3::splat(rng.uniform((0.0, 0.05)));
+                for (from, to) in [
+                    ((a, a), (b, b)),
+                    ((a - spread, a + spread), (b, b + spread)),
+                ] {
+                    let searched = passage_between(&s, &body, from, to);
+                    assert_eq!(
+                        space.between(&s, &body, from, to),
+                        searched,
+                        "{from:?} → {to:?}"
+                    );
+                    blocked += usize::from(searched.is_err());
+                }
+            }
+        }
+        assert!(blocked > 0, "some of the pairs are blocked");
     }
 
     #[test]
