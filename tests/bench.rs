@@ -31,7 +31,12 @@ fn bench(out: &Path, extra: &[&str]) -> Output {
         out.to_str().unwrap_or_default(),
     ];
     args.extend_from_slice(extra);
-    let output = pickmilp(&args);
+    succeeds(&args)
+}
+
+/// `pickmilp ARGS`, which must exit 0.
+fn succeeds(args: &[&str]) -> Output {
+    let output = pickmilp(args);
     assert_eq!(
         output.status.code(),
         Some(0),
@@ -219,13 +224,7 @@ fn a_large_table_gets_its_plan_and_the_anytime_table_and_figure() {
         "--out",
         out.to_str().unwrap_or_default(),
     ];
-    let output = pickmilp(&args);
-    assert_eq!(
-        output.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    succeeds(&args);
     let (header, rows) = csv(&out.join("results.csv"));
     let col = |name: &str| header.iter().position(|h| h == name).expect(name);
     assert_eq!(rows.len(), 1);
