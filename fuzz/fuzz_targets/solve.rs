@@ -33,6 +33,7 @@ fuzz_target!(|data: &[u8]| {
             lexicographic: false,
             checks_before: fast,
             diagnose: true,
+            known_plan: None,
         };
         let Ok(plan) = pickmilp::solve(&scene, &request, &mut |_| {}) else {
             continue;
