@@ -365,10 +365,12 @@ impl Planner<'_> {
     /// from its start; a sweep that finds nothing better moves to larger windows.
     fn improve(&mut self, progress: &mut dyn FnMut(&Progress), incumbent: &mut dyn FnMut(Plan)) {
         let grippers = self.scene.end_effectors.len();
-        // A round: every window size, each swept until it finds nothing. When a whole round
-        // finds nothing, the windows get twice the time, while there is time.
+        // A round: every window size from one delivery (with several grippers such a window may
+        // give its delivery to another: three grippers, six deliveries, 27 % → 24 % from the
+        // bound), each swept until it finds nothing. When a whole round finds nothing, the
+        // windows get twice the time, while there is time.
         while self.window_secs <= MAX_WINDOW_SECS {
-            let mut size = grippers;
+            let mut size = 1;
             while size <= MAX_WINDOW_PER_GRIPPER * grippers {
                 match self.sweep(size, progress, incumbent) {
                     None => return,
