@@ -598,6 +598,36 @@ mod tests {
     }
 
     #[test]
+    fn a_cycle_of_targets_is_proven_without_a_zone_and_only_reported_with_one() {
+        // Two boxes of a large table trade places: with no zone the check before the solve
+        // proves it impossible; with a zone on the wall the model may have a plan, and the
+        // windows, which set nothing down, say they found none, and that it proves nothing.
+        let mut scene = tables::generate(13, 1, 4).expect("a table");
+        let (a, b) = (scene.deliveries[0].start, scene.deliveries[1].start);
+        scene.deliveries[0].target = b;
+        scene.deliveries[1].target = a;
+        assert!(needed(&scene));
+        let (_, plan) = solve_until(&scene, 1);
+        assert_eq!(plan.status, SolveStatus::Infeasible);
+        assert!(!plan.reasons.is_empty());
+        scene.buffers.push(crate::scene::Buffer {
+            name: "on the wall".into(),
+            center: glam::DVec3::new(0.4, 0.0, 0.175),
+            size: glam::DVec3::new(0.05, 0.1, 0.05),
+        });
+        scene.validate().expect("valid with a zone");
+        let (seen, plan) = solve_until(&scene, 1);
+        assert!(seen.is_empty());
+        assert_eq!(plan.status, SolveStatus::Error);
+        assert!(plan.steps.is_empty() && !plan.verified);
+        let message = plan.message.unwrap_or_default();
+        assert!(
+            message.contains("cycle") && message.contains("no proof"),
+            "{message}"
+        );
+    }
+
+    #[test]
     fn a_window_spliced_back_as_it_was_changes_nothing() {
         let scene = tables::generate(12, 1, 2).expect("a table");
         let (seen, _) = solve_until(&scene, 1);
