@@ -352,6 +352,20 @@ fn the_formulation_panel_counts_are_the_cores_and_follow_an_edit() {
 }
 
 #[test]
+fn a_table_too_large_for_the_whole_model_says_so_in_the_formulation_tab() {
+    // Not "the scene is not valid": it is, and Solve plans it window by window.
+    let mut h = harness();
+    h.state_mut().scene = pickmilp::scene::tables::generate(30, 1, 1).expect("a table");
+    h.run_steps(3);
+    h.get_by_label("Formulation").click();
+    h.run_steps(3);
+    assert!(h
+        .query_by_label_contains("whole model is not built")
+        .is_some());
+    assert!(h.query_by_label_contains("not valid").is_none());
+}
+
+#[test]
 fn the_3d_view_draws_with_wgpu() {
     let mut h = Harness::builder()
         .with_size(SIZE)

@@ -54,6 +54,14 @@ impl PickApp {
             .and_then(|(_, _, f)| f.as_ref().ok())
     }
 
+    /// Why the last valid scene's model did not build (it is too large), if it did not.
+    pub fn formulation_error(&self) -> Option<&pickmilp::SceneError> {
+        self.rt
+            .formulation
+            .as_ref()
+            .and_then(|(_, _, f)| f.as_ref().err())
+    }
+
     /// The plan on screen, if it is verified and belongs to the working scene.
     pub fn current_plan(&self) -> Option<&Plan> {
         self.shown

@@ -244,8 +244,8 @@ impl PickApp {
                     .current_plan()
                     .and_then(|p| timeline::frame_at(p, self.playback.t_secs).map(|f| (p, f.step)));
                 let scene = self.rt.valid.clone().unwrap_or_else(|| self.scene.clone());
-                let f = self.formulation();
-                let response = formulation_ui(ui, &scene, f, step);
+                let built = self.formulation().ok_or(self.formulation_error());
+                let response = formulation_ui(ui, &scene, built, step);
                 self.rt.highlight = response.hovered;
             }
         });

@@ -109,17 +109,28 @@ pub struct FormulationResponse {
     pub hovered: Option<Group>,
 }
 
-/// The formulation panel.
+/// The formulation panel. `formulation`: the model of the scene, or why it did not build
+/// (`None`: the scene is not valid).
 pub fn formulation_ui(
     ui: &mut egui::Ui,
     scene: &Scene,
-    formulation: Option<&Formulation>,
+    formulation: Result<&Formulation, Option<&pickmilp::SceneError>>,
     plan_step: Option<(&Plan, usize)>,
 ) -> FormulationResponse {
     let mut out = FormulationResponse::default();
-    let Some(f) = formulation else {
-        ui.label("The scene is not valid: fix it to see its model.");
-        return out;
+    let f = match formulation {
+        Ok(f) => f,
+        Err(Some(too_large)) => {
+            ui.label(format!(
+                "This scene's whole model is not built: {}. Solve (in the fast mode) plans it window by window instead, each window a small model of its own.",
+                too_large.message
+            ));
+            return out;
+        }
+        Err(None) => {
+            ui.label("The scene is not valid: fix it to see its model.");
+            return out;
+        }
     };
     summary_ui(ui, f);
     ui.label(

@@ -303,7 +303,7 @@ pub fn build(scene: &Scene, options: ModelOptions) -> Result<Formulation, SceneE
             kind: SceneErrorKind::TooLarge,
             field: "planning.steps".into(),
             message: format!(
-                "the model would have about {estimate} columns, more than the {MAX_MILP_COLUMNS} supported; use fewer steps or objects"
+                "the whole model would have about {estimate} columns, more than the {MAX_MILP_COLUMNS} it may have; the fast mode plans such a scene window by window, the model as built (--plain, export, counts) needs fewer steps or objects"
             ),
         });
     }
