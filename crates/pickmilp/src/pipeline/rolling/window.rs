@@ -31,8 +31,10 @@ const SAME_SPOT_M: f64 = 1e-7;
 /// grippers and loads come down to the table. The others are left out of the window's model
 /// (which keeps it small), and the joined plan is checked against all of them
 /// ([`crate::verify::collisions`]); one that is hit joins the window's obstacles and the
-/// window is planned again.
-const NEAR_M: f64 = 0.08;
+/// window is planned again. The fewer obstacles, the straighter the windows' constructive
+/// plans: on a table of 30 (boxes 5 cm apart) 8 cm gave a first plan 16 % further from the
+/// bound than 5 cm does (0.637 against 0.550).
+const NEAR_M: f64 = 0.05;
 
 /// The deliveries resting as at `state`, outside `window`, within [`NEAR_M`] of a start or a
 /// target of the window's deliveries or of a gripper.
