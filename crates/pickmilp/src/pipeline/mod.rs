@@ -163,7 +163,7 @@ pub fn solve_observed(
         // Many deliveries: the window-by-window first plan is one start more.
         let known = request.known_plan.clone().or_else(|| {
             (scene.deliveries.len() >= rolling::FIRST_PLAN_FROM_DELIVERIES)
-                .then(|| rolling::first_plan(scene, request, backend))
+                .then(|| rolling::first_plan(scene, request, backend, &step_bounds))
                 .flatten()
         });
         start::constructive_start(scene, &formulation, &step_bounds, known.as_deref())?

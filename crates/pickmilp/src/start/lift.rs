@@ -22,7 +22,7 @@ use crate::scene::{grasp_offset_off, grasp_offset_on, Scene};
 use super::transfers::Transfer;
 
 /// Gap kept above the highest box when travelling over it (m).
-const TRAVEL_CLEARANCE_M: f64 = 0.005;
+pub(crate) const TRAVEL_CLEARANCE_M: f64 = 0.005;
 
 /// The most deliveries whose orders are all tried (5! = 120).
 const MAX_ORDERED_DELIVERIES: usize = 5;
@@ -80,7 +80,7 @@ impl Tape<'_> {
 }
 
 /// The highest top of every obstacle and every resting delivery but `skip` (m).
-fn highest_top(scene: &Scene, deliveries: &[DVec3], skip: Option<usize>) -> f64 {
+pub(crate) fn highest_top(scene: &Scene, deliveries: &[DVec3], skip: Option<usize>) -> f64 {
     let obstacles = scene.obstacles.iter().map(|o| o.center.z + 0.5 * o.size.z);
     let resting = deliveries
         .iter()

@@ -73,12 +73,13 @@ pub fn needed(scene: &Scene) -> bool {
 
 /// This planner's first plan of `scene` (verified, its states t = 0..=N), or `None`: a start the
 /// fast mode tries on a whole model.
+/// `step_bounds`: the scene's, as the pipeline has them already.
 pub(super) fn first_plan(
     scene: &Scene,
     request: &SolveRequest,
     backend: &dyn MilpSolver,
+    step_bounds: &StepBounds,
 ) -> Option<Vec<PlanStep>> {
-    let step_bounds = bounds::step_bounds(scene, request.model.ties_held_deliveries());
     let planner = Planner {
         scene,
         request,
@@ -88,7 +89,7 @@ pub(super) fn first_plan(
         best: None,
         window_secs: WINDOW_SECS,
     };
-    let steps = planner.first_plan(&step_bounds).ok()?;
+    let steps = planner.first_plan(step_bounds).ok()?;
     planner.finish(steps).map(|p| p.steps)
 }
 

@@ -13,10 +13,7 @@ use glam::DVec3;
 
 use crate::plan::{Action, EndEffectorState, PlanStep};
 use crate::scene::{Delivery, Obstacle, Planning, Scene, DEFAULT_MAX_GRASPS};
-
-/// Gap kept above the highest box when a gripper travels empty over everything (m), as the
-/// lift-travel-descend start keeps.
-const TRAVEL_CLEARANCE_M: f64 = 0.005;
+use crate::start::lift::{highest_top, TRAVEL_CLEARANCE_M};
 
 /// Slack of the "both ends in one region" test of an empty move (m): points this close to a
 /// face count as beyond it. The verifier, which checks every segment exactly, has the last word.
@@ -299,18 +296,8 @@ pub(super) fn empty_move(
     }
     let ee = &scene.end_effectors[i];
     let ceiling = scene.workspace.max.z - ee.half_size().z;
-    let tops = scene
-        .obstacles
-        .iter()
-        .map(|o| o.center.z + 0.5 * o.size.z)
-        .chain(
-            state
-                .deliveries
-                .iter()
-                .zip(&scene.deliveries)
-                .map(|(p, d)| p.z + d.half_size().z),
-        );
-    let up = (tops.fold(0.0, f64::max) + TRAVEL_CLEARANCE_M + ee.half_size().z)
+    let top = highest_top(scene, &state.deliveries, None);
+    let up = (top + TRAVEL_CLEARANCE_M + ee.half_size().z)
         .max(from.z)
         .max(to.z);
     if up > ceiling {
