@@ -366,6 +366,23 @@ fn a_table_too_large_for_the_whole_model_says_so_in_the_formulation_tab() {
 }
 
 #[test]
+fn a_plan_made_window_by_window_shows_no_model_size_but_its_bound() {
+    // No whole model was built: the panel says so instead of "0 binaries, 0 rows".
+    let scene = pickmilp::scene::tables::generate(30, 1, 1).expect("a table");
+    let mut plan =
+        pickmilp::plan::plan_of_steps(&scene, vec![pickmilp::plan::PlanStep::start(&scene)]);
+    plan.stats.objective_bound = Some(0.5);
+    plan.stats.mip_gap = Some(0.04);
+    let mut h = egui_kittest::Harness::new_ui(|ui| {
+        pickmilp_app::ui::solve_ui::plan_summary_ui(ui, &plan, false);
+    });
+    h.run();
+    assert_eq!(h.query_all_by_label("– (window by window)").count(), 3);
+    assert!(h.query_by_label("0").is_none(), "no count of 0");
+    assert!(h.query_by_label("0.500000").is_some(), "the lower bound");
+}
+
+#[test]
 fn the_3d_view_draws_with_wgpu() {
     let mut h = Harness::builder()
         .with_size(SIZE)

@@ -296,6 +296,15 @@ fn verdict_ui(ui: &mut egui::Ui, plan: &Plan, stale: bool) {
 fn stats_ui(ui: &mut egui::Ui, plan: &Plan) {
     let s = &plan.stats;
     let opt = |v: Option<u64>| v.map_or("–".to_owned(), |v| v.to_string());
+    // Planned window by window: there is no whole model to count.
+    let windowed = s.constraints == 0 && s.objective_bound.is_some();
+    let size = |n: usize| {
+        if windowed {
+            "– (window by window)".to_owned()
+        } else {
+            n.to_string()
+        }
+    };
     egui::Grid::new("solve stats")
         .num_columns(2)
         .show(ui, |ui| {
@@ -304,13 +313,13 @@ fn stats_ui(ui: &mut egui::Ui, plan: &Plan) {
                     "binaries",
                     format!(
                         "{}{}",
-                        s.binaries,
+                        size(s.binaries),
                         s.binaries_presolved
                             .map_or(String::new(), |b| format!(" ({b} after presolve)"))
                     ),
                 ),
-                ("continuous", s.continuous.to_string()),
-                ("rows", s.constraints.to_string()),
+                ("continuous", size(s.continuous)),
+                ("rows", size(s.constraints)),
                 ("nodes", opt(s.nodes)),
                 ("LP iterations", opt(s.lp_iterations)),
                 ("seconds", format!("{:.2}", s.seconds)),
