@@ -158,11 +158,15 @@ impl HighsJs {
             started,
             report: self.report.clone(),
             first_plan: Cell::new(None),
+            first_report: Cell::new(None),
             incumbent: Cell::new(None),
         });
         let run = run_watched(model, &watch)?;
         stats.seconds = started.elapsed().as_secs_f64();
         stats.first_plan_seconds = watch.first_plan.get();
+        // Progress went to `report`, not to the caller's `progress`: the core learns how long
+        // the presolve took from here (`solver::solve_checked`'s re-solve guard).
+        stats.first_report_seconds = watch.first_report.get();
         read_answer(model, &run, milp, options, stats)
     }
 }
@@ -251,6 +255,8 @@ struct Watch {
     report: Rc<dyn Fn(&Progress)>,
     /// When the first plan was found (s since `started`).
     first_plan: Cell<Option<f64>>,
+    /// When HiGHS first called back (s since `started`): the end of its presolve.
+    first_report: Cell<Option<f64>>,
     /// The objective of the best plan found so far.
     incumbent: Cell<Option<f64>>,
 }
@@ -266,6 +272,9 @@ impl Watch {
                 .and_then(|v| v.as_f64())
         };
         let seconds = self.started.elapsed().as_secs_f64();
+        if self.first_report.get().is_none() {
+            self.first_report.set(Some(seconds));
+        }
         if improving {
             if self.first_plan.get().is_none() {
                 self.first_plan.set(Some(seconds));

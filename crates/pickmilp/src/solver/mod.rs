@@ -256,6 +256,12 @@ pub struct SolveStats {
     /// distance from it, relative to the plan's objective.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub objective_bound: Option<f64>,
+    /// Seconds to the backend's first progress report (for HiGHS, the end of its presolve),
+    /// filled by a backend that reports progress through a channel of its own instead of the
+    /// `progress` argument (the browser's HiGHS, whose callbacks run inside its blocking
+    /// run). [`solve_checked`] needs it to know whether a second solve would fit the limit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub first_report_seconds: Option<f64>,
 }
 
 impl SolveStats {
@@ -431,7 +437,10 @@ pub fn solve_checked(
     // The backend's own clock counts too: it may have started before ours.
     let elapsed = started.elapsed().as_secs_f64().max(first.stats.seconds);
     let remaining = options.time_limit_secs.map(|limit| limit - elapsed);
-    let needed = first_report_secs.unwrap_or(0.0).max(MIN_RETRY_SECS);
+    let needed = first_report_secs
+        .or(first.stats.first_report_seconds)
+        .unwrap_or(0.0)
+        .max(MIN_RETRY_SECS);
     let misvalued_note = format!(
         "{} misvalued the MIP start (reported objective {:.9}, the start's is {:.9})",
         backend.version(),
@@ -515,6 +524,9 @@ mod tests {
     struct Misvaluing {
         claimed_secs: f64,
         first_report_secs: f64,
+        /// Reports the first progress in its stats, not through `progress` (as the
+        /// browser's HiGHS does).
+        reports_in_stats: bool,
     }
 
     impl MilpSolver for Misvaluing {
@@ -538,7 +550,9 @@ mod tests {
             };
             match &options.mip_start {
                 Some(start) => {
-                    progress(&report(self.first_report_secs));
+                    if !self.reports_in_stats {
+                        progress(&report(self.first_report_secs));
+                    }
                     Ok(MilpSolution {
                         status: SolveStatus::Optimal,
                         values: Some(start.clone()),
@@ -546,6 +560,9 @@ mod tests {
                         stats: SolveStats {
                             seconds: self.claimed_secs,
                             mip_gap: Some(0.0),
+                            first_report_seconds: self
+                                .reports_in_stats
+                                .then_some(self.first_report_secs),
                             ..SolveStats::for_model(milp)
                         },
                         message: None,
@@ -593,6 +610,7 @@ mod tests {
         let quick = Misvaluing {
             claimed_secs: 5.0,
             first_report_secs: 1.0,
+            reports_in_stats: false,
         };
         let solution = solve_checked(&quick, &milp, &options, &mut |_| {}).expect("runs");
         assert_eq!(solution.status, SolveStatus::Optimal);
@@ -614,15 +632,23 @@ mod tests {
         let late = Misvaluing {
             claimed_secs: 9.5,
             first_report_secs: 1.0,
+            reports_in_stats: false,
         };
-        let kept = solve_checked(&late, &milp, &limited, &mut |_| {}).expect("runs");
-        assert_eq!(kept.status, SolveStatus::Feasible);
-        assert_eq!(kept.values, Some(vec![1.0, 1.0]));
-        assert_eq!(kept.objective, Some(2.0));
-        assert_eq!(kept.stats.mip_gap, None);
-        assert!(kept
-            .message
-            .is_some_and(|m| m.contains("misvalued") && m.contains("too few to solve again")));
+        // The same when the backend tells its first report's time in its stats only.
+        let late_in_stats = Misvaluing {
+            reports_in_stats: true,
+            ..late
+        };
+        for backend in [&late, &late_in_stats] {
+            let kept = solve_checked(backend, &milp, &limited, &mut |_| {}).expect("runs");
+            assert_eq!(kept.status, SolveStatus::Feasible);
+            assert_eq!(kept.values, Some(vec![1.0, 1.0]));
+            assert_eq!(kept.objective, Some(2.0));
+            assert_eq!(kept.stats.mip_gap, None);
+            assert!(kept
+                .message
+                .is_some_and(|m| m.contains("misvalued") && m.contains("too few to solve again")));
+        }
         // An honest answer is kept as it is.
         let honest = solve_checked(&MicrolpSolver, &milp, &options, &mut |_| {}).expect("runs");
         assert!(honest.message.is_none());
