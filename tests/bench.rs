@@ -136,6 +136,22 @@ fn tiny_run_writes_the_whole_report_and_resumes() {
     let (p_header, progress) = csv(&out.join("progress.csv"));
     assert_eq!(p_header[5], "seconds");
     assert!(!progress.is_empty());
+    // The paper's metrics: every model as built has its LP relaxation's bound, at or below
+    // its proven optimum; the time of the final plan is within the solve.
+    let num = |r: &Vec<String>, name: &str| r[col(name)].parse::<f64>().ok();
+    for r in &rows {
+        let bound = num(r, "root_lp_bound").expect("a root bound for every model as built");
+        if r[col("status")] == "optimal" {
+            let optimum = num(r, "objective").expect("objective");
+            assert!(
+                bound <= optimum + 1e-6,
+                "LP bound {bound} above optimum {optimum}"
+            );
+        }
+        if let Some(last) = num(r, "last_plan_seconds") {
+            assert!(last <= num(r, "seconds").expect("seconds") + 1e-9);
+        }
+    }
 
     let summary = std::fs::read_to_string(out.join("summary.md")).expect("summary");
     for model in [
@@ -151,6 +167,12 @@ fn tiny_run_writes_the_whole_report_and_resumes() {
         );
     }
     assert!(summary.contains("Machine:") && summary.contains("HiGHS"));
+    assert!(summary.contains("- Settings: HiGHS") && summary.contains("its defaults"));
+    assert!(summary.contains("Paired against the Baseline"), "{summary}");
+    assert!(
+        summary.contains("Tightness of each model as built"),
+        "{summary}"
+    );
     for figure in [
         "time-boxplot-d1",
         "time-histogram-d1",
@@ -199,6 +221,38 @@ fn tiny_run_writes_the_whole_report_and_resumes() {
     assert!(String::from_utf8_lossy(&again.stderr).contains("resuming: 9 solves"));
     let (_, rows_after) = csv(&out.join("results.csv"));
     assert_eq!(rows_after.len(), 10);
+    std::fs::remove_dir_all(&out).ok();
+}
+
+#[cfg(feature = "cbc")]
+#[test]
+fn cbc_under_the_papers_settings_runs_the_bench_and_says_what_it_set() {
+    let out = out_dir("cbc-paper");
+    bench(
+        &out,
+        &[
+            "--steps-per-delivery",
+            "8",
+            "--models",
+            "baseline,hard",
+            "--solver",
+            "cbc",
+            "--settings",
+            "paper",
+        ],
+    );
+    let (header, rows) = csv(&out.join("results.csv"));
+    let col = |name: &str| header.iter().position(|h| h == name).expect("column");
+    assert_eq!(rows.len(), 4);
+    assert!(rows.iter().all(|r| r[col("solver")] == "cbc"));
+    assert!(rows.iter().all(|r| r[col("verified")] == "true"));
+    let summary = std::fs::read_to_string(out.join("summary.md")).expect("summary");
+    assert!(
+        summary.contains("- Settings: CBC") && summary.contains("-cuts off"),
+        "{summary}"
+    );
+    let settings = std::fs::read_to_string(out.join("settings.json")).expect("settings");
+    assert!(settings.contains("\"settings\": \"paper\""), "{settings}");
     std::fs::remove_dir_all(&out).ok();
 }
 
@@ -353,10 +407,12 @@ fn rows_without_timing(path: &Path) -> Vec<Vec<String>> {
     let timing: Vec<usize> = header
         .iter()
         .enumerate()
-        .filter(|(_, h)| *h == "seconds" || *h == "first_plan_seconds")
+        .filter(|(_, h)| {
+            ["seconds", "first_plan_seconds", "last_plan_seconds"].contains(&h.as_str())
+        })
         .map(|(i, _)| i)
         .collect();
-    assert_eq!(timing.len(), 2, "{header:?}");
+    assert_eq!(timing.len(), 3, "{header:?}");
     rows.into_iter()
         .map(|r| {
             r.into_iter()

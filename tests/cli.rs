@@ -111,6 +111,42 @@ fn microlp_solves_the_one_delivery_scene() {
     assert_eq!(json["verified"], true);
 }
 
+#[cfg(feature = "cbc")]
+#[test]
+fn cbc_solves_the_one_delivery_scene_under_the_papers_settings_and_keeps_stdout_clean() {
+    // The plan goes to standard output: CBC's own log (it prints one whatever its log level)
+    // must not reach it.
+    let out = pickmilp(&[
+        "solve",
+        "--preset",
+        "one-delivery",
+        "--plain",
+        "--solver",
+        "cbc",
+        "--settings",
+        "paper",
+    ]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let plan: serde_json::Value =
+        serde_json::from_slice(&out.stdout).expect("standard output is the plan alone");
+    assert_eq!(plan["solver"], "cbc");
+    assert_eq!(plan["status"], "optimal");
+    // The settings say what they turned off and what stayed on.
+    assert!(
+        stderr(&out).contains("-cuts off") && stderr(&out).contains("still on"),
+        "{}",
+        stderr(&out)
+    );
+    // The same optimum as HiGHS (to the MIP gap).
+    let highs = pickmilp(&["solve", "--preset", "one-delivery", "--plain"]);
+    let highs: serde_json::Value = serde_json::from_slice(&highs.stdout).expect("a plan");
+    let (a, b) = (
+        plan["objective"].as_f64().unwrap_or(f64::NAN),
+        highs["objective"].as_f64().unwrap_or(f64::NAN),
+    );
+    assert!((a - b).abs() <= 1e-4 * b, "cbc {a} vs highs {b}");
+}
+
 #[test]
 fn invalid_input_exits_2_naming_the_field() {
     let broken = temp("broken.json");

@@ -23,7 +23,8 @@ struct Package {
     program: Option<&'static str>,
 }
 
-/// What building the core and the CLI needs: cmake builds HiGHS, libclang runs bindgen.
+/// What building the core and the CLI needs: cmake builds HiGHS, libclang runs bindgen, and
+/// the CLI's CBC backend links Debian's CBC, found through pkg-config.
 const BUILD_PACKAGES: &[Package] = &[
     Package {
         name: "cmake",
@@ -31,6 +32,14 @@ const BUILD_PACKAGES: &[Package] = &[
     },
     Package {
         name: "libclang-dev",
+        program: None,
+    },
+    Package {
+        name: "pkg-config",
+        program: Some("pkg-config"),
+    },
+    Package {
+        name: "coinor-libcbc-dev",
         program: None,
     },
 ];

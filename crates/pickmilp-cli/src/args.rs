@@ -2,7 +2,7 @@
 
 use clap::ValueEnum;
 use pickmilp::milp::Model;
-use pickmilp::solver::SolverKind;
+use pickmilp::solver::{SolverKind, SolverProfile};
 
 use crate::io::Failure;
 
@@ -29,6 +29,8 @@ impl From<ModelArg> for Model {
 pub(crate) enum SolverArg {
     Highs,
     Microlp,
+    /// CBC (builds with the `cbc` feature, the CLI's default).
+    Cbc,
 }
 
 impl From<SolverArg> for SolverKind {
@@ -36,7 +38,41 @@ impl From<SolverArg> for SolverKind {
         match s {
             SolverArg::Highs => SolverKind::Highs,
             SolverArg::Microlp => SolverKind::Microlp,
+            SolverArg::Cbc => SolverKind::Cbc,
         }
+    }
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+/// `--settings`.
+pub(crate) enum ProfileArg {
+    /// The backend's defaults.
+    Default,
+    /// The paper's: cuts, feasibility pump and primal heuristics off, as far as the backend
+    /// lets one turn them off (the solve says what stayed on).
+    Paper,
+}
+
+impl From<ProfileArg> for SolverProfile {
+    fn from(p: ProfileArg) -> SolverProfile {
+        match p {
+            ProfileArg::Default => SolverProfile::Default,
+            ProfileArg::Paper => SolverProfile::Paper,
+        }
+    }
+}
+
+/// The backend of `--solver`, refused with the option's name when this build lacks it.
+pub(crate) fn solver_of(arg: Option<SolverArg>) -> Result<SolverKind, Failure> {
+    let kind = arg.map_or_else(SolverKind::default_for_build, SolverKind::from);
+    if kind.is_available() {
+        Ok(kind)
+    } else {
+        Err(Failure::invalid(format!(
+            "--solver: {} is not part of this build (build the CLI with its `{}` feature)",
+            kind.name(),
+            kind.name()
+        )))
     }
 }
 

@@ -6,9 +6,9 @@ use pickmilp::formulation::ModelOptions;
 use pickmilp::pipeline::{self, PlanError, SolveRequest};
 use pickmilp::plan::Plan;
 use pickmilp::scene::Scene;
-use pickmilp::solver::{SolveOptions, SolveStatus, SolverKind, DEFAULT_MIP_REL_GAP};
+use pickmilp::solver::{SolveOptions, SolveStatus, SolverProfile, DEFAULT_MIP_REL_GAP};
 
-use crate::args::{check_printed, ModelArgs, SolverArg};
+use crate::args::{check_printed, solver_of, ModelArgs, ProfileArg, SolverArg};
 use crate::io::{
     scene_or_default, write_output, Failure, EXIT_FAILURE, EXIT_INFEASIBLE, EXIT_NO_PLAN,
     EXIT_UNVERIFIED,
@@ -36,6 +36,11 @@ pub(crate) struct SolveArgs {
     /// Threads for HiGHS.
     #[arg(long, default_value_t = 1)]
     pub(crate) threads: usize,
+    /// The backend's own search techniques: its defaults, or the paper's settings (cuts,
+    /// feasibility pump and primal heuristics off where the backend lets one; the solve
+    /// prints what stayed on).
+    #[arg(long, value_enum, default_value = "default")]
+    pub(crate) settings: ProfileArg,
     /// Relative MIP gap at which a solve counts as optimal.
     #[arg(long, default_value_t = DEFAULT_MIP_REL_GAP, allow_negative_numbers = true)]
     pub(crate) mip_gap: f64,
@@ -63,6 +68,7 @@ pub(crate) fn run(args: SolveArgs) -> Result<(), Failure> {
         time_limit,
         node_limit,
         threads,
+        settings,
         mip_gap,
         out,
         csv,
@@ -76,11 +82,12 @@ pub(crate) fn run(args: SolveArgs) -> Result<(), Failure> {
     }
     SolveOptions::check_mip_gap(mip_gap)
         .map_err(|why| Failure::invalid(format!("--mip-gap {why}")))?;
-    let solver = match solver {
-        Some(SolverArg::Highs) => SolverKind::Highs,
-        Some(SolverArg::Microlp) => SolverKind::Microlp,
-        None => SolverKind::default_for_build(),
-    };
+    let solver = solver_of(solver)?;
+    let profile = settings.into();
+    if profile != SolverProfile::Default {
+        let backend = solver.backend().map_err(Failure::invalid)?;
+        eprintln!("settings: {}", backend.profile_note(profile));
+    }
     let request = SolveRequest {
         model: ModelOptions {
             model: model.model.into(),
@@ -94,6 +101,7 @@ pub(crate) fn run(args: SolveArgs) -> Result<(), Failure> {
             node_limit,
             threads,
             mip_rel_gap: mip_gap,
+            profile,
             ..SolveOptions::default()
         },
         constructive_start: model.is_fast(),

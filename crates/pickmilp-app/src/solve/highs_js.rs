@@ -14,8 +14,9 @@ use std::rc::Rc;
 use js_sys::{Float64Array, Function, Int32Array, Object, Reflect};
 use pickmilp::milp::{ColumnKind, Milp};
 use pickmilp::solver::{
-    from_highs_status, validate_options, MilpSolution, MilpSolver, Progress, SolveOptions,
-    SolveStats, SolveStatus, SolverError, SolverKind,
+    from_highs_status, highs_profile_note, validate_options, MilpSolution, MilpSolver, Progress,
+    SolveOptions, SolveStats, SolveStatus, SolverError, SolverKind, SolverProfile,
+    HIGHS_PAPER_HEURISTIC_EFFORT, HIGHS_PAPER_OFF,
 };
 use wasm_bindgen::prelude::*;
 use web_time::Instant;
@@ -158,12 +159,14 @@ impl HighsJs {
             started,
             report: self.report.clone(),
             first_plan: Cell::new(None),
+            last_plan: Cell::new(None),
             first_report: Cell::new(None),
             incumbent: Cell::new(None),
         });
         let run = run_watched(model, &watch)?;
         stats.seconds = started.elapsed().as_secs_f64();
         stats.first_plan_seconds = watch.first_plan.get();
+        stats.last_plan_seconds = watch.last_plan.get();
         // Progress went to `report`, not to the caller's `progress`: the core learns how long
         // the presolve took from here (`solver::solve_checked`'s re-solve guard).
         stats.first_report_seconds = watch.first_report.get();
@@ -244,6 +247,16 @@ fn highs_settings(options: &SolveOptions) -> Result<Object, String> {
     if let Some(nodes) = options.node_limit {
         set(&settings, "mip_max_nodes", &JsValue::from_f64(nodes as f64))?;
     }
+    if options.profile == SolverProfile::Paper {
+        for name in HIGHS_PAPER_OFF {
+            set(&settings, name, &JsValue::FALSE)?;
+        }
+        set(
+            &settings,
+            "mip_heuristic_effort",
+            &JsValue::from_f64(HIGHS_PAPER_HEURISTIC_EFFORT),
+        )?;
+    }
     Ok(settings)
 }
 
@@ -255,6 +268,8 @@ struct Watch {
     report: Rc<dyn Fn(&Progress)>,
     /// When the first plan was found (s since `started`).
     first_plan: Cell<Option<f64>>,
+    /// When the last better plan was found (s since `started`).
+    last_plan: Cell<Option<f64>>,
     /// When HiGHS first called back (s since `started`): the end of its presolve.
     first_report: Cell<Option<f64>>,
     /// The objective of the best plan found so far.
@@ -279,6 +294,7 @@ impl Watch {
             if self.first_plan.get().is_none() {
                 self.first_plan.set(Some(seconds));
             }
+            self.last_plan.set(Some(seconds));
             if let Some(v) = field("objective_function_value").or_else(|| field("mip_primal_bound"))
             {
                 self.incumbent.set(Some(v));
@@ -382,6 +398,10 @@ impl MilpSolver for HighsJs {
 
     fn version(&self) -> String {
         "HiGHS (WebAssembly, npm highs)".to_owned()
+    }
+
+    fn profile_note(&self, profile: SolverProfile) -> String {
+        highs_profile_note(&self.version(), profile)
     }
 
     /// Progress goes to the `report` given at construction: HiGHS calls back from inside its

@@ -9,6 +9,7 @@
 
 mod figures;
 mod merge;
+mod paired;
 mod rows;
 mod spec;
 mod stats;
@@ -26,7 +27,7 @@ use pickmilp::formulation::{Model, ModelOptions};
 use pickmilp::scene::instances::{MAX_INSTANCE_GRIPPERS, STEPS_PER_DELIVERY};
 use pickmilp::scene::rearrangement::Family;
 use pickmilp::scene::tables::{MAX_TABLE_DELIVERIES, MAX_TABLE_GRIPPERS};
-use pickmilp::solver::{SolveOptions, SolverKind, DEFAULT_MIP_REL_GAP};
+use pickmilp::solver::{SolveOptions, SolveStatus, SolverKind, SolverProfile, DEFAULT_MIP_REL_GAP};
 use pickmilp::SolveRequest;
 
 use rows::{Key, ProgressRow, ResultRow, PROGRESS_COLUMNS, RESULT_COLUMNS};
@@ -97,6 +98,11 @@ pub struct BenchArgs {
     /// Backend.
     #[arg(long, value_enum, default_value = "highs")]
     solver: crate::args::SolverArg,
+    /// The backend's own search techniques: its defaults, or the paper's settings (cuts,
+    /// feasibility pump and primal heuristics off where the backend lets one; the summary
+    /// says what stayed on).
+    #[arg(long, value_enum, default_value = "default")]
+    settings: crate::args::ProfileArg,
     /// Threads per solve.
     #[arg(long, default_value_t = 1)]
     threads: usize,
@@ -214,6 +220,8 @@ pub struct Settings {
     pub shards: Option<usize>,
     /// Backend name and version.
     pub solver: String,
+    /// What the backend's settings were (`MilpSolver::profile_note`).
+    pub settings_note: String,
     /// Threads per solve.
     pub threads: usize,
     /// Time limit per solve (s).
@@ -323,12 +331,20 @@ fn solve_job(
         });
     })?;
     let s = &plan.stats;
+    // The tightness of the model as built: its LP relaxation's optimum (not of the fast
+    // mode's cut model, whose bounds are the fast mode's own).
+    let root_lp_bound = if job.constructive_start {
+        None
+    } else {
+        root_lp_bound(&job.scene, job.model, solver)?
+    };
     let row = ResultRow {
         key: job.key.clone(),
         deliveries: job.deliveries,
         status: plan.status.name().to_string(),
         seconds: s.seconds,
         first_plan_seconds: s.first_plan_seconds,
+        last_plan_seconds: s.last_plan_seconds,
         binaries: s.binaries,
         binaries_presolved: s.binaries_presolved,
         constraints: s.constraints,
@@ -336,6 +352,7 @@ fn solve_job(
         nodes: s.nodes,
         lp_iterations: s.lp_iterations,
         mip_gap: s.mip_gap,
+        root_lp_bound,
         objective: plan.objective,
         j_time: plan.j_time,
         j_dist: plan.j_dist,
@@ -346,6 +363,29 @@ fn solve_job(
         time_limit: options.time_limit_secs.unwrap_or(f64::INFINITY),
     };
     Ok((row, progress))
+}
+
+/// The optimum of the LP relaxation of `scene`'s model as built, by `solver` (the same
+/// number for every backend, up to its tolerances); `None` when it did not solve to
+/// optimality.
+fn root_lp_bound(
+    scene: &pickmilp::Scene,
+    model: ModelOptions,
+    solver: SolverKind,
+) -> anyhow::Result<Option<f64>> {
+    let formulation = pickmilp::formulation::build(scene, model)?;
+    let relaxation = formulation.milp.relaxation();
+    let solution = solver.backend()?.solve(
+        &relaxation,
+        &SolveOptions {
+            profile: SolverProfile::Default,
+            ..SolveOptions::default()
+        },
+        &mut |_| {},
+    )?;
+    Ok((solution.status == SolveStatus::Optimal)
+        .then_some(solution.objective)
+        .flatten())
 }
 
 /// Why a bench run stopped.
@@ -429,6 +469,7 @@ fn prepare(args: &BenchArgs) -> anyhow::Result<Prepared> {
         models: models.iter().map(|m| m.name().to_string()).collect(),
         variants: variants.iter().map(|v| v.name().to_string()).collect(),
         solver: solver.name().into(),
+        settings: args.settings.into(),
         threads: args.threads,
         time_limit: args.time_limit,
         mip_gap: args.mip_gap,
@@ -520,6 +561,7 @@ fn execute(out: &Path, record: &RunRecord, solver: SolverKind) -> anyhow::Result
         threads: spec.threads,
         mip_rel_gap: spec.mip_gap,
         report_presolved_size: solver == SolverKind::Highs,
+        profile: spec.settings,
         ..SolveOptions::default()
     };
     if skipped > 0 {
@@ -551,11 +593,18 @@ fn settings_of(
     shards: Option<usize>,
 ) -> anyhow::Result<Settings> {
     let spec = &record.spec;
+    let settings_note = SolverKind::from_name(&spec.solver)
+        .and_then(|kind| kind.backend().ok())
+        .map_or_else(
+            || format!("{}: settings {}", spec.solver, spec.settings.name()),
+            |backend| backend.profile_note(spec.settings),
+        );
     Ok(Settings {
         command,
         machine,
         shards,
         solver: record.solver_version.clone(),
+        settings_note,
         threads: spec.threads,
         time_limit: spec.time_limit,
         mip_gap: spec.mip_gap,

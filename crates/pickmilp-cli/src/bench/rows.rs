@@ -17,6 +17,7 @@ pub const RESULT_COLUMNS: &[&str] = &[
     "status",
     "seconds",
     "first_plan_seconds",
+    "last_plan_seconds",
     "binaries",
     "binaries_presolved",
     "constraints",
@@ -24,6 +25,7 @@ pub const RESULT_COLUMNS: &[&str] = &[
     "nodes",
     "lp_iterations",
     "mip_gap",
+    "root_lp_bound",
     "objective",
     "j_time",
     "j_dist",
@@ -74,6 +76,9 @@ pub struct ResultRow {
     pub seconds: f64,
     /// Seconds to the first feasible plan.
     pub first_plan_seconds: Option<f64>,
+    /// Seconds to the plan the solve returned (its last improvement): the paper's "time to
+    /// find an optimal solution" for an optimal solve.
+    pub last_plan_seconds: Option<f64>,
     /// Binaries as built.
     pub binaries: usize,
     /// Binaries after presolve.
@@ -88,6 +93,10 @@ pub struct ResultRow {
     pub lp_iterations: Option<u64>,
     /// Final relative gap.
     pub mip_gap: Option<f64>,
+    /// The optimum of the model's LP relaxation as built (no cuts, no presolve): the root
+    /// bound the paper's tightness argument is about. Only for the models as built (`fixed`,
+    /// `printed`).
+    pub root_lp_bound: Option<f64>,
     /// Objective.
     pub objective: Option<f64>,
     /// J_time.
@@ -117,7 +126,7 @@ impl ResultRow {
         let mut s = String::new();
         let _ = write!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             k.instance,
             self.deliveries,
             k.steps,
@@ -127,6 +136,7 @@ impl ResultRow {
             self.status,
             self.seconds,
             opt(self.first_plan_seconds),
+            opt(self.last_plan_seconds),
             self.binaries,
             opt(self.binaries_presolved),
             self.constraints,
@@ -134,6 +144,7 @@ impl ResultRow {
             opt(self.nodes),
             opt(self.lp_iterations),
             opt(self.mip_gap),
+            opt(self.root_lp_bound),
             opt(self.objective),
             opt(self.j_time),
             opt(self.j_dist),
@@ -185,6 +196,7 @@ impl ResultRow {
             status: get("status")?.to_string(),
             seconds: num("seconds", get("seconds")?)?,
             first_plan_seconds: opt_num("first_plan_seconds", get("first_plan_seconds")?)?,
+            last_plan_seconds: opt_num("last_plan_seconds", get("last_plan_seconds")?)?,
             binaries: num("binaries", get("binaries")?)?,
             binaries_presolved: opt_num("binaries_presolved", get("binaries_presolved")?)?,
             constraints: num("constraints", get("constraints")?)?,
@@ -192,6 +204,7 @@ impl ResultRow {
             nodes: opt_num("nodes", get("nodes")?)?,
             lp_iterations: opt_num("lp_iterations", get("lp_iterations")?)?,
             mip_gap: opt_num("mip_gap", get("mip_gap")?)?,
+            root_lp_bound: opt_num("root_lp_bound", get("root_lp_bound")?)?,
             objective: opt_num("objective", get("objective")?)?,
             j_time: opt_num("j_time", get("j_time")?)?,
             j_dist: opt_num("j_dist", get("j_dist")?)?,

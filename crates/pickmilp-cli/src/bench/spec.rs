@@ -42,6 +42,9 @@ pub struct RunSpec {
     pub variants: Vec<String>,
     /// Backend name.
     pub solver: String,
+    /// The backend's own techniques: its defaults or the paper's settings (`--settings`).
+    #[serde(default)]
+    pub settings: pickmilp::solver::SolverProfile,
     /// Threads per solve.
     pub threads: usize,
     /// Time limit per solve (s).
@@ -381,6 +384,7 @@ mod tests {
             models: vec!["baseline".into(), "hard".into(), "hard-soft".into()],
             variants: vec!["fixed".into(), "printed".into()],
             solver: "highs".into(),
+            settings: pickmilp::solver::SolverProfile::Default,
             threads: 1,
             time_limit: 300.0,
             mip_gap: 1e-4,

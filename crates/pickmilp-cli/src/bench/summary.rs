@@ -200,6 +200,7 @@ pub fn write_report(
         if group.per_label.contains_key("baseline") {
             versus.extend(write_reductions(&mut md, &group));
         }
+        super::paired::write_paired(&mut md, &group.labs, &group.per_label);
         if settings.table {
             write_anytime_table(&mut md, &group, &by_key);
             write_anytime_figure(&mut md, &fig_dir, &group, &by_key, settings.time_limit)?;
@@ -339,6 +340,7 @@ fn write_settings(md: &mut String, settings: &Settings) {
         "- Solver: {}, {} thread(s) per solve, time limit {} s, relative MIP gap {}",
         settings.solver, settings.threads, settings.time_limit, settings.mip_gap
     );
+    let _ = writeln!(md, "- Settings: {}", settings.settings_note);
     if let Some(family) = settings.family {
         let _ = writeln!(md, "- Instances: seed {}; the rearrangement family `{}` ({} deliveries of 5 cm on the open table, x ∈ [0.1, 0.7], |y| ≤ 0.2 m, at least 2 cm apart, one buffer zone of 8 × 8 cm drawn the same way); the gripper and workspace of the default scene; dt 0.5 s, speed bound (0.40, 0.20, 0.20) m/s, α = 1, at most 2 grasps per delivery", settings.seed, family.name(), family.deliveries());
     } else if settings.table {

@@ -459,6 +459,17 @@ impl Milp {
         counts.into_iter().collect()
     }
 
+    /// The LP relaxation: every binary column continuous in its bounds ([0, 1]), nothing else
+    /// changed. Its optimum is the root bound before any cut or presolve, the measure of a
+    /// formulation's tightness.
+    pub fn relaxation(&self) -> Milp {
+        let mut relaxed = self.clone();
+        for column in &mut relaxed.columns {
+            column.kind = ColumnKind::Continuous;
+        }
+        relaxed
+    }
+
     /// Objective value of `values` (constant included).
     pub fn objective_value(&self, values: &[f64]) -> f64 {
         self.objective_constant

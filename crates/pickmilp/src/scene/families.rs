@@ -267,11 +267,18 @@ fn handover_scene(draw: &mut Draw, seed: u64, index: u64) -> Scene {
     let size = draw.vec3((0.025, 0.04), (0.025, 0.04), (0.02, 0.04));
     let start = resting(draw.range(0.08, 0.2), draw.range(-0.15, 0.15), 0.0, size);
     let target = resting(draw.range(0.6, 0.72), draw.range(-0.15, 0.15), 0.0, size);
+    // A grasp margin above the box (half the time): the gripper then sits that much higher
+    // while it holds it (b^off), so the bridge below leaves room for it too.
+    let margin = if draw.chance(0.5) {
+        DVec3::ZERO
+    } else {
+        DVec3::new(0.0, 0.0, draw.range(0.005, 0.02))
+    };
     let mut obstacles = Vec::new();
     if draw.chance(0.8) {
         // A bridge over the start: the flat gripper with the box under it fits, the narrow
         // one does not (now and then neither does).
-        let gap = size.z + flat.z + draw.range(-0.01, 0.02);
+        let gap = size.z + margin.z + flat.z + draw.range(-0.01, 0.02);
         let bridge = DVec3::new(draw.range(0.08, 0.16), draw.range(0.15, 0.4), 0.02);
         obstacles.push(Obstacle {
             name: "bridge".into(),
@@ -317,11 +324,7 @@ fn handover_scene(draw: &mut Draw, seed: u64, index: u64) -> Scene {
         size,
         start,
         target,
-        margin: if draw.chance(0.5) {
-            DVec3::ZERO
-        } else {
-            DVec3::new(0.0, 0.0, draw.range(0.005, 0.02))
-        },
+        margin,
     }];
     if draw.chance(0.25) {
         let other = DVec3::splat(0.03);

@@ -12,8 +12,9 @@ use std::time::Instant;
 use highs_sys as ffi;
 
 use super::{
-    from_highs_status, validate_options, MilpSolution, MilpSolver, Progress, SolveOptions,
-    SolveStats, SolveStatus, SolverError, SolverKind,
+    from_highs_status, highs_profile_note, validate_options, MilpSolution, MilpSolver, Progress,
+    SolveOptions, SolveStats, SolveStatus, SolverError, SolverKind, SolverProfile,
+    HIGHS_PAPER_HEURISTIC_EFFORT, HIGHS_PAPER_OFF,
 };
 use crate::milp::{ColumnKind, Milp};
 
@@ -140,6 +141,7 @@ impl Instance {
 struct CallbackState<'a> {
     started: Instant,
     first_plan_seconds: Option<f64>,
+    last_plan_seconds: Option<f64>,
     options: &'a SolveOptions,
     progress: &'a mut dyn FnMut(&Progress),
     last_report: f64,
@@ -174,6 +176,7 @@ unsafe extern "C" fn callback(
     };
     if callback_type == ffi::kHighsCallbackMipImprovingSolution as c_int {
         state.first_plan_seconds.get_or_insert(seconds);
+        state.last_plan_seconds = Some(seconds);
         (state.progress)(&report);
         state.last_report = seconds;
     } else if callback_type == ffi::kHighsCallbackMipInterrupt as c_int {
@@ -200,6 +203,10 @@ impl MilpSolver for HighsSolver {
         format!("HiGHS {}", v.to_string_lossy())
     }
 
+    fn profile_note(&self, profile: SolverProfile) -> String {
+        highs_profile_note(&self.version(), profile)
+    }
+
     fn solve(
         &self,
         milp: &Milp,
@@ -224,6 +231,7 @@ impl MilpSolver for HighsSolver {
         let mut state = CallbackState {
             started,
             first_plan_seconds: None,
+            last_plan_seconds: None,
             options,
             progress,
             last_report: 0.0,
@@ -232,6 +240,7 @@ impl MilpSolver for HighsSolver {
         let run_status = highs.run(&mut state);
         stats.seconds = started.elapsed().as_secs_f64();
         stats.first_plan_seconds = state.first_plan_seconds;
+        stats.last_plan_seconds = state.last_plan_seconds;
         if options.report_presolved_size {
             // On a copy, after the timed solve, so that it costs the solve nothing.
             presolved_size(milp, &mut stats);
@@ -289,6 +298,12 @@ impl Instance {
         }
         if let Some(nodes) = options.node_limit {
             self.set_int("mip_max_nodes", i32::try_from(nodes).unwrap_or(i32::MAX));
+        }
+        if options.profile == SolverProfile::Paper {
+            for name in HIGHS_PAPER_OFF {
+                self.set_bool(name, false);
+            }
+            self.set_double("mip_heuristic_effort", HIGHS_PAPER_HEURISTIC_EFFORT);
         }
     }
 
@@ -459,4 +474,46 @@ pub fn solve_model_file(
         .has_solution()
         .then(|| unsafe { ffi::Highs_getObjectiveValue(highs.0) });
     Ok((status, objective))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::formulation::{self, Model, ModelOptions};
+    use crate::scene::presets::preset;
+
+    #[test]
+    fn the_paper_profile_changes_highss_search_and_says_what_stayed_on() {
+        let scene = preset("two-deliveries-wall")
+            .expect("bundled")
+            .expect("valid");
+        let milp = formulation::build(
+            &scene,
+            ModelOptions {
+                model: Model::Hard,
+                ..ModelOptions::default()
+            },
+        )
+        .expect("builds")
+        .milp;
+        // The same model, node limit and seed: only the profile differs, so the search must.
+        let run = |profile| {
+            let options = SolveOptions {
+                profile,
+                node_limit: Some(5),
+                ..SolveOptions::default()
+            };
+            HighsSolver
+                .solve(&milp, &options, &mut |_| {})
+                .expect("runs")
+        };
+        let (default, paper) = (run(SolverProfile::Default), run(SolverProfile::Paper));
+        assert_ne!(
+            default.stats.lp_iterations, paper.stats.lp_iterations,
+            "cuts at the nodes and the heuristics off must change the LP work"
+        );
+        let note = HighsSolver.profile_note(SolverProfile::Paper);
+        assert!(note.contains("mip_allow_cut_separation_at_nodes"));
+        assert!(note.contains("separation rounds at the root"));
+    }
 }

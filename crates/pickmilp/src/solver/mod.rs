@@ -4,6 +4,8 @@
 //! solve concluded) separate from a [`SolverError`] (the backend itself failed), and stats
 //! in which a figure a backend cannot report is `None`, never a made-up 0.
 
+#[cfg(feature = "cbc")]
+mod cbc;
 #[cfg(feature = "highs")]
 mod highs;
 mod microlp;
@@ -15,6 +17,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::milp::Milp;
 
+#[cfg(feature = "cbc")]
+pub use self::cbc::CbcSolver;
 #[cfg(feature = "highs")]
 pub use self::highs::{solve_model_file, HighsSolver};
 pub use self::microlp::MicrolpSolver;
@@ -36,6 +40,9 @@ pub enum SolverKind {
     /// [`crate::pipeline::solve_with`].
     #[serde(rename = "highs-wasm")]
     HighsWasm,
+    /// CBC (COIN-OR Branch and Cut, native builds with the `cbc` feature): the second open
+    /// solver of the paper's evaluation, whose cuts and heuristics really turn off.
+    Cbc,
 }
 
 impl SolverKind {
@@ -45,6 +52,7 @@ impl SolverKind {
             SolverKind::Highs => "highs",
             SolverKind::Microlp => "microlp",
             SolverKind::HighsWasm => "highs-wasm",
+            SolverKind::Cbc => "cbc",
         }
     }
 
@@ -54,6 +62,7 @@ impl SolverKind {
             SolverKind::Highs,
             SolverKind::Microlp,
             SolverKind::HighsWasm,
+            SolverKind::Cbc,
         ]
         .into_iter()
         .find(|s| s.name() == name)
@@ -66,6 +75,7 @@ impl SolverKind {
             SolverKind::Highs => cfg!(feature = "highs"),
             SolverKind::Microlp => true,
             SolverKind::HighsWasm => false,
+            SolverKind::Cbc => cfg!(feature = "cbc"),
         }
     }
 
@@ -87,6 +97,10 @@ impl SolverKind {
             SolverKind::Highs => Err(SolverError::Unavailable("highs")),
             SolverKind::Microlp => Ok(Box::new(MicrolpSolver)),
             SolverKind::HighsWasm => Err(SolverError::Unavailable("highs-wasm")),
+            #[cfg(feature = "cbc")]
+            SolverKind::Cbc => Ok(Box::new(CbcSolver)),
+            #[cfg(not(feature = "cbc"))]
+            SolverKind::Cbc => Err(SolverError::Unavailable("cbc")),
         }
     }
 }
@@ -131,6 +145,68 @@ impl SolveStatus {
     }
 }
 
+/// Which of a backend's own search techniques run: its defaults, or the paper's settings.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SolverProfile {
+    /// The backend's defaults (with [`SolveOptions`]'s own switches).
+    #[default]
+    Default,
+    /// The paper's settings (Sec. V: Gurobi's defaults, "but cut generation and feasibility
+    /// pump disabled"), with the primal heuristics off too, as far as each backend lets one
+    /// turn them off. [`MilpSolver::profile_note`] says what stayed on.
+    Paper,
+}
+
+impl SolverProfile {
+    /// Name on the command line and in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            SolverProfile::Default => "default",
+            SolverProfile::Paper => "paper",
+        }
+    }
+
+    /// Parses [`SolverProfile::name`].
+    pub fn from_name(name: &str) -> Option<SolverProfile> {
+        [SolverProfile::Default, SolverProfile::Paper]
+            .into_iter()
+            .find(|p| p.name() == name)
+    }
+}
+
+/// HiGHS's switches that [`SolverProfile::Paper`] turns off (the same names natively and in
+/// highs-js): cut separation at the nodes and every primal heuristic that has a switch.
+pub const HIGHS_PAPER_OFF: &[&str] = &[
+    "mip_allow_cut_separation_at_nodes",
+    "mip_heuristic_run_feasibility_jump",
+    "mip_heuristic_run_rins",
+    "mip_heuristic_run_rens",
+    "mip_heuristic_run_root_reduced_cost",
+    "mip_heuristic_run_zi_round",
+    "mip_heuristic_run_shifting",
+];
+
+/// HiGHS's `mip_heuristic_effort` under [`SolverProfile::Paper`]: no share of the search for
+/// the heuristics.
+pub const HIGHS_PAPER_HEURISTIC_EFFORT: f64 = 0.0;
+
+/// What stays on in HiGHS (1.16) under [`SolverProfile::Paper`], read from its source: it has
+/// no switch for these.
+pub const HIGHS_PAPER_STAYS_ON: &str = "the separation rounds at the root (HiGHS has no switch for them; no patch is carried), the randomized rounding at the root and in the tree and the central rounding at the root (no switch), presolve, probing, symmetry detection, conflict analysis, reduced-cost fixing and restarts (none of them is a cut or a heuristic; the paper left presolve on too)";
+
+/// [`MilpSolver::profile_note`] of either HiGHS build (native or WebAssembly), `version`
+/// naming which.
+pub fn highs_profile_note(version: &str, profile: SolverProfile) -> String {
+    match profile {
+        SolverProfile::Default => format!("{version}: its defaults"),
+        SolverProfile::Paper => format!(
+            "{version}, the paper's settings: off {}, mip_heuristic_effort = {HIGHS_PAPER_HEURISTIC_EFFORT}; still on: {HIGHS_PAPER_STAYS_ON}",
+            HIGHS_PAPER_OFF.join(", ")
+        ),
+    }
+}
+
 /// Settings of one solve.
 #[derive(Clone, Debug)]
 pub struct SolveOptions {
@@ -166,6 +242,8 @@ pub struct SolveOptions {
     /// subproblem of a decomposition that already has an incumbent; backends that cannot use
     /// it ignore it (they are only slower).
     pub objective_cutoff: Option<f64>,
+    /// The backend's own techniques: its defaults or the paper's settings.
+    pub profile: SolverProfile,
 }
 
 impl Default for SolveOptions {
@@ -182,6 +260,7 @@ impl Default for SolveOptions {
             sub_mip_heuristics: true,
             restarts: true,
             objective_cutoff: None,
+            profile: SolverProfile::Default,
         }
     }
 }
@@ -245,6 +324,11 @@ pub struct SolveStats {
     pub seconds: f64,
     /// Seconds until the first feasible solution.
     pub first_plan_seconds: Option<f64>,
+    /// Seconds until the backend found the solution it returned (its last improvement): the
+    /// paper's "time to find an optimal solution" when the solve ends optimal, beside
+    /// `seconds`, the time to prove it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub last_plan_seconds: Option<f64>,
     /// Branch-and-bound nodes.
     pub nodes: Option<u64>,
     /// Simplex iterations over the whole solve.
@@ -346,6 +430,18 @@ pub trait MilpSolver {
         options: &SolveOptions,
         progress: &mut dyn FnMut(&Progress),
     ) -> Result<MilpSolution, SolverError>;
+
+    /// What `profile` sets in this backend, and what stays on that it cannot turn off: the
+    /// words a report prints beside its figures.
+    fn profile_note(&self, profile: SolverProfile) -> String {
+        match profile {
+            SolverProfile::Default => format!("{}: its defaults", self.version()),
+            SolverProfile::Paper => format!(
+                "{}: no switches for the paper's settings; it ran its defaults",
+                self.version()
+            ),
+        }
+    }
 }
 
 /// HiGHS's model status codes, the same in the native library and in its WebAssembly build
