@@ -160,6 +160,7 @@ impl HighsJs {
             report: self.report.clone(),
             first_plan: Cell::new(None),
             last_plan: Cell::new(None),
+            last_plan_nodes: Cell::new(None),
             first_report: Cell::new(None),
             incumbent: Cell::new(None),
         });
@@ -167,6 +168,7 @@ impl HighsJs {
         stats.seconds = started.elapsed().as_secs_f64();
         stats.first_plan_seconds = watch.first_plan.get();
         stats.last_plan_seconds = watch.last_plan.get();
+        stats.last_plan_nodes = watch.last_plan_nodes.get();
         // Progress went to `report`, not to the caller's `progress`: the core learns how long
         // the presolve took from here (`solver::solve_checked`'s re-solve guard).
         stats.first_report_seconds = watch.first_report.get();
@@ -270,6 +272,8 @@ struct Watch {
     first_plan: Cell<Option<f64>>,
     /// When the last better plan was found (s since `started`).
     last_plan: Cell<Option<f64>>,
+    /// The node count when it was found.
+    last_plan_nodes: Cell<Option<u64>>,
     /// When HiGHS first called back (s since `started`): the end of its presolve.
     first_report: Cell<Option<f64>>,
     /// The objective of the best plan found so far.
@@ -290,20 +294,21 @@ impl Watch {
         if self.first_report.get().is_none() {
             self.first_report.set(Some(seconds));
         }
+        let nodes = Reflect::get(&data, &JsValue::from_str("mip_node_count"))
+            .ok()
+            .and_then(|v| as_u64(&v));
         if improving {
             if self.first_plan.get().is_none() {
                 self.first_plan.set(Some(seconds));
             }
             self.last_plan.set(Some(seconds));
+            self.last_plan_nodes.set(nodes);
             if let Some(v) = field("objective_function_value").or_else(|| field("mip_primal_bound"))
             {
                 self.incumbent.set(Some(v));
             }
         }
         // `report` thins the reports out (the worker's interval).
-        let nodes = Reflect::get(&data, &JsValue::from_str("mip_node_count"))
-            .ok()
-            .and_then(|v| as_u64(&v));
         let primal = field("mip_primal_bound")
             .filter(|v| v.abs() < 1e30)
             .or(self.incumbent.get());

@@ -345,6 +345,7 @@ fn solve_job(
         seconds: s.seconds,
         first_plan_seconds: s.first_plan_seconds,
         last_plan_seconds: s.last_plan_seconds,
+        last_plan_nodes: s.last_plan_nodes,
         binaries: s.binaries,
         binaries_presolved: s.binaries_presolved,
         constraints: s.constraints,

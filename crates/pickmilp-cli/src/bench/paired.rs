@@ -89,12 +89,14 @@ pub fn write_paired(
         let base = base_of(v);
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} |",
             label(m, v),
             Ratios::of(rows, base, |r| Some(r.seconds)).cell(),
             Ratios::of(rows, base, |r| r.last_plan_seconds).cell(),
             Ratios::of(rows, base, |r| r.lp_iterations.map(|x| x as f64)).cell(),
             Ratios::of(rows, base, |r| r.nodes.map(|x| x as f64)).cell(),
+            // Plans found at the root (0 nodes) have no ratio: counted as 1 node.
+            Ratios::of(rows, base, |r| r.last_plan_nodes.map(|n| n.max(1) as f64)).cell(),
         );
     }
     let with_bound: Vec<&(String, String)> = labs
@@ -159,6 +161,7 @@ mod tests {
             seconds,
             first_plan_seconds: None,
             last_plan_seconds: Some(seconds / 2.0),
+            last_plan_nodes: Some(3),
             binaries: 0,
             binaries_presolved: None,
             constraints: 0,

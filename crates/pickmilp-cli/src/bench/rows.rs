@@ -18,6 +18,7 @@ pub const RESULT_COLUMNS: &[&str] = &[
     "seconds",
     "first_plan_seconds",
     "last_plan_seconds",
+    "last_plan_nodes",
     "binaries",
     "binaries_presolved",
     "constraints",
@@ -79,6 +80,8 @@ pub struct ResultRow {
     /// Seconds to the plan the solve returned (its last improvement): the paper's "time to
     /// find an optimal solution" for an optimal solve.
     pub last_plan_seconds: Option<f64>,
+    /// B&B nodes explored when that plan was found.
+    pub last_plan_nodes: Option<u64>,
     /// Binaries as built.
     pub binaries: usize,
     /// Binaries after presolve.
@@ -126,7 +129,7 @@ impl ResultRow {
         let mut s = String::new();
         let _ = write!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             k.instance,
             self.deliveries,
             k.steps,
@@ -137,6 +140,7 @@ impl ResultRow {
             self.seconds,
             opt(self.first_plan_seconds),
             opt(self.last_plan_seconds),
+            opt(self.last_plan_nodes),
             self.binaries,
             opt(self.binaries_presolved),
             self.constraints,
@@ -197,6 +201,7 @@ impl ResultRow {
             seconds: num("seconds", get("seconds")?)?,
             first_plan_seconds: opt_num("first_plan_seconds", get("first_plan_seconds")?)?,
             last_plan_seconds: opt_num("last_plan_seconds", get("last_plan_seconds")?)?,
+            last_plan_nodes: opt_num("last_plan_nodes", get("last_plan_nodes")?)?,
             binaries: num("binaries", get("binaries")?)?,
             binaries_presolved: opt_num("binaries_presolved", get("binaries_presolved")?)?,
             constraints: num("constraints", get("constraints")?)?,

@@ -62,12 +62,24 @@ const NO_SOLUTION_OBJECTIVE: f64 = 1e49;
 /// some messages; the callback gets the double itself.
 const SAME_OBJECTIVE_REL: f64 = 1e-9;
 
+/// One incumbent as CBC announced it.
+#[derive(Clone, Copy, Debug)]
+struct Incumbent {
+    /// Its objective, without our constant.
+    objective: f64,
+    /// When (s since the solve started).
+    seconds: f64,
+    /// Nodes explored by then.
+    nodes: Option<u64>,
+}
+
 /// What the message callback learns; lives on the solving thread's stack while `Cbc_solve`
 /// runs, reached through [`STATE`].
 struct CallbackState<'a> {
     started: Instant,
-    /// Objective (without our constant) and time of each incumbent, in order.
-    incumbents: Vec<(f64, f64)>,
+    /// Each incumbent in order: its objective (without our constant), when (s) and at how
+    /// many nodes.
+    incumbents: Vec<Incumbent>,
     progress: &'a mut dyn FnMut(&Progress),
     objective_constant: f64,
 }
@@ -109,12 +121,18 @@ unsafe extern "C" fn on_message(
     let real = |v: Option<f64>| v.filter(|v| v.is_finite() && *v < NO_SOLUTION_OBJECTIVE);
     if MESSAGES_NEW_INCUMBENT.contains(&msgno) {
         if let Some(objective) = real(double(0)) {
-            state.incumbents.push((objective, seconds));
+            // ints: (iterations, nodes).
+            let nodes = int(1).and_then(|n| u64::try_from(n).ok());
+            state.incumbents.push(Incumbent {
+                objective,
+                seconds,
+                nodes,
+            });
             (state.progress)(&Progress {
                 seconds,
                 primal_bound: Some(objective + state.objective_constant),
                 dual_bound: None,
-                nodes: int(1).and_then(|n| u64::try_from(n).ok()),
+                nodes,
             });
         }
     } else if msgno == MESSAGE_STATUS {
@@ -388,7 +406,7 @@ impl MilpSolver for CbcSolver {
 fn answer(
     model: &Model,
     milp: &Milp,
-    incumbents: &[(f64, f64)],
+    incumbents: &[Incumbent],
     mut stats: SolveStats,
 ) -> MilpSolution {
     let m = model.0;
@@ -419,19 +437,17 @@ fn answer(
     };
     stats.nodes = u64::try_from(nodes).ok();
     stats.lp_iterations = u64::try_from(iterations).ok();
-    stats.first_plan_seconds = incumbents.first().map(|&(_, t)| t);
+    stats.first_plan_seconds = incumbents.first().map(|i| i.seconds);
     let has_solution = values.is_some() && raw_objective < NO_SOLUTION_OBJECTIVE;
     if has_solution {
         // The time of the last incumbent message of the returned plan's objective; none when
         // CBC found it without saying so (a MIP start, or a heuristic whose messages go to
         // its own handler).
-        stats.last_plan_seconds = incumbents
-            .iter()
-            .rev()
-            .find(|(o, _)| {
-                (o - raw_objective).abs() <= SAME_OBJECTIVE_REL * (1.0 + raw_objective.abs())
-            })
-            .map(|&(_, t)| t);
+        let found = incumbents.iter().rev().find(|i| {
+            (i.objective - raw_objective).abs() <= SAME_OBJECTIVE_REL * (1.0 + raw_objective.abs())
+        });
+        stats.last_plan_seconds = found.map(|i| i.seconds);
+        stats.last_plan_nodes = found.and_then(|i| i.nodes);
         let objective = raw_objective + milp.objective_constant;
         let bound = raw_bound + milp.objective_constant;
         stats.mip_gap = (raw_bound.is_finite() && raw_bound.abs() < NO_SOLUTION_OBJECTIVE)

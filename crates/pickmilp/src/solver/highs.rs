@@ -142,6 +142,7 @@ struct CallbackState<'a> {
     started: Instant,
     first_plan_seconds: Option<f64>,
     last_plan_seconds: Option<f64>,
+    last_plan_nodes: Option<u64>,
     options: &'a SolveOptions,
     progress: &'a mut dyn FnMut(&Progress),
     last_report: f64,
@@ -177,6 +178,7 @@ unsafe extern "C" fn callback(
     if callback_type == ffi::kHighsCallbackMipImprovingSolution as c_int {
         state.first_plan_seconds.get_or_insert(seconds);
         state.last_plan_seconds = Some(seconds);
+        state.last_plan_nodes = report.nodes;
         (state.progress)(&report);
         state.last_report = seconds;
     } else if callback_type == ffi::kHighsCallbackMipInterrupt as c_int {
@@ -232,6 +234,7 @@ impl MilpSolver for HighsSolver {
             started,
             first_plan_seconds: None,
             last_plan_seconds: None,
+            last_plan_nodes: None,
             options,
             progress,
             last_report: 0.0,
@@ -241,6 +244,7 @@ impl MilpSolver for HighsSolver {
         stats.seconds = started.elapsed().as_secs_f64();
         stats.first_plan_seconds = state.first_plan_seconds;
         stats.last_plan_seconds = state.last_plan_seconds;
+        stats.last_plan_nodes = state.last_plan_nodes;
         if options.report_presolved_size {
             // On a copy, after the timed solve, so that it costs the solve nothing.
             presolved_size(milp, &mut stats);

@@ -329,6 +329,10 @@ pub struct SolveStats {
     /// `seconds`, the time to prove it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub last_plan_seconds: Option<f64>,
+    /// Branch-and-bound nodes the backend had explored when it found that plan: how deep the
+    /// search had to go for it (the paper's "integer solutions at shallower nodes").
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub last_plan_nodes: Option<u64>,
     /// Branch-and-bound nodes.
     pub nodes: Option<u64>,
     /// Simplex iterations over the whole solve.
