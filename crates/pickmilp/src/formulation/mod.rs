@@ -277,10 +277,16 @@ fn centre_range(scene: &Scene, half: DVec3) -> (DVec3, DVec3) {
 
 /// A rough upper bound on the column count, computed before anything is allocated.
 pub fn estimated_columns(scene: &Scene) -> usize {
+    estimated_columns_over(scene, scene.steps())
+}
+
+/// [`estimated_columns`] of the model built over t = 0..=`steps` only
+/// ([`ModelOptions::horizon`]).
+pub fn estimated_columns_over(scene: &Scene, steps: usize) -> usize {
     let n_ee = scene.end_effectors.len();
     let n_dlv = scene.deliveries.len();
     let n_obs = scene.obstacles.len();
-    let steps = scene.steps() + 1;
+    let steps = steps + 1;
     let pairs = n_ee * (n_obs + n_dlv)
         + n_dlv * (n_obs + n_dlv.saturating_sub(1))
         + n_ee * n_ee.saturating_sub(1) / 2;
@@ -297,7 +303,10 @@ pub fn estimated_columns(scene: &Scene) -> usize {
 /// Builds the MILP of `options.model` for a validated scene.
 pub fn build(scene: &Scene, options: ModelOptions) -> Result<Formulation, SceneError> {
     scene.validate()?;
-    let estimate = estimated_columns(scene);
+    let steps = options
+        .horizon
+        .map_or(scene.steps(), |h| h.clamp(1, scene.steps()));
+    let estimate = estimated_columns_over(scene, steps);
     if estimate > MAX_MILP_COLUMNS {
         return Err(SceneError {
             kind: SceneErrorKind::TooLarge,
@@ -307,9 +316,6 @@ pub fn build(scene: &Scene, options: ModelOptions) -> Result<Formulation, SceneE
             ),
         });
     }
-    let steps = options
-        .horizon
-        .map_or(scene.steps(), |h| h.clamp(1, scene.steps()));
     let mut b = Builder {
         scene,
         options,

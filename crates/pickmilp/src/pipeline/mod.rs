@@ -148,7 +148,10 @@ pub fn solve_observed(
 ) -> Result<Plan, PlanError> {
     // The time limit is the caller's budget for the whole call: the bounds, the start and the
     // checks before the solve spend it too, and the solver gets what is left.
-    if request.constructive_start && !request.model.is_printed_hard() && rolling::needed(scene) {
+    if request.constructive_start
+        && !request.model.is_printed_hard()
+        && rolling::needed(scene, request.model.horizon)
+    {
         // Too large for the whole-scene model: planned window by window, never refused.
         scene.validate()?;
         return rolling::solve(scene, request, backend, progress, incumbent);

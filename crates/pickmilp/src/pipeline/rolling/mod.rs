@@ -65,11 +65,26 @@ pub const WHOLE_MODEL_MAX_COLUMNS: usize = 150_000;
 /// start of the whole model: below, the constructive starts of [`crate::start`] cover it.
 pub const FIRST_PLAN_FROM_DELIVERIES: usize = 6;
 
-/// Whether `scene` goes to this planner: its whole model is past [`WHOLE_MODEL_MAX_COLUMNS`]
-/// (and, past [`MAX_MILP_COLUMNS`], could not be built at all).
-pub fn needed(scene: &Scene) -> bool {
-    formulation::estimated_columns(scene) > WHOLE_MODEL_MAX_COLUMNS.min(MAX_MILP_COLUMNS)
+/// Whether `scene` goes to this planner: its whole model (over `horizon` steps when given, else
+/// the scene's) is past [`WHOLE_MODEL_MAX_COLUMNS`] (and, past [`MAX_MILP_COLUMNS`], could not be
+/// built at all).
+pub fn needed(scene: &Scene, horizon: Option<usize>) -> bool {
+    let steps = horizon.map_or(scene.steps(), |h| h.min(scene.steps()));
+    formulation::estimated_columns_over(scene, steps)
+        > WHOLE_MODEL_MAX_COLUMNS.min(MAX_MILP_COLUMNS)
 }
+
+/// The largest whole model (estimated columns over the plan's completion) that the planner
+/// solves once its first plan cuts the horizon ([`Planner::whole_model`]): three grippers with
+/// six deliveries over their 20 steps are about 40 000 columns and close in seconds, while one
+/// gripper with eight deliveries over its 60 steps (about 85 000) spends most of a 30 s limit
+/// in HiGHS's presolve, which the windows use better.
+pub const WHOLE_AT_COMPLETION_MAX_COLUMNS: usize = 60_000;
+
+/// The most seconds the whole model over the plan's completion gets ([`Planner::whole_model`]),
+/// and its share of a time limit: the windows need the rest.
+const WHOLE_MODEL_SECS: f64 = 30.0;
+const WHOLE_MODEL_SHARE: f64 = 0.5;
 
 /// This planner's first plan of `scene` (verified, its states t = 0..=N), or `None`: a start the
 /// fast mode tries on a whole model.
@@ -362,14 +377,95 @@ impl Planner<'_> {
         });
     }
 
+    /// The whole scene's MILP over the best plan's completion step, where that model is small
+    /// ([`WHOLE_AT_COMPLETION_MAX_COLUMNS`]) and cutting the horizon there is exact (every
+    /// model but Hard+Soft, [`ModelOptions::horizon_cut_is_exact`]): it finds what no window
+    /// holds (grippers working at once across the windows' boundaries) and can prove a plan
+    /// optimal. Its answer is verified here like a window's. Whether the plan is now proven
+    /// optimal (nothing is left to repair).
+    fn whole_model(
+        &mut self,
+        progress: &mut dyn FnMut(&Progress),
+        incumbent: &mut dyn FnMut(Plan),
+    ) -> bool {
+        if !self.request.model.horizon_cut_is_exact() || self.stopped() {
+            return false;
+        }
+        let Some((best, _)) = &self.best else {
+            return false;
+        };
+        let Some(completion) = best.completion_step else {
+            return false;
+        };
+        if formulation::estimated_columns_over(self.scene, completion)
+            > WHOLE_AT_COMPLETION_MAX_COLUMNS
+        {
+            return false;
+        }
+        let mut request = self.request.clone();
+        request.model.horizon = Some(completion);
+        request.known_plan = Some(best.steps.clone());
+        // The checks before the solve ran already.
+        request.checks_before = false;
+        request.options.time_limit_secs = Some(self.budget.left().map_or(WHOLE_MODEL_SECS, |l| {
+            (l * WHOLE_MODEL_SHARE).min(WHOLE_MODEL_SECS)
+        }));
+        let started = self.budget.elapsed();
+        let (best_objective, bound) = (
+            self.best.as_ref().map_or(f64::INFINITY, |b| b.1),
+            self.bound,
+        );
+        // Its reports in the whole solve's terms: only incumbents better than the plan in hand,
+        // and its bound where it is higher (a bound of the cut model is one of the scene's).
+        let mut report = |p: &Progress| {
+            progress(&Progress {
+                seconds: started + p.seconds,
+                primal_bound: p.primal_bound.filter(|&v| v < best_objective),
+                dual_bound: Some(p.dual_bound.map_or(bound, |d| d.max(bound))),
+                nodes: p.nodes,
+            })
+        };
+        let Ok(whole) =
+            super::solve_observed(self.scene, &request, self.backend, &mut report, &mut |_| {})
+        else {
+            return false;
+        };
+        // A proof of the whole model at the cut horizon is one for the scene (the cut is exact):
+        // its optimum bounds every plan, less its gap.
+        if whole.status == SolveStatus::Optimal {
+            if let Some(objective) = whole.objective {
+                let gap = whole
+                    .stats
+                    .mip_gap
+                    .unwrap_or(self.request.options.mip_rel_gap);
+                self.bound = self.bound.max(objective - gap * objective.abs());
+            }
+        }
+        let proven = whole.status == SolveStatus::Optimal;
+        if let Some(plan) = self.finish(whole.steps) {
+            self.offer(plan, progress, incumbent);
+        }
+        // The best so far (the whole model's or the windows'), described against the bound it
+        // may have gained.
+        if let Some((best, objective)) = &self.best {
+            let (mut best, objective) = (best.clone(), *objective);
+            self.describe(&mut best, objective);
+            self.best = Some((best, objective));
+        }
+        proven
+    }
+
     /// Repairs windows of the best plan while time is left: each window size sweeps the plan
     /// from its start; a sweep that finds nothing better moves to larger windows.
     fn improve(&mut self, progress: &mut dyn FnMut(&Progress), incumbent: &mut dyn FnMut(Plan)) {
         let grippers = self.scene.end_effectors.len();
         // A round: every window size from one delivery (with several grippers such a window may
         // give its delivery to another: three grippers, six deliveries, 27 % → 24 % from the
-        // bound), each swept until it finds nothing. When a whole round finds nothing, the
-        // windows get twice the time, while there is time.
+        // bound), each swept until it finds nothing; once the windows of one delivery per
+        // gripper find nothing, the whole model over the plan's completion is tried once (where
+        // it is small). When a whole round finds nothing, the windows get twice the time, while
+        // there is time.
+        let mut whole_tried = false;
         while self.window_secs <= MAX_WINDOW_SECS {
             let mut size = 1;
             while size <= MAX_WINDOW_PER_GRIPPER * grippers {
@@ -377,6 +473,13 @@ impl Planner<'_> {
                     None => return,
                     Some(true) => {}
                     Some(false) => size += 1,
+                }
+                // Once windows of one delivery per gripper find nothing, the whole model.
+                if size > grippers && !whole_tried {
+                    whole_tried = true;
+                    if self.whole_model(progress, incumbent) {
+                        return;
+                    }
                 }
             }
             self.window_secs *= 2.0;
@@ -547,7 +650,10 @@ mod tests {
     #[test]
     fn a_table_of_thirty_gets_a_verified_plan_at_once_and_cancel_keeps_it() {
         let scene = tables::generate(30, 1, 5).expect("a table");
-        assert!(needed(&scene), "thirty deliveries are past the whole model");
+        assert!(
+            needed(&scene, None),
+            "thirty deliveries are past the whole model"
+        );
         let (seen, plan) = solve_until(&scene, 1);
         assert_eq!(seen.len(), 1);
         assert!(plan.verified && verify(&scene, &plan).is_valid());
@@ -568,7 +674,7 @@ mod tests {
     #[test]
     fn every_improvement_is_verified_and_better_than_the_one_before() {
         let scene = tables::generate(12, 1, 2).expect("a table");
-        assert!(needed(&scene));
+        assert!(needed(&scene, None));
         let (seen, plan) = solve_until(&scene, 3);
         assert!(seen.len() >= 2, "the windows improve the first plan");
         for pair in seen.windows(2) {
@@ -587,7 +693,7 @@ mod tests {
     #[test]
     fn two_grippers_share_a_large_table() {
         let scene = tables::generate(16, 2, 3).expect("a table");
-        assert!(needed(&scene));
+        assert!(needed(&scene, None));
         let (_, plan) = solve_until(&scene, 1);
         assert!(plan.verified && verify(&scene, &plan).is_valid());
         let busy = (0..2).filter(|&i| {
@@ -607,7 +713,7 @@ mod tests {
         let (a, b) = (scene.deliveries[0].start, scene.deliveries[1].start);
         scene.deliveries[0].target = b;
         scene.deliveries[1].target = a;
-        assert!(needed(&scene));
+        assert!(needed(&scene, None));
         let (_, plan) = solve_until(&scene, 1);
         assert_eq!(plan.status, SolveStatus::Infeasible);
         assert!(!plan.reasons.is_empty());
@@ -647,5 +753,49 @@ mod tests {
                 assert!(x.position.distance(y.position) < 1e-12);
             }
         }
+    }
+
+    #[test]
+    fn the_whole_model_over_the_first_plans_completion_proves_a_small_table_optimal() {
+        // Two deliveries: the model over the windows' plan's completion is small; its optimum,
+        // found from that plan, is the fast mode's optimum of the whole scene, and a proof.
+        let scene = tables::generate(2, 1, 7).expect("a table");
+        let mut request = SolveRequest::fast(Model::Hard);
+        request.solver = SolverKind::Highs;
+        let backend = request.solver.backend().expect("HiGHS");
+        let step_bounds = bounds::step_bounds(&scene, true);
+        let mut planner = Planner {
+            scene: &scene,
+            request: &request,
+            backend: backend.as_ref(),
+            budget: Budget::start(None),
+            bound: lower::objective_lower_bound(&scene, &step_bounds),
+            best: None,
+            window_secs: WINDOW_SECS,
+        };
+        let first = planner
+            .finish(planner.first_plan(&step_bounds).expect("a first plan"))
+            .expect("verified");
+        let first_objective = first.objective.expect("objective");
+        let bound_before = planner.bound;
+        planner.offer(first, &mut |_| {}, &mut |_| {});
+        let mut handed = Vec::new();
+        assert!(
+            planner.whole_model(&mut |_| {}, &mut |p| handed.push(p)),
+            "two deliveries close"
+        );
+        let plan = planner.result();
+        assert!(plan.verified && verify(&scene, &plan).is_valid());
+        assert_eq!(plan.status, SolveStatus::Optimal);
+        let objective = plan.objective.expect("objective");
+        assert!(objective <= first_objective);
+        assert!(plan.stats.objective_bound.expect("bound") >= bound_before);
+        let whole = crate::pipeline::solve(&scene, &request, &mut |_| {}).expect("runs");
+        assert_eq!(whole.status, SolveStatus::Optimal);
+        let reference = whole.objective.expect("objective");
+        assert!(
+            (objective - reference).abs() <= request.options.mip_rel_gap * reference + 1e-9,
+            "{objective} vs the whole scene's {reference}"
+        );
     }
 }
