@@ -172,6 +172,19 @@ fn tiny_run_writes_the_whole_report_and_resumes() {
     assert!(summary.contains("Machine:") && summary.contains("HiGHS"));
     assert!(summary.contains("- Settings: HiGHS") && summary.contains("its defaults"));
     assert!(summary.contains("Paired against the Baseline"), "{summary}");
+    // Every table's rows have as many cells as its header.
+    let mut cells_of_header = None;
+    for line in summary.lines() {
+        if !line.starts_with('|') {
+            cells_of_header = None;
+            continue;
+        }
+        let cells = line.matches('|').count();
+        match cells_of_header {
+            None => cells_of_header = Some(cells),
+            Some(n) => assert_eq!(cells, n, "a row with another number of cells: {line}"),
+        }
+    }
     assert!(
         summary.contains("Tightness of each model as built"),
         "{summary}"

@@ -81,9 +81,9 @@ pub fn write_paired(
     let _ = writeln!(md, "\nPaired against the Baseline of the same variant, on the instances both solved to proven optimality (per-instance ratio: the median, and the geometric mean with its 99 % confidence interval):\n");
     let _ = writeln!(
         md,
-        "| model | time to proof | time to its final plan | LP iterations | nodes |"
+        "| model | time to proof | time to its final plan | LP iterations | nodes | nodes to its final plan |"
     );
-    let _ = writeln!(md, "|---|---|---|---|---|");
+    let _ = writeln!(md, "|---|---|---|---|---|---|");
     for (m, v) in labs.iter().filter(|(m, _)| m != "baseline") {
         let rows = &per_label[&label(m, v)];
         let base = base_of(v);
