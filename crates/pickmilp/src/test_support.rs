@@ -76,3 +76,33 @@ pub(crate) fn verified_plan(scene: &Scene, steps: Vec<crate::plan::PlanStep>) ->
     plan.verified = true;
     plan
 }
+
+/// min x + y subject to x + y ≥ `at_least`, x and y binary: the smallest MILP the backends'
+/// tests need (optimal at 1 for `at_least` 1, infeasible past 2).
+pub(crate) fn two_binaries(at_least: f64) -> crate::milp::Milp {
+    use crate::milp::{ColumnKind, Group, Milp, Sense};
+    let mut milp = Milp::default();
+    let columns: Vec<usize> = ["x", "y"]
+        .into_iter()
+        .map(|name| {
+            milp.add_column(
+                name.into(),
+                0.0,
+                1.0,
+                ColumnKind::Binary,
+                Group::Completion26,
+            )
+        })
+        .collect();
+    for &c in &columns {
+        milp.objective[c] = 1.0;
+    }
+    milp.add_row(
+        "r".into(),
+        Group::Completion26,
+        columns.iter().map(|&c| (c, 1.0)).collect(),
+        Sense::Ge,
+        at_least,
+    );
+    milp
+}

@@ -558,28 +558,7 @@ mod tests {
     #[test]
     fn an_infeasible_model_is_proven_so() {
         // x + y ≥ 3 with x, y binary.
-        let mut milp = Milp::default();
-        let x = milp.add_column(
-            "x".into(),
-            0.0,
-            1.0,
-            ColumnKind::Binary,
-            crate::milp::Group::Completion26,
-        );
-        let y = milp.add_column(
-            "y".into(),
-            0.0,
-            1.0,
-            ColumnKind::Binary,
-            crate::milp::Group::Completion26,
-        );
-        milp.add_row(
-            "r".into(),
-            crate::milp::Group::Completion26,
-            vec![(x, 1.0), (y, 1.0)],
-            crate::milp::Sense::Ge,
-            3.0,
-        );
+        let milp = crate::test_support::two_binaries(3.0);
         let solution = CbcSolver
             .solve(&milp, &SolveOptions::default(), &mut |_| {})
             .expect("runs");

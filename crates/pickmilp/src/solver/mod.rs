@@ -616,7 +616,6 @@ pub fn validate_options(options: &SolveOptions) -> Result<(), SolverError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::milp::{ColumnKind, Group, Sense};
 
     /// A backend that returns the MIP start it is given with a made-up objective, as HiGHS
     /// did on a misvalued start, and solves honestly without one. Its clock says
@@ -679,30 +678,7 @@ mod tests {
     #[test]
     fn a_misvalued_start_is_dropped_and_the_model_solved_again() {
         // min x + y, x + y ≥ 1, x, y binary; the start x = y = 1 is feasible, not optimal.
-        let mut milp = Milp::default();
-        let x = milp.add_column(
-            "x".into(),
-            0.0,
-            1.0,
-            ColumnKind::Binary,
-            Group::Completion26,
-        );
-        let y = milp.add_column(
-            "y".into(),
-            0.0,
-            1.0,
-            ColumnKind::Binary,
-            Group::Completion26,
-        );
-        milp.objective[x] = 1.0;
-        milp.objective[y] = 1.0;
-        milp.add_row(
-            "r".into(),
-            Group::Completion26,
-            vec![(x, 1.0), (y, 1.0)],
-            Sense::Ge,
-            1.0,
-        );
+        let milp = crate::test_support::two_binaries(1.0);
         let options = SolveOptions {
             mip_start: Some(vec![1.0, 1.0]),
             ..SolveOptions::default()
