@@ -76,9 +76,11 @@ pub fn needed(scene: &Scene, horizon: Option<usize>) -> bool {
 
 /// The largest whole model (estimated columns over the plan's completion) that the planner
 /// solves once its first plan cuts the horizon ([`Planner::whole_model`]): three grippers with
-/// six deliveries over their 20 steps are about 40 000 columns and close in seconds, while one
-/// gripper with eight deliveries over its 60 steps (about 85 000) spends most of a 30 s limit
-/// in HiGHS's presolve, which the windows use better.
+/// six deliveries over their 20 steps are about 40 000 columns (one of three such tables
+/// gained 20.0 % → 15.9 % from the bound within 30 s, `docs/speed.md`). One gripper with eight
+/// deliveries over its 60 steps is about 85 000, half the 168 000-column model whose presolve
+/// alone took 33 s, while its windows bring it within 0.1 % of the bound in 10 s: it stays with
+/// the windows.
 pub const WHOLE_AT_COMPLETION_MAX_COLUMNS: usize = 60_000;
 
 /// The most seconds the whole model over the plan's completion gets ([`Planner::whole_model`]),
