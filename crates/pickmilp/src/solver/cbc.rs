@@ -412,8 +412,19 @@ fn answer(
     let m = model.0;
     // SAFETY: valid model after Cbc_solve; the solution array (when not null) has one value
     // per column and lives as long as the model.
+    let continuous = milp.binaries() == 0;
     let (values, optimal, infeasible, time_limit, node_limit, abandoned, unbounded) = unsafe {
-        let best = Cbc_bestSolution(m);
+        // An LP (a relaxation) has no integer solution to keep: its answer is the column
+        // solution, when CBC proved it optimal.
+        let best = if continuous {
+            if ffi::Cbc_isProvenOptimal(m) != 0 {
+                ffi::Cbc_getColSolution(m)
+            } else {
+                std::ptr::null()
+            }
+        } else {
+            Cbc_bestSolution(m)
+        };
         let values = (!best.is_null())
             .then(|| std::slice::from_raw_parts(best, milp.columns.len()).to_vec());
         (
@@ -553,6 +564,25 @@ mod tests {
         );
         let note = CbcSolver.profile_note(SolverProfile::Paper);
         assert!(note.contains("-cuts off") && note.contains("-feasibilityPump off"));
+    }
+
+    #[test]
+    fn an_lp_relaxation_has_the_optimum_of_the_other_backend() {
+        let relaxation = model_of("one-delivery").relaxation();
+        let reference = crate::solver::SolverKind::default_for_build()
+            .backend()
+            .expect("this build's own backend")
+            .solve(&relaxation, &SolveOptions::default(), &mut |_| {})
+            .expect("runs");
+        let cbc = CbcSolver
+            .solve(&relaxation, &SolveOptions::default(), &mut |_| {})
+            .expect("runs");
+        assert_eq!(cbc.status, SolveStatus::Optimal);
+        let (a, b) = (
+            cbc.objective.expect("an LP optimum"),
+            reference.objective.expect("an LP optimum"),
+        );
+        assert!((a - b).abs() <= 1e-7 * (1.0 + b.abs()), "cbc {a} vs {b}");
     }
 
     #[test]
