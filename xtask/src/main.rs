@@ -23,8 +23,7 @@ struct Package {
     program: Option<&'static str>,
 }
 
-/// What building the core and the CLI needs: cmake builds HiGHS, libclang runs bindgen, and
-/// the CLI's CBC backend links Debian's CBC, found through pkg-config.
+/// What building the core needs: cmake builds HiGHS, libclang runs bindgen.
 const BUILD_PACKAGES: &[Package] = &[
     Package {
         name: "cmake",
@@ -34,6 +33,11 @@ const BUILD_PACKAGES: &[Package] = &[
         name: "libclang-dev",
         program: None,
     },
+];
+
+/// What building the CLI needs besides: its CBC backend links Debian's CBC, found through
+/// pkg-config. The web app (`serve`, `dist`) does not.
+const CLI_PACKAGES: &[Package] = &[
     Package {
         name: "pkg-config",
         program: Some("pkg-config"),
@@ -72,7 +76,7 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("test") => test(),
-        Some("setup") => setup(&[BUILD_PACKAGES, WEB_PACKAGES, TEST_PACKAGES]),
+        Some("setup") => setup(&[BUILD_PACKAGES, CLI_PACKAGES, WEB_PACKAGES, TEST_PACKAGES]),
         Some("solve") => solve(&args[1..]),
         Some("serve") => setup(&[BUILD_PACKAGES, WEB_PACKAGES])
             .and_then(|()| web::setup())
@@ -83,7 +87,7 @@ fn main() -> ExitCode {
         Some("layering") => check_layering(),
         Some("fuzz") => fuzz(&args[1..]),
         Some("differential") => differential(&args[1..]),
-        Some("e2e") => setup(&[BUILD_PACKAGES, WEB_PACKAGES, TEST_PACKAGES])
+        Some("e2e") => setup(&[BUILD_PACKAGES, CLI_PACKAGES, WEB_PACKAGES, TEST_PACKAGES])
             .and_then(|()| web::setup())
             .and_then(|()| bundle::build(false, web::E2E_DIST))
             .and_then(|()| web::e2e(web::E2E_DIST, &args[1..])),
@@ -245,7 +249,7 @@ fn check_no_ui_in_core() -> Result {
 /// Installs what is missing, then runs `pickmilp solve` with `args` in release (on the bundled
 /// default scene when no scene is given).
 fn solve(args: &[String]) -> Result {
-    setup(&[BUILD_PACKAGES])?;
+    setup(&[BUILD_PACKAGES, CLI_PACKAGES])?;
     let mut cmd = vec![
         "run",
         "--release",
@@ -285,7 +289,7 @@ fn differential(args: &[String]) -> Result {
             ));
         }
     }
-    setup(&[BUILD_PACKAGES])?;
+    setup(&[BUILD_PACKAGES, CLI_PACKAGES])?;
     let out = format!("target/differential/{family}-seed-{seed}");
     run(
         "cargo",
@@ -381,7 +385,7 @@ fn clippy(args: &[&str]) -> Result {
 }
 
 fn test() -> Result {
-    setup(&[BUILD_PACKAGES, WEB_PACKAGES, TEST_PACKAGES])?;
+    setup(&[BUILD_PACKAGES, CLI_PACKAGES, WEB_PACKAGES, TEST_PACKAGES])?;
     run("cargo", &["fmt", "--all", "--", "--check"])?;
     clippy(&["--workspace", "--all-targets"])?;
     // The core and the app as they are built for the browser.
