@@ -14,7 +14,7 @@ use std::rc::Rc;
 use js_sys::{Float64Array, Function, Int32Array, Object, Reflect};
 use pickmilp::milp::{ColumnKind, Milp};
 use pickmilp::solver::{
-    from_highs_status, highs_profile_note, validate_options, MilpSolution, MilpSolver, Progress,
+    from_highs_status, highs_paper_settings, validate_options, MilpSolution, MilpSolver, Progress,
     SolveOptions, SolveStats, SolveStatus, SolverError, SolverKind, SolverProfile,
     HIGHS_PAPER_HEURISTIC_EFFORT, HIGHS_PAPER_OFF,
 };
@@ -405,8 +405,8 @@ impl MilpSolver for HighsJs {
         "HiGHS (WebAssembly, npm highs)".to_owned()
     }
 
-    fn profile_note(&self, profile: SolverProfile) -> String {
-        highs_profile_note(&self.version(), profile)
+    fn paper_settings(&self) -> Option<String> {
+        Some(highs_paper_settings())
     }
 
     /// Progress goes to the `report` given at construction: HiGHS calls back from inside its

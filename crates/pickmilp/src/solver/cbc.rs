@@ -341,19 +341,9 @@ impl MilpSolver for CbcSolver {
         format!("CBC {}", version.to_string_lossy())
     }
 
-    fn profile_note(&self, profile: SolverProfile) -> String {
-        match profile {
-            SolverProfile::Default => format!("{}: its defaults", self.version()),
-            SolverProfile::Paper => format!(
-                "{}, the paper's settings: {}; still on: {CBC_PAPER_STAYS_ON}",
-                self.version(),
-                CBC_PAPER
-                    .iter()
-                    .map(|(k, v)| format!("-{k} {v}"))
-                    .collect::<Vec<_>>()
-                    .join(" ")
-            ),
-        }
+    fn paper_settings(&self) -> Option<String> {
+        let set: Vec<String> = CBC_PAPER.iter().map(|(k, v)| format!("-{k} {v}")).collect();
+        Some(format!("{}; still on: {CBC_PAPER_STAYS_ON}", set.join(" ")))
     }
 
     fn solve(

@@ -12,7 +12,7 @@ use std::time::Instant;
 use highs_sys as ffi;
 
 use super::{
-    from_highs_status, highs_profile_note, validate_options, MilpSolution, MilpSolver, Progress,
+    from_highs_status, highs_paper_settings, validate_options, MilpSolution, MilpSolver, Progress,
     SolveOptions, SolveStats, SolveStatus, SolverError, SolverKind, SolverProfile,
     HIGHS_PAPER_HEURISTIC_EFFORT, HIGHS_PAPER_OFF,
 };
@@ -205,8 +205,8 @@ impl MilpSolver for HighsSolver {
         format!("HiGHS {}", v.to_string_lossy())
     }
 
-    fn profile_note(&self, profile: SolverProfile) -> String {
-        highs_profile_note(&self.version(), profile)
+    fn paper_settings(&self) -> Option<String> {
+        Some(highs_paper_settings())
     }
 
     fn solve(

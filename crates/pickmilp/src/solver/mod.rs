@@ -195,16 +195,13 @@ pub const HIGHS_PAPER_HEURISTIC_EFFORT: f64 = 0.0;
 /// no switch for these.
 pub const HIGHS_PAPER_STAYS_ON: &str = "the separation rounds at the root (HiGHS has no switch for them; no patch is carried), the randomized rounding at the root and in the tree and the central rounding at the root (no switch), presolve, probing, symmetry detection, conflict analysis, reduced-cost fixing and restarts (none of them is a cut or a heuristic; the paper left presolve on too)";
 
-/// [`MilpSolver::profile_note`] of either HiGHS build (native or WebAssembly), `version`
-/// naming which.
-pub fn highs_profile_note(version: &str, profile: SolverProfile) -> String {
-    match profile {
-        SolverProfile::Default => format!("{version}: its defaults"),
-        SolverProfile::Paper => format!(
-            "{version}, the paper's settings: off {}, mip_heuristic_effort = {HIGHS_PAPER_HEURISTIC_EFFORT}; still on: {HIGHS_PAPER_STAYS_ON}",
-            HIGHS_PAPER_OFF.join(", ")
-        ),
-    }
+/// [`MilpSolver::paper_settings`] of either HiGHS build (native or WebAssembly): what they set
+/// and what stays on.
+pub fn highs_paper_settings() -> String {
+    format!(
+        "off {}, mip_heuristic_effort = {HIGHS_PAPER_HEURISTIC_EFFORT}; still on: {HIGHS_PAPER_STAYS_ON}",
+        HIGHS_PAPER_OFF.join(", ")
+    )
 }
 
 /// Settings of one solve.
@@ -435,12 +432,21 @@ pub trait MilpSolver {
         progress: &mut dyn FnMut(&Progress),
     ) -> Result<MilpSolution, SolverError>;
 
-    /// What `profile` sets in this backend, and what stays on that it cannot turn off: the
-    /// words a report prints beside its figures.
+    /// What [`SolverProfile::Paper`] sets in this backend and what stays on that it cannot turn
+    /// off; `None` for a backend with no such switches (it runs its defaults).
+    fn paper_settings(&self) -> Option<String> {
+        None
+    }
+
+    /// What `profile` sets in this backend, and what stays on: the words a report prints beside
+    /// its figures.
     fn profile_note(&self, profile: SolverProfile) -> String {
-        match profile {
-            SolverProfile::Default => format!("{}: its defaults", self.version()),
-            SolverProfile::Paper => format!(
+        match (profile, self.paper_settings()) {
+            (SolverProfile::Default, _) => format!("{}: its defaults", self.version()),
+            (SolverProfile::Paper, Some(settings)) => {
+                format!("{}, the paper's settings: {settings}", self.version())
+            }
+            (SolverProfile::Paper, None) => format!(
                 "{}: no switches for the paper's settings; it ran its defaults",
                 self.version()
             ),
