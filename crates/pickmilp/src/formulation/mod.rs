@@ -275,6 +275,12 @@ fn centre_range(scene: &Scene, half: DVec3) -> (DVec3, DVec3) {
     (scene.workspace.min + half, scene.workspace.max - half)
 }
 
+/// The steps a model of `scene` over `horizon` builds ([`ModelOptions::horizon`]): the scene's
+/// own, or the shorter horizon (at least one).
+pub fn steps_built(scene: &Scene, horizon: Option<usize>) -> usize {
+    horizon.map_or(scene.steps(), |h| h.clamp(1, scene.steps()))
+}
+
 /// A rough upper bound on the column count, computed before anything is allocated.
 pub fn estimated_columns(scene: &Scene) -> usize {
     estimated_columns_over(scene, scene.steps())
@@ -303,9 +309,7 @@ pub fn estimated_columns_over(scene: &Scene, steps: usize) -> usize {
 /// Builds the MILP of `options.model` for a validated scene.
 pub fn build(scene: &Scene, options: ModelOptions) -> Result<Formulation, SceneError> {
     scene.validate()?;
-    let steps = options
-        .horizon
-        .map_or(scene.steps(), |h| h.clamp(1, scene.steps()));
+    let steps = steps_built(scene, options.horizon);
     let estimate = estimated_columns_over(scene, steps);
     if estimate > MAX_MILP_COLUMNS {
         return Err(SceneError {

@@ -69,8 +69,7 @@ pub const FIRST_PLAN_FROM_DELIVERIES: usize = 6;
 /// the scene's) is past [`WHOLE_MODEL_MAX_COLUMNS`] (and, past [`MAX_MILP_COLUMNS`], could not be
 /// built at all).
 pub fn needed(scene: &Scene, horizon: Option<usize>) -> bool {
-    let steps = horizon.map_or(scene.steps(), |h| h.min(scene.steps()));
-    formulation::estimated_columns_over(scene, steps)
+    formulation::estimated_columns_over(scene, formulation::steps_built(scene, horizon))
         > WHOLE_MODEL_MAX_COLUMNS.min(MAX_MILP_COLUMNS)
 }
 
