@@ -405,10 +405,8 @@ struct Prepared {
 }
 
 fn prepare(args: &BenchArgs) -> anyhow::Result<Prepared> {
-    let solver = SolverKind::from(args.solver);
-    if !solver.is_available() {
-        bail!("--solver: {} is not part of this build", solver.name());
-    }
+    let solver =
+        crate::args::solver_of(Some(args.solver)).map_err(|f| anyhow::anyhow!(f.message))?;
     let Some(out) = args.out.clone() else {
         bail!("--out: the report directory is required");
     };
