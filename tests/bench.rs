@@ -210,10 +210,71 @@ fn tiny_run_writes_the_whole_report_and_resumes() {
     // The main figure: each model's median time against the Baseline (the paper claims
     // nothing for one delivery, so only this run's bars).
     let texts = svg_texts(&out.join("figures/time-vs-paper.svg"));
-    for wanted in ["this run (HiGHS)", "1: hard", "1: hard-soft (printed)"] {
-        assert!(texts.iter().any(|t| t == wanted), "{wanted}: {texts:?}");
+    for wanted in ["this run (HiGHS", "1: hard", "1: hard-soft (printed)"] {
+        assert!(
+            texts.iter().any(|t| t.starts_with(wanted)),
+            "{wanted}: {texts:?}"
+        );
     }
     assert!(summary.contains("figures/time-vs-paper.svg"));
+    // The paired statistics and the tightness figure.
+    assert!(summary.contains(
+        "| model | quantity | median change [99 % CI] | Wilcoxon p | pairs proven | censored |"
+    ));
+    let texts = svg_texts(&out.join("figures/root-gap-d1.svg"));
+    assert!(texts.iter().any(|t| t.contains("root gap")), "{texts:?}");
+    // The command names the program by its path in the repository.
+    assert!(summary.contains("Command: `target/"), "{summary}");
+
+    // `bench report` writes the same report again from the rows.
+    let figures_before = files_in(&out.join("figures"));
+    std::fs::remove_file(out.join("summary.md")).expect("remove");
+    std::fs::remove_dir_all(out.join("figures")).expect("remove");
+    succeeds(&["bench", "report", out.to_str().expect("utf-8")]);
+    assert_eq!(
+        std::fs::read_to_string(out.join("summary.md")).expect("summary"),
+        summary
+    );
+    assert_eq!(files_in(&out.join("figures")), figures_before);
+    // An older run's rows, without the columns added since, are reported too, without the
+    // quantities it did not measure.
+    let older = out_dir("tiny-older");
+    copy_dir(&out, &older);
+    let (header, rows) = csv(&older.join("results.csv"));
+    let keep: Vec<usize> = (0..header.len())
+        .filter(|&i| {
+            !["last_plan_seconds", "last_plan_nodes", "root_lp_bound"].contains(&header[i].as_str())
+        })
+        .collect();
+    let line = |cells: &[String]| {
+        keep.iter()
+            .map(|&i| cells[i].as_str())
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let text: String = std::iter::once(line(&header))
+        .chain(rows.iter().map(|r| line(r)))
+        .map(|l| l + "\n")
+        .collect();
+    std::fs::write(older.join("results.csv"), text).expect("write");
+    succeeds(&["bench", "report", older.to_str().expect("utf-8")]);
+    let older_summary = std::fs::read_to_string(older.join("summary.md")).expect("summary");
+    assert!(
+        older_summary.contains("| time to proof |"),
+        "{older_summary}"
+    );
+    assert!(
+        !older_summary.contains("time to its final plan"),
+        "{older_summary}"
+    );
+    assert!(!older_summary.contains("root-gap-d1"), "{older_summary}");
+    std::fs::remove_dir_all(&older).ok();
+    // A directory that is no run is refused, with its reason.
+    let empty = out_dir("tiny-empty");
+    std::fs::create_dir_all(&empty).expect("mkdir");
+    let refused = pickmilp(&["bench", "report", empty.to_str().expect("utf-8")]);
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("no settings.json"));
 
     // Rerunning the same command solves nothing again.
     let again = bench(

@@ -80,8 +80,17 @@ export interface PickmilpCompareRow {
   label: string;
   status?: string;
   verified?: boolean;
+  /** Binaries of the model as solved (built over t = 0..stepsBuilt). */
   binaries?: number;
   rows?: number;
+  /** Binaries of the model over the scene's whole horizon, as the paper counts them (null past the size the comparison counts). */
+  wholeBinaries?: number | null;
+  /** The steps the solved model was built over: fewer than the scene's where the fast mode cut the horizon. */
+  stepsBuilt?: number | null;
+  /** The optimum of the model's LP relaxation as built over the whole horizon (no cut, no presolve). */
+  rootLpBound?: number | null;
+  /** (optimum − rootLpBound) / optimum for a proven optimum: the formulation's root gap. */
+  rootGap?: number | null;
   binariesPresolved?: number | null;
   nodes?: number | null;
   lpIterations?: number | null;

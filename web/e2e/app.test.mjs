@@ -337,6 +337,13 @@ try {
     }
   }
   check((rows || []).length === 5 && mismatches.length === 0, `the comparison's numbers are the CLI's (${mismatches.join('; ') || 'binaries, rows, verdict, J_time, objective and J_dist of every model'})`);
+  // Tightness: each model's LP relaxation bound is below its proven optimum, and the whole
+  // horizon's binaries are the same for Hard and Hard+Soft and fewer than the Baseline's.
+  const asBuilt = (rows || []).slice(0, 3);
+  check(asBuilt.every((r) => typeof r.rootLpBound === 'number' && (r.status !== 'optimal' || (r.rootLpBound <= r.objective + 1e-6 && r.rootGap >= 0 && r.rootGap < 1))),
+    `compare() gives each model's LP bound and root gap (${asBuilt.map((r) => `${r.label} ${r.rootLpBound}/${r.rootGap}`).join(', ')})`);
+  check(asBuilt.length === 3 && asBuilt[1].wholeBinaries === asBuilt[2].wholeBinaries && asBuilt[1].wholeBinaries < asBuilt[0].wholeBinaries,
+    `the whole horizon's binaries: Hard = Hard+Soft < Baseline (${asBuilt.map((r) => r.wholeBinaries).join(', ')})`);
   await page.screenshot({ path: join(out, 'compare.png') });
 
   // HiGHS in WebAssembly, the browser's default solver, on the default two-delivery scene.
@@ -468,6 +475,7 @@ try {
   // iframe through window.pickmilp, as a teacher's page would.
   await page.goto(`${url}examples/embed.html`);
   await page.waitForFunction(() => document.getElementById('result').textContent.includes('is ready'), null, { timeout: 180_000 });
+  const ownBefore = await page.evaluate(() => localStorage.getItem('app'));
   await page.click('#load');
   await page.waitForFunction(() => {
     const app = document.getElementById('app').contentWindow.pickmilp;
@@ -478,6 +486,42 @@ try {
   const embedded = await page.evaluate(() => document.getElementById('result').textContent);
   check(embedded.startsWith('Plan optimal, verified'), `the embed example loads its scene and solves it (${embedded})`);
   await page.screenshot({ path: join(out, 'embed.png') });
+  // The embedded app keeps a session of its own: the course's scene never overwrites the
+  // user's saved work (the app saves every second).
+  await page.waitForTimeout(2500);
+  const stored = await page.evaluate(() => ({ own: localStorage.getItem('app'), embedded: localStorage.getItem('app:embedded') }));
+  check(stored.embedded !== null && stored.embedded.includes('course: one box over a wall'), 'the embedded app saves under a key of its own');
+  check(stored.own === ownBefore, "the course page leaves the user's saved session alone");
+  await page.goto(url);
+  await page.waitForFunction(() => window.pickmilp !== undefined, null, { timeout: 180_000 });
+  await page.waitForTimeout(300);
+  const back = JSON.parse(await page.evaluate(() => window.pickmilp.scene()));
+  check(back.name !== 'course: one box over a wall', `the app opens the user's own scene after the course page (${back.name})`);
+
+  // examples/lesson.html: the three models on one scene, step by step, as a class clicks
+  // through it.
+  await page.goto(`${url}examples/lesson.html`);
+  await page.waitForFunction(() => document.getElementById('status').textContent.includes('is ready'), null, { timeout: 180_000 });
+  const lessonText = (id) => page.evaluate((i) => document.getElementById(i).textContent, id);
+  const lessonStep = async (button, id, done) => {
+    await page.click(`#${button}`);
+    await page.waitForFunction(([i, d]) => document.getElementById(i).textContent.includes(d)
+      || document.getElementById('status').textContent.includes('failed'), [id, done], { timeout: 240_000 });
+    return lessonText(id);
+  };
+  const loaded = await lessonStep('load', 'status', 'Scene loaded');
+  check(loaded.includes('Scene loaded'), `the lesson loads its scene (${loaded})`);
+  const compared = await lessonStep('compare', 'compared', 'relaxation');
+  check(['Baseline', 'Hard', 'Hard+Soft', 'root gap', 'relaxation'].every((w) => compared.includes(w)),
+    `the lesson's comparison shows each model's size, time, optimum, LP bound and root gap (${compared.slice(0, 400)})`);
+  const refused = await lessonStep('printed', 'rejected', 'REFUSED');
+  check(refused.includes('REFUSED') && refused.includes('collide'), `the lesson shows the printed Hard model's refused plan and why (${refused.slice(0, 200)})`);
+  const inspecting = await page.evaluate(() => document.getElementById('app').contentWindow.pickmilp.rejection());
+  check(inspecting && inspecting.violations.length > 0, 'the app in the lesson holds the rejected plan');
+  await page.screenshot({ path: join(out, 'lesson-rejected.png') });
+  const planned = await lessonStep('fixed', 'planned', 'verified');
+  check(planned.includes('optimal, verified'), `the lesson's last step plans with the project's Hard model (${planned})`);
+  await page.screenshot({ path: join(out, 'lesson.png') });
 
   // After an internal error the app's state is whatever it was at the panic: every call must
   // throw (or reject) saying so, never answer from it, and a waiting solve() must reject. The

@@ -151,6 +151,29 @@ fn clicking_selects_and_dragging_moves_a_delivery_on_the_table() {
 }
 
 #[test]
+fn a_box_dragged_past_the_edge_stops_at_the_workspaces_edge() {
+    let mut h = harness();
+    let before = h.state().scene.deliveries[0].start;
+    let from = on_screen(h.state(), before);
+    // Far out along -y: the pointer leaves the workspace, the box does not.
+    let to = on_screen(h.state(), before + glam::DVec3::new(0.0, -0.6, 0.0));
+    drag(&mut h, from, to);
+    let app = h.state();
+    let d = &app.scene.deliveries[0];
+    assert_eq!(app.scene.validate(), Ok(()), "still inside: {:?}", d.start);
+    assert!(
+        (d.start.y - 0.5 * d.size.y - app.scene.workspace.min.y).abs() < 1e-3,
+        "against the edge: {:?}",
+        d.start
+    );
+    // Whole tenths of a millimetre: printed as the decimals they are.
+    for v in d.start.to_array() {
+        let decimals = format!("{v}").split('.').nth(1).map_or(0, str::len);
+        assert!(decimals <= 4, "{v}");
+    }
+}
+
+#[test]
 fn undo_restores_the_scene_before_a_drag_and_redo_replays_it() {
     let mut h = harness();
     let original = h.state().scene.clone();
@@ -357,6 +380,20 @@ fn a_table_too_large_for_the_whole_model_says_so_in_the_formulation_tab() {
     let mut h = harness();
     h.state_mut().scene = pickmilp::scene::tables::generate(30, 1, 1).expect("a table");
     h.run_steps(3);
+    // Said on the scene at once, before any Solve or tab.
+    assert!(h
+        .query_by_label_contains("Too large for one MILP: the whole model would have about")
+        .is_some());
+    assert!(h
+        .query_by_label_contains("Solve plans it window by window.")
+        .is_some());
+    h.state_mut().settings.fast = false;
+    h.run_steps(2);
+    assert!(h
+        .query_by_label_contains("Solve refuses it without the fast mode")
+        .is_some());
+    h.state_mut().settings.fast = true;
+    h.run_steps(2);
     h.get_by_label("Formulation").click();
     h.run_steps(3);
     assert!(h
@@ -374,7 +411,7 @@ fn a_plan_made_window_by_window_shows_no_model_size_but_its_bound() {
     plan.stats.objective_bound = Some(0.5);
     plan.stats.mip_gap = Some(0.04);
     let mut h = egui_kittest::Harness::new_ui(|ui| {
-        pickmilp_app::ui::solve_ui::plan_summary_ui(ui, &plan, false);
+        pickmilp_app::ui::solve_ui::plan_summary_ui(ui, &plan, false, scene.steps());
     });
     h.run();
     assert_eq!(h.query_all_by_label("– (window by window)").count(), 3);
@@ -576,8 +613,8 @@ fn the_printed_hard_models_rejected_plan_can_be_inspected_but_never_played_or_ex
     );
     assert_eq!(
         h.query_all_by_label_contains("REJECTED PLAN").count(),
-        2,
-        "the banner over the view and over the timeline"
+        1,
+        "the banner over the view, once"
     );
     assert!(h
         .query_by_label_contains(&format!("• t={t}: A and B collide"))
@@ -655,6 +692,22 @@ fn compare_solves_every_model_in_turn_with_the_clis_numbers_and_plays_any_of_the
         binaries(0),
         binaries(1)
     );
+    // Over the whole horizon (the paper's count, the same length for every model) Hard and
+    // Hard+Soft have the same binaries, fewer than the Baseline, each the Formulation tab's.
+    let whole: Vec<Option<usize>> = c.entries.iter().map(|e| e.whole_binaries).collect();
+    assert!(whole[0] > whole[1] && whole[1] == whole[2], "{whole:?}");
+    for e in &c.entries {
+        let built =
+            pickmilp::formulation::build(&c.scene, e.settings.model_options()).expect("builds");
+        assert_eq!(
+            e.whole_binaries,
+            Some(built.milp.binaries()),
+            "{}",
+            e.label()
+        );
+        let plan = e.outcome.clone().expect("solved").expect("the solve ran");
+        assert!(plan.stats.steps_built.is_some_and(|s| s <= c.scene.steps()));
+    }
     assert!(c.entries[3].verified_plan().is_none());
     assert!(h.query_all_by_label("REFUSED").count() >= 1);
     // Every verified plan's paths are drawn; any can be played on the timeline.
@@ -850,6 +903,61 @@ fn app_with_its_plan() -> PickApp {
     });
     assert!(app.current_plan().is_some());
     app
+}
+
+#[test]
+fn a_new_scene_shows_no_result_of_the_old_one_and_the_status_line_follows_the_scene() {
+    let mut h = harness();
+    h.state_mut().settings.solver = SolverKind::Highs;
+    h.get_by_label("Solve").click();
+    h.run_steps(1);
+    wait_for_solve(&mut h, 300, "the solve ends within its limit");
+    h.state_mut().playback.playing = false;
+    h.run_steps(2);
+    assert!(h.query_by_label_contains("solved: optimal plan").is_some());
+    // An edit: the plan is stale, and the status line says so instead of "solved".
+    h.state_mut().scene.deliveries[0].start.y += 0.01;
+    h.run_steps(2);
+    assert!(h.query_by_label_contains("solved: optimal plan").is_none());
+    assert!(h
+        .query_by_label_contains("the plan on screen is stale")
+        .is_some());
+    assert!(h
+        .query_by_label_contains("earlier version of the scene (stale)")
+        .is_some());
+    // Invalid: the status line says why, whatever the last notice was.
+    h.state_mut().scene.deliveries[0].size.x = -0.05;
+    h.run_steps(2);
+    assert!(h
+        .query_by_label_contains("scene invalid — deliveries[0].size")
+        .is_some());
+    h.state_mut().scene.deliveries[0].size.x = 0.05;
+    // Another scene: nothing of the old one stays, not even as "earlier version".
+    h.state_mut()
+        .import(preset("ring"), "preset ring")
+        .expect("valid preset");
+    h.run_steps(2);
+    assert!(h.state().shown.is_none());
+    assert!(h.state().rt.last_progress.is_none());
+    assert!(h.query_by_label_contains("earlier version").is_none());
+    assert!(h.query_by_label_contains("stale").is_none());
+    assert!(h.query_by_label_contains("Press Solve to plan").is_some());
+}
+
+#[test]
+fn a_long_name_or_message_keeps_the_top_bar_on_one_line() {
+    let mut h = harness();
+    let undo = h.get_by_label("Undo").rect();
+    let view = h.state().rt.view_rect.expect("the view was drawn");
+    h.state_mut().scene.name = "a very long scene name ".repeat(20);
+    h.state_mut().notify("a long message ".repeat(40), false);
+    h.run_steps(3);
+    assert_eq!(h.get_by_label("Undo").rect(), undo, "the buttons stay put");
+    assert_eq!(
+        h.state().rt.view_rect.expect("drawn"),
+        view,
+        "the top bar is as high as before"
+    );
 }
 
 /// `app` saved as eframe saves it, then restored as the next session starts.

@@ -69,7 +69,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             Ok(())
         }
         Command::Bench(args) => {
-            let command = std::env::args().collect::<Vec<_>>().join(" ");
+            let command = bench::recorded_command(&std::env::args().collect::<Vec<_>>());
             let summary = bench::run(args, command).map_err(|e| match e {
                 bench::BenchError::Invalid(e) => Failure::invalid(format!("{e:#}")),
                 bench::BenchError::Failed(e) => Failure::failed(format!("{e:#}")),

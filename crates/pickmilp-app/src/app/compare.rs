@@ -87,8 +87,14 @@ impl PickApp {
             .is_some_and(|c| c.running.is_some())
     }
 
-    /// The end of one of the comparison's solves: its outcome is kept and the next starts.
-    pub(super) fn end_comparison_solve(&mut self, ctx: &egui::Context, outcome: Outcome) {
+    /// The end of one of the comparison's solves: its outcome and its search are kept and the
+    /// next starts.
+    pub(super) fn end_comparison_solve(
+        &mut self,
+        ctx: &egui::Context,
+        outcome: Outcome,
+        search: Vec<pickmilp::solver::Progress>,
+    ) {
         let Some(c) = &mut self.rt.comparison else {
             return;
         };
@@ -108,6 +114,7 @@ impl PickApp {
             c.cancelled = true;
         }
         c.entries[i].outcome = Some(result);
+        c.entries[i].search = search;
         if let Err(e) = self.next_comparison_solve(ctx) {
             self.notify(format!("the comparison stopped: {e}"), true);
         }

@@ -62,6 +62,37 @@ impl PickApp {
             .and_then(|(_, _, f)| f.as_ref().err())
     }
 
+    /// What the scene's size means for Solve, said on the scene as soon as it is set (not
+    /// first at Solve): past the whole model's column cap Solve plans it window by window in
+    /// the fast mode and refuses it without; past the window planner's threshold the fast
+    /// mode plans it window by window. `true` when Solve would refuse it.
+    pub fn size_note(&self) -> Option<(String, bool)> {
+        let scene = self.rt.valid.as_ref().filter(|_| self.rt.error.is_none())?;
+        let columns = formulation::estimated_columns(scene);
+        let request = self.settings.request();
+        let windowed = request.constructive_start && !request.model.is_printed_hard();
+        if columns > formulation::MAX_MILP_COLUMNS {
+            let text = if windowed {
+                format!(
+                    "Too large for one MILP: the whole model would have about {columns} columns (it is built up to {}). Solve plans it window by window.",
+                    formulation::MAX_MILP_COLUMNS
+                )
+            } else {
+                format!(
+                    "Too large for one MILP: the whole model would have about {columns} columns, more than the {} it is built up to. Solve refuses it without the fast mode (and a printed Hard model is always solved whole): turn the fast mode on to plan it window by window.",
+                    formulation::MAX_MILP_COLUMNS
+                )
+            };
+            return Some((text, !windowed));
+        }
+        (windowed && pickmilp::pipeline::rolling::needed(scene, None)).then(|| {
+            (
+                format!("A large table (the whole model would have about {columns} columns): Solve plans it window by window, with a first plan at once and better ones as it goes."),
+                false,
+            )
+        })
+    }
+
     /// The plan on screen, if it is verified and belongs to the working scene.
     pub fn current_plan(&self) -> Option<&Plan> {
         self.shown

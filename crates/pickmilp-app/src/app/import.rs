@@ -65,6 +65,7 @@ impl PickApp {
                 self.rt.history.observe(&self.scene, true);
                 self.scene = scene;
                 self.selection = None;
+                self.forget_results();
                 self.view.camera.fit(
                     ViewPreset::Isometric,
                     self.scene.workspace.min.as_vec3(),
@@ -79,6 +80,23 @@ impl PickApp {
                 Err(text)
             }
         }
+    }
+
+    /// Forgets every result of the scene before a replacement: the plan on screen and its
+    /// search, the rejected plan, the last progress; a running solve or comparison is cancelled
+    /// (its result goes to its requester, never to the screen: `Runtime::loads`).
+    fn forget_results(&mut self) {
+        self.rt.loads += 1;
+        self.cancel_solve();
+        if let Some(c) = &mut self.rt.comparison {
+            c.cancelled = true;
+        }
+        self.shown = None;
+        self.rt.rejected = None;
+        self.rt.inspecting = false;
+        self.rt.last_progress = None;
+        self.playback.t_secs = 0.0;
+        self.playback.playing = false;
     }
 
     /// Imports what the file dialog opened this frame and reports what it saved or why it

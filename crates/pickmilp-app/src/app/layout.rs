@@ -17,13 +17,15 @@ use crate::ui::compare_ui::{compare_ui, model_color};
 use crate::ui::formulation_ui::{self, formulation_ui};
 use crate::ui::inspector::{inspector_ui, planning_ui, scene_list_ui};
 use crate::ui::rejected_ui::{rejected_banner_ui, violations_ui};
-use crate::ui::solve_ui::{plan_summary_ui, search_plot_ui, solve_settings_ui};
+use crate::ui::solve_ui::{plan_summary_ui, search_plot_ui, solve_settings_ui, STALE_COLOR};
 use crate::ui::timeline::{self, timeline_ui};
 use crate::view3d::svg::view_svg;
 use crate::view3d::{view_toolbar_ui, view_ui, Overlay};
 
 /// Widest a side panel gets (points): the 3D view keeps most of the window.
 const MAX_SIDE_PANEL_POINTS: f32 = 460.0;
+/// The widest the scene's name gets in the top bar (points); longer names are cut short.
+const SCENE_NAME_MAX_WIDTH: f32 = 240.0;
 
 /// Height (points) of the rejected plan's list of reasons under its timeline.
 const REJECTED_REASONS_HEIGHT: f32 = 120.0;
@@ -102,11 +104,48 @@ impl PickApp {
                 }
                 ui.close();
             }
+            ui.separator();
+            // The model of the scene on screen as built (what the Formulation tab counts), for
+            // another solver or a class's own reading: the CLI's `export`, here too. Written
+            // only when asked: a large model's text takes a moment.
+            let has_model = self.formulation().is_some() && self.rt.error.is_none();
+            let model_name = self.settings.model.name();
+            for (label, ext) in [("Save the model (LP)…", "lp"), ("Save the model (MPS)…", "mps")] {
+                if ui
+                    .add_enabled(has_model, egui::Button::new(label))
+                    .on_disabled_hover_text(
+                        "The scene's model is not built (invalid, or too large for one MILP)",
+                    )
+                    .on_hover_text(
+                        "The model of the scene on screen over its whole horizon, with the Plan tab's model (and the fast mode's bounds when it is on): what the Formulation tab counts",
+                    )
+                    .clicked()
+                {
+                    let title = format!("{} ({model_name})", self.scene.name);
+                    let text = self.formulation().map(|f| {
+                        if ext == "lp" {
+                            pickmilp::milp::export::to_lp(&f.milp, &title)
+                        } else {
+                            pickmilp::milp::export::to_mps(&f.milp, &title)
+                        }
+                    });
+                    if let Some(text) = text {
+                        self.rt.files.save(
+                            "Save the model",
+                            &format!("{stem}-{model_name}.{ext}"),
+                            text,
+                        );
+                    }
+                    ui.close();
+                }
+            }
         });
     }
 
     fn menu_ui(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal_wrapped(|ui| {
+        // One line that never wraps: a long name or message is cut short (whole on hover), so
+        // the buttons stay where the pointer left them.
+        ui.horizontal(|ui| {
             ui.heading(RichText::new("PickMILP").strong());
             ui.menu_button("Scene", |ui| {
                 ui.menu_button("Presets", |ui| {
@@ -153,15 +192,24 @@ impl PickApp {
                 self.rt.history.redo(&mut self.scene);
             }
             ui.separator();
-            ui.label(RichText::new(&self.scene.name).strong());
-            if let Some(n) = &self.rt.notice {
+            let name = self.scene.name.clone();
+            ui.scope(|ui| {
+                ui.set_max_width(SCENE_NAME_MAX_WIDTH);
+                ui.add(egui::Label::new(RichText::new(&name).strong()).truncate())
+                    .on_hover_text(&name);
+            });
+            if let Some(n) = self.status_line() {
                 ui.separator();
                 let color = if n.is_error {
                     Color32::RED
+                } else if n.about_plan && self.shown.as_ref().is_some_and(|s| s.scene != self.scene)
+                {
+                    STALE_COLOR
                 } else {
                     ui.visuals().text_color()
                 };
-                ui.colored_label(color, &n.text);
+                ui.add(egui::Label::new(RichText::new(&n.text).color(color)).truncate())
+                    .on_hover_text(&n.text);
             }
         });
     }
@@ -198,6 +246,10 @@ impl PickApp {
                     )
                     .small(),
                 );
+            } else if let Some((text, refused)) = self.size_note() {
+                ui.separator();
+                let color = if refused { Color32::RED } else { STALE_COLOR };
+                ui.colored_label(color, text);
             }
         });
     }
@@ -234,7 +286,12 @@ impl PickApp {
                 }
                 if let Some(shown) = &self.shown {
                     ui.separator();
-                    plan_summary_ui(ui, &shown.plan, shown.scene != self.scene);
+                    plan_summary_ui(
+                        ui,
+                        &shown.plan,
+                        shown.scene != self.scene,
+                        shown.scene.steps(),
+                    );
                 }
                 self.rejected_controls_ui(ui);
             }
@@ -282,6 +339,19 @@ impl PickApp {
         if let Some(i) = actions.inspect {
             self.inspect_compared(i);
         }
+        if let Some(c) = &comparison {
+            if actions.copy_markdown {
+                ui.ctx().copy_text(c.to_markdown());
+                self.notify(
+                    "the comparison's table was copied as Markdown".into(),
+                    false,
+                );
+            }
+            if actions.save_csv {
+                let name = format!("{}-compare.csv", files::file_stem(&c.scene.name));
+                self.rt.files.save("Save the comparison", &name, c.to_csv());
+            }
+        }
     }
 
     /// The Plan panel's way into and out of the rejected-plan mode.
@@ -308,7 +378,7 @@ impl PickApp {
 
     fn bottom_ui(&mut self, ui: &mut egui::Ui) {
         if let Some(rejected) = self.inspected().cloned() {
-            rejected_banner_ui(ui);
+            // The banner is over the view (`central_ui`); the timeline only plays it.
             timeline_ui(ui, &rejected.plan, &self.scene, &mut self.playback);
             let step = timeline::frame_at(&rejected.plan, self.playback.t_secs).map(|f| f.step);
             egui::ScrollArea::vertical()
@@ -323,8 +393,8 @@ impl PickApp {
         }
         let Some(plan) = self.current_plan().cloned() else {
             let text = match &self.shown {
-                Some(s) if s.plan.verified => {
-                    "The plan belongs to an earlier version of the scene: press Solve again."
+                Some(s) if s.scene != self.scene => {
+                    "The result belongs to an earlier version of the scene: press Solve again."
                 }
                 Some(_) => "No verified plan to play.",
                 None => "Press Solve to plan; the timeline of the plan appears here.",

@@ -79,6 +79,9 @@ pub struct Notice {
     pub text: String,
     /// Whether it reports a problem.
     pub is_error: bool,
+    /// Whether it tells the outcome of the plan on screen ("solved: optimal plan,
+    /// verified"): the status line gives way to "stale" once the scene is edited.
+    pub about_plan: bool,
 }
 
 /// What a finished solve reports to whoever asked for it (the button or the JS API).
@@ -126,6 +129,12 @@ pub struct Runtime {
     pub inspecting: bool,
     /// The last comparison of the models (`compare`).
     pub comparison: Option<Comparison>,
+    /// How many times the scene was replaced (a preset, Open, a link, the JS API's
+    /// `loadScene`): a solve started before the latest replacement belongs to another scene,
+    /// and its result is handed to its requester but never shown.
+    pub loads: u64,
+    /// `loads` when the running solve started.
+    pub solve_loads: u64,
 }
 
 /// The PickMILP app.
@@ -179,7 +188,13 @@ impl Default for PickApp {
 impl PickApp {
     /// Creates the app, restoring the last session when there is one ([`PickApp::restored`]).
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
-        let mut app = PickApp::restored(cc.storage);
+        Self::new_stored_under(cc, eframe::APP_KEY)
+    }
+
+    /// [`PickApp::new`] with the session stored under `key` (a page that embeds the app keeps
+    /// its own, so that it never overwrites the user's saved work: `web::storage_key`).
+    pub fn new_stored_under(cc: &eframe::CreationContext<'_>, key: &str) -> Self {
+        let mut app = PickApp::restored_under(cc.storage, key);
         if let Some(render_state) = &cc.wgpu_render_state {
             SceneRenderer::install(render_state);
             app.rt.wgpu = true;
@@ -196,11 +211,21 @@ impl PickApp {
     /// it does not read). Its plan is verified again against the scene stored with it
     /// ([`PickApp::reverify_stored_plan`]).
     pub fn restored(storage: Option<&dyn eframe::Storage>) -> Self {
+        Self::restored_under(storage, eframe::APP_KEY)
+    }
+
+    /// [`PickApp::restored`] from the session stored under `key`.
+    pub fn restored_under(storage: Option<&dyn eframe::Storage>, key: &str) -> Self {
         let mut app: PickApp = storage
-            .and_then(|s| eframe::get_value(s, eframe::APP_KEY))
+            .and_then(|s| eframe::get_value(s, key))
             .unwrap_or_default();
         app.reverify_stored_plan();
         app
+    }
+
+    /// Saves the session under `key` ([`PickApp::restored_under`] reads it back).
+    pub fn save_under(&mut self, storage: &mut dyn eframe::Storage, key: &str) {
+        eframe::set_value(storage, key, self);
     }
 
     /// Verifies the plan on screen again against the scene it belongs to, and drops it when
@@ -238,7 +263,43 @@ impl PickApp {
 
     /// Puts `text` in the status line, red if `is_error`.
     pub fn notify(&mut self, text: String, is_error: bool) {
-        self.rt.notice = Some(Notice { text, is_error });
+        self.rt.notice = Some(Notice {
+            text,
+            is_error,
+            about_plan: false,
+        });
+    }
+
+    /// Puts the outcome of the plan now on screen in the status line (`Notice::about_plan`).
+    pub(super) fn notify_plan(&mut self, text: String, is_error: bool) {
+        self.rt.notice = Some(Notice {
+            text,
+            is_error,
+            about_plan: true,
+        });
+    }
+
+    /// What the status line says now: why the scene is invalid, that the plan on screen is
+    /// stale, or the last notice. The first two are facts about the scene on screen and win
+    /// over a notice that is about another version of it.
+    pub fn status_line(&self) -> Option<Notice> {
+        if let Some(e) = &self.rt.error {
+            return Some(Notice {
+                text: format!("scene invalid — {}: {}", e.field, e.message),
+                is_error: true,
+                about_plan: false,
+            });
+        }
+        let notice = self.rt.notice.as_ref()?;
+        let stale = self.shown.as_ref().is_some_and(|s| s.scene != self.scene);
+        if notice.about_plan && stale {
+            return Some(Notice {
+                text: "scene edited: the plan on screen is stale — press Solve again".into(),
+                is_error: false,
+                about_plan: true,
+            });
+        }
+        Some(notice.clone())
     }
 
     /// One frame of the whole app, outside eframe (tests call this through the harness):
@@ -283,7 +344,7 @@ impl eframe::App for PickApp {
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        eframe::set_value(storage, eframe::APP_KEY, self);
+        self.save_under(storage, eframe::APP_KEY);
     }
 
     fn auto_save_interval(&self) -> std::time::Duration {

@@ -33,6 +33,7 @@ impl PickApp {
         };
         let run = RunningSolve::start(ctx, request, &mut self.rt.workers)?;
         self.rt.solve = Some((run, scene));
+        self.rt.solve_loads = self.rt.loads;
         self.rt.rejected = None;
         self.rt.inspecting = false;
         Ok(())
@@ -77,12 +78,27 @@ impl PickApp {
         if run.progress.is_some() {
             self.rt.last_progress = run.progress;
         }
+        if self.rt.solve_loads != self.rt.loads && !comparing {
+            // A solve of a scene that was replaced since: its requester hears of its end,
+            // the screen (another scene's now) never shows it.
+            run.incumbent = None;
+            if outcome.is_some() {
+                self.rt.solve = None;
+                self.rt.finished.push(Err(REPLACED.into()));
+            }
+            return;
+        }
         if comparing {
             // One of the comparison's solves: its plans go to the comparison, not the screen.
             run.incumbent = None;
             if let Some(outcome) = outcome {
-                self.rt.solve = None;
-                self.end_comparison_solve(ctx, outcome);
+                let search = self
+                    .rt
+                    .solve
+                    .take()
+                    .map(|(run, _)| run.history)
+                    .unwrap_or_default();
+                self.end_comparison_solve(ctx, outcome, search);
             }
             return;
         }
@@ -178,7 +194,7 @@ impl PickApp {
             }
             (false, s) => format!("no plan ({})", s.name()),
         };
-        self.notify(text, !plan.verified);
+        self.notify_plan(text, !plan.verified);
         self.playback.t_secs = 0.0;
         self.playback.playing = plan.verified;
         self.shown = Some(ShownPlan {
@@ -190,6 +206,10 @@ impl PickApp {
         plan
     }
 }
+
+/// What the requester of a solve hears when the scene was replaced before the solve ended.
+pub const REPLACED: &str =
+    "the scene was replaced before this solve ended (a preset, Open or loadScene): its result belongs to the scene before and is not shown";
 
 /// How the message of a plan a stopped solve ends with begins.
 const STOPPED_NOTE: &str = "stopped";

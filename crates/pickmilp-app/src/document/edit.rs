@@ -125,14 +125,33 @@ fn place_free(scene: &mut Scene, item: Item) {
         let db = (b.truncate() - centre.truncate()).length_squared();
         da.total_cmp(&db)
     });
-    for c in &candidates {
-        item.set_center(scene, *c);
-        if let Item::Delivery(j) = item {
-            // The target moves along while the start is placed, then gets its own place.
-            Item::Target(j).set_center(scene, *c);
+    // A target on a start (its own, or another's) is valid but means "leave it there": a
+    // new target goes where no box starts, unless there is no such place.
+    let on_a_start = |scene: &Scene, c: DVec3| {
+        scene.deliveries.iter().any(|d| {
+            let reach = 0.5 * (d.size + size);
+            ((d.start - c).abs().truncate())
+                .cmplt(reach.truncate())
+                .all()
+        })
+    };
+    let is_target = matches!(item, Item::Target(_));
+    for pass_on_starts in [false, true] {
+        if pass_on_starts && !is_target {
+            break;
         }
-        if scene.validate().is_ok() {
-            return;
+        for c in &candidates {
+            if is_target && !pass_on_starts && on_a_start(scene, *c) {
+                continue;
+            }
+            item.set_center(scene, *c);
+            if let Item::Delivery(j) = item {
+                // The target moves along while the start is placed, then gets its own place.
+                Item::Target(j).set_center(scene, *c);
+            }
+            if scene.validate().is_ok() {
+                return;
+            }
         }
     }
     item.set_center(scene, DVec3::new(centre.x, centre.y, z));
@@ -167,8 +186,15 @@ pub fn duplicate(scene: &mut Scene, item: Item) -> Option<Item> {
         }
     };
     place_free(scene, copy);
-    if let Item::Delivery(j) = copy {
-        place_free(scene, Item::Target(j));
+    if let (Item::Delivery(j), Item::Delivery(i) | Item::Target(i)) = (copy, item) {
+        // The copy's target keeps the original's offset from its start where that is free
+        // (a row of copies keeps its pattern); elsewhere it gets a place of its own.
+        let offset = scene.deliveries[i].target - scene.deliveries[i].start;
+        let at = scene.deliveries[j].start + offset;
+        Item::Target(j).set_center(scene, at);
+        if offset.truncate().length() < 1e-9 || scene.validate().is_err() {
+            place_free(scene, Item::Target(j));
+        }
     }
     Some(copy)
 }
@@ -215,5 +241,46 @@ mod tests {
         }
         let copy = duplicate(&mut s, Item::Delivery(0)).expect("exists");
         assert_eq!(s.validate(), Ok(()), "after duplicating into {copy:?}");
+    }
+
+    /// Whether delivery `j`'s target box overlaps its own start box in plan view.
+    fn target_on_its_start(s: &Scene, j: usize) -> bool {
+        let d = &s.deliveries[j];
+        (d.target - d.start)
+            .abs()
+            .truncate()
+            .cmplt(d.size.truncate())
+            .all()
+    }
+
+    #[test]
+    fn new_and_duplicated_deliveries_get_a_target_away_from_their_start() {
+        let mut s = scene();
+        let Item::Delivery(new) = add(&mut s, NewItem::Delivery) else {
+            panic!("a delivery");
+        };
+        assert!(!target_on_its_start(&s, new), "{:?}", s.deliveries[new]);
+        let Some(Item::Delivery(copy)) = duplicate(&mut s, Item::Delivery(0)) else {
+            panic!("a delivery");
+        };
+        assert!(!target_on_its_start(&s, copy), "{:?}", s.deliveries[copy]);
+        assert_eq!(s.validate(), Ok(()));
+        // On an open table the copy keeps the original's start-to-target offset.
+        let mut open = scene();
+        open.obstacles.clear();
+        open.deliveries.truncate(1);
+        let d = &mut open.deliveries[0];
+        (d.start.x, d.start.y, d.target.x, d.target.y) = (0.1, -0.1, 0.1, 0.1);
+        assert_eq!(open.validate(), Ok(()));
+        let Some(Item::Delivery(copy)) = duplicate(&mut open, Item::Delivery(0)) else {
+            panic!("a delivery");
+        };
+        let offset = |j: usize| open.deliveries[j].target - open.deliveries[j].start;
+        assert!(
+            (offset(copy) - offset(0)).length() < 1e-9,
+            "{:?}",
+            open.deliveries[copy]
+        );
+        assert_eq!(open.validate(), Ok(()));
     }
 }

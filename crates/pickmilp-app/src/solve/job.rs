@@ -30,6 +30,11 @@ pub struct SolveSettings {
     /// Also report the size of the presolved model (HiGHS natively; a second presolve after
     /// the timed solve, so the time is unchanged). The Compare view asks for it.
     pub report_presolved_size: bool,
+    /// Also solve the LP relaxation of the model as built over the whole horizon after the
+    /// timed solve, for `stats.root_lp_bound` ([`pickmilp::pipeline::root_lp_bound`]; the
+    /// Compare view's tightness columns). Only for models the comparison counts
+    /// ([`super::compare::COUNTED_MAX_COLUMNS`]).
+    pub report_root_bound: bool,
 }
 
 impl Default for SolveSettings {
@@ -41,6 +46,7 @@ impl Default for SolveSettings {
             fast: true,
             time_limit_secs: DEFAULT_TIME_LIMIT_SECS,
             report_presolved_size: false,
+            report_root_bound: false,
         }
     }
 }
@@ -182,9 +188,21 @@ pub fn run(
     };
     let result = pickmilp::solve_observed(&scene, &solve_request, backend, progress, incumbent);
     match result {
-        Ok(plan) => JobEvent::Done {
-            plan: Box::new(plan),
-        },
+        Ok(mut plan) => {
+            // After the timed solve, so its time is the solve's alone; a plan made window by
+            // window (no whole model) and a model too large to count get none.
+            let counted = pickmilp::formulation::estimated_columns(&scene)
+                <= super::compare::COUNTED_MAX_COLUMNS;
+            if request.settings.report_root_bound && counted && plan.stats.steps_built.is_some() {
+                plan.stats.root_lp_bound =
+                    pickmilp::pipeline::root_lp_bound(&scene, solve_request.model, backend)
+                        .ok()
+                        .flatten();
+            }
+            JobEvent::Done {
+                plan: Box::new(plan),
+            }
+        }
         Err(e) => JobEvent::Failed {
             message: e.to_string(),
         },

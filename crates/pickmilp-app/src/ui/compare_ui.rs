@@ -34,6 +34,10 @@ pub struct CompareActions {
     pub show: Option<usize>,
     /// Inspect this entry's refused plan.
     pub inspect: Option<usize>,
+    /// Copy the table as Markdown (for slides and notes).
+    pub copy_markdown: bool,
+    /// Save the table as CSV.
+    pub save_csv: bool,
 }
 
 /// The tab. `busy`: a solve of the Plan tab runs; `valid`: the scene can be solved; `shown`:
@@ -47,7 +51,8 @@ pub fn compare_ui(
     shown: Option<&Plan>,
 ) -> CompareActions {
     let mut actions = CompareActions::default();
-    ui.label("The paper's argument: Hard and Hard+Soft need fewer binaries than the Baseline and find the same optimum sooner. Each model is solved in turn with the Plan tab's solver, fast mode and time limit.");
+    ui.label("The paper's claim: Hard and Hard+Soft need fewer binaries than the Baseline and find the same optimum sooner. Each model is solved in turn with the Plan tab's solver, fast mode and time limit; the table says what this scene shows.");
+    ui.label(RichText::new("\"binaries\" counts each model over the scene's whole horizon, as the paper and the Formulation tab do; \"binaries solved\" counts the model the solve built, which the fast mode cuts at its first plan's completion (a different length for each model).").small());
     ui.checkbox(printed, "also the Hard models as printed (Eqs. 31–33)")
         .on_hover_text("The printed Hard models may return plans the verifier refuses (the preset lift-through shows one)");
     let running = comparison.and_then(|c| c.running);
@@ -74,8 +79,18 @@ pub fn compare_ui(
         return actions;
     };
     ui.separator();
+    if c.is_done() {
+        ui.horizontal(|ui| {
+            actions.copy_markdown = ui
+                .button("Copy table (Markdown)")
+                .on_hover_text("For slides and notes: the table below, one row per model")
+                .clicked();
+            actions.save_csv = ui.button("Save table (CSV)…").clicked();
+        });
+    }
     table_ui(ui, c, shown, &mut actions);
     bars_ui(ui, c);
+    search_curves_ui(ui, c);
     actions
 }
 
@@ -94,17 +109,21 @@ fn table_ui(ui: &mut egui::Ui, c: &Comparison, shown: Option<&Plan>, actions: &m
         egui::Grid::new("compare table")
             .striped(true)
             .show(ui, |ui| {
+                // What the claim is about first, so that it is in view in a narrow panel.
                 for title in [
                     "model",
                     "verified",
                     "",
-                    "binaries",
-                    "rows",
-                    "binaries presolved",
-                    "nodes",
-                    "LP iterations",
                     "time (s)",
                     "J_time",
+                    "LP bound",
+                    "root gap",
+                    "binaries",
+                    "binaries solved",
+                    "binaries presolved",
+                    "rows solved",
+                    "nodes",
+                    "LP iterations",
                     "J_dist",
                     "J_route",
                 ] {
@@ -164,15 +183,89 @@ fn row_ui(
         ui.label("");
     }
     let s = &plan.stats;
-    ui.label(s.binaries.to_string());
-    ui.label(s.constraints.to_string());
-    ui.label(cell(s.binaries_presolved));
-    ui.label(cell(s.nodes));
-    ui.label(cell(s.lp_iterations));
     ui.label(format!("{:.2}", s.seconds));
     ui.label(float(plan.j_time, 3));
+    ui.label(float(s.root_lp_bound, 4))
+        .on_hover_text("The optimum of the model's LP relaxation as built over the whole horizon: every column continuous, no cut, no presolve. The search starts from it.");
+    ui.label(root_gap(plan).map_or("–".to_owned(), |g| format!("{:.1} %", 100.0 * g)))
+        .on_hover_text("(optimum − LP bound) / optimum, for a proven optimum: how much of the way branch and bound has to close. A tighter formulation has a smaller root gap.");
+    ui.label(cell(e.whole_binaries));
+    ui.label(s.binaries.to_string());
+    ui.label(cell(s.binaries_presolved));
+    ui.label(s.constraints.to_string());
+    ui.label(cell(s.nodes));
+    ui.label(cell(s.lp_iterations));
     ui.label(float(plan.j_dist, 4));
     ui.label(float(plan.j_route, 3));
+}
+
+/// The root gap of a verified, proven optimum: how far below it the model's LP relaxation's
+/// bound lies, relative to it.
+pub fn root_gap(plan: &Plan) -> Option<f64> {
+    let (optimum, bound) = (plan.objective?, plan.stats.root_lp_bound?);
+    (plan.verified && plan.status == pickmilp::SolveStatus::Optimal && optimum.abs() > 0.0)
+        .then(|| (optimum - bound) / optimum.abs())
+}
+
+/// The search of every model on one plot: the incumbent (solid) and the bound (thin) against
+/// the logarithm of time, each model in its colour, so that a class sees which formulation
+/// closes its gap first.
+fn search_curves_ui(ui: &mut egui::Ui, c: &Comparison) {
+    let searched: Vec<(usize, &CompareEntry)> = c
+        .entries
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| !e.search.is_empty())
+        .collect();
+    if searched.is_empty() {
+        return;
+    }
+    ui.label(
+        RichText::new("search: incumbent (thick) and bound (thin) against time, log axis").small(),
+    );
+    egui_plot::Plot::new("compare search")
+        .height(BAR_CHART_HEIGHT * 1.5)
+        .allow_scroll(false)
+        .legend(egui_plot::Legend::default())
+        .x_axis_label("s (log)")
+        .x_axis_formatter(|mark, _| log_seconds_label(mark.value))
+        .show(ui, |plot| {
+            for (i, e) in searched {
+                let at = |pick: fn(&pickmilp::solver::Progress) -> Option<f64>| -> Vec<[f64; 2]> {
+                    e.search
+                        .iter()
+                        .filter_map(|p| {
+                            pick(p).map(|v| [p.seconds.max(SEARCH_FROM_SECS).log10(), v])
+                        })
+                        .collect()
+                };
+                let name = e.label();
+                plot.line(
+                    egui_plot::Line::new(name.clone(), at(|p| p.primal_bound))
+                        .color(model_color(i))
+                        .width(2.5),
+                );
+                plot.line(
+                    egui_plot::Line::new(name, at(|p| p.dual_bound))
+                        .color(model_color(i))
+                        .width(1.0),
+                );
+            }
+        });
+}
+
+/// The earliest time the search curves show (s): the log axis starts there.
+const SEARCH_FROM_SECS: f64 = 1e-3;
+
+/// A mark of the log time axis (its value is log10 of seconds) as seconds.
+fn log_seconds_label(log10_secs: f64) -> String {
+    let secs = 10f64.powf(log10_secs);
+    if secs >= 1.0 {
+        format!("{secs:.0}")
+    } else {
+        let decimals = (-secs.log10().floor()).max(0.0) as usize;
+        format!("{secs:.decimals$}")
+    }
 }
 
 /// Bars of the binaries as built and of the times, one per model in its colour.
@@ -191,16 +284,17 @@ fn bars_ui(ui: &mut egui::Ui, c: &Comparison) {
     }
     for (title, value) in [
         (
-            "binaries as built",
-            (|p: &Plan| p.stats.binaries as f64) as fn(&Plan) -> f64,
+            "binaries over the whole horizon",
+            (|e: &CompareEntry, _: &Plan| e.whole_binaries.map_or(0.0, |b| b as f64))
+                as fn(&CompareEntry, &Plan) -> f64,
         ),
-        ("time (s)", |p: &Plan| p.stats.seconds),
+        ("time (s)", |_: &CompareEntry, p: &Plan| p.stats.seconds),
     ] {
         ui.label(RichText::new(title).small());
         let bars: Vec<egui_plot::Bar> = solved
             .iter()
             .map(|&(i, e, plan)| {
-                egui_plot::Bar::new(i as f64, value(plan))
+                egui_plot::Bar::new(i as f64, value(e, plan))
                     .name(e.label())
                     .fill(model_color(i))
             })

@@ -107,6 +107,14 @@ fn limits_ui(ui: &mut egui::Ui, settings: &mut SolveSettings) {
                  planned window by window instead: a plan at once, better ones as they are found, and \
                  the status says how far from the best it can be. The printed Hard models always solve plain.",
             );
+        // What each setting does, said where it is set (a class switches it to see the
+        // difference, and should not be surprised by it).
+        let what = if settings.fast && !settings.printed_hard {
+            "On: the same optimum, sooner. The bounds often let the solver prove it at the root,              so the search may show one report, or none."
+        } else {
+            "Off: the model as built over the whole horizon, as the paper solves it. Slower:              within the time limit it may stop with a worse plan than the fast mode proves              optimal (the status then gives its gap)."
+        };
+        ui.label(RichText::new(what).small());
     });
 }
 
@@ -176,6 +184,30 @@ const INCUMBENT_COLOR: Color32 = Color32::from_rgb(235, 150, 40);
 /// The bound's colour in the search plot.
 const BOUND_COLOR: Color32 = Color32::from_rgb(60, 120, 220);
 
+/// The least span of the search plot's objective axis, as a share of the objective: a gap of
+/// 0 % (incumbent and bound equal) is drawn as the two lines on each other, not blown up to
+/// fill the plot at a span of 1e-7.
+const SEARCH_MIN_SPAN: f64 = 0.02;
+
+/// The objective range the search plot shows at least: the reports' range, widened around its
+/// middle to [`SEARCH_MIN_SPAN`] of the objective where it is narrower.
+pub fn search_y_range(incumbent: &[[f64; 2]], bound: &[[f64; 2]]) -> (f64, f64) {
+    let (lo, hi) = incumbent
+        .iter()
+        .chain(bound)
+        .map(|p| p[1])
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let least = SEARCH_MIN_SPAN * lo.abs().max(hi.abs()).max(1e-9);
+    let middle = 0.5 * (lo + hi);
+    (lo.min(middle - 0.5 * least), hi.max(middle + 0.5 * least))
+}
+
 /// The search as the solver reported it: the incumbent's objective and the proven bound over
 /// the seconds of the solve (as `pickmilp bench` writes them to `progress.csv`), and the last
 /// gap. Drawn with egui_plot; a report the backend could not make (no incumbent yet, no bound)
@@ -204,8 +236,11 @@ pub fn search_plot_ui(ui: &mut egui::Ui, history: &[pickmilp::solver::Progress])
                 last.map_or(0.0, |p| p.seconds),
                 gap.map_or(String::new(), |g| format!(" · gap {:.2} %", g * 100.0))
             ));
+            let (y_lo, y_hi) = search_y_range(&incumbent, &bound);
             egui_plot::Plot::new("search plot")
                 .height(SEARCH_PLOT_HEIGHT)
+                .include_y(y_lo)
+                .include_y(y_hi)
                 .legend(egui_plot::Legend::default())
                 .x_axis_label("s")
                 .y_axis_label("objective")
@@ -227,10 +262,14 @@ pub fn search_plot_ui(ui: &mut egui::Ui, history: &[pickmilp::solver::Progress])
         });
 }
 
-/// The outcome of the last solve.
-pub fn plan_summary_ui(ui: &mut egui::Ui, plan: &Plan, stale: bool) {
+/// The colour of a result that belongs to an earlier version of the scene.
+pub const STALE_COLOR: Color32 = Color32::from_rgb(200, 120, 0);
+
+/// The outcome of the last solve; `scene_steps` is the horizon of the scene it was solved for
+/// (the model's counts say whether they are the whole horizon's).
+pub fn plan_summary_ui(ui: &mut egui::Ui, plan: &Plan, stale: bool, scene_steps: usize) {
     verdict_ui(ui, plan, stale);
-    stats_ui(ui, plan);
+    stats_ui(ui, plan, scene_steps);
     for v in plan.violations.iter().take(8) {
         ui.colored_label(Color32::RED, format!("- {v}"));
     }
@@ -257,7 +296,12 @@ fn verdict_ui(ui: &mut egui::Ui, plan: &Plan, stale: bool) {
     let (text, color) = match (plan.status, plan.verified) {
         (_, true) if stale => (
             "plan of an earlier version of the scene (stale)",
-            Color32::from_rgb(200, 120, 0),
+            STALE_COLOR,
+        ),
+        // "No plan exists" was proven of the scene before the edit, not of this one.
+        (_, false) if stale => (
+            "result of an earlier version of the scene (stale): press Solve again",
+            STALE_COLOR,
         ),
         (SolveStatus::Optimal, true) => ("optimal plan, verified", Color32::from_rgb(0, 140, 60)),
         (_, true) => (
@@ -293,8 +337,18 @@ fn verdict_ui(ui: &mut egui::Ui, plan: &Plan, stale: bool) {
 }
 
 /// The model's size and the solve's statistics.
-fn stats_ui(ui: &mut egui::Ui, plan: &Plan) {
+fn stats_ui(ui: &mut egui::Ui, plan: &Plan, scene_steps: usize) {
     let s = &plan.stats;
+    // The fast mode builds the model only up to its first plan's completion: its counts are
+    // then those of a shorter model than the Formulation tab's (the whole horizon's).
+    // Short, so that the grid keeps the panel's width; the why is in the hover text.
+    let horizon = match s.steps_built {
+        Some(built) if built < scene_steps => {
+            format!("t = 0..{built} of 0..{scene_steps} (cut)")
+        }
+        Some(built) => format!("t = 0..{built} (whole)"),
+        None => "–".to_owned(),
+    };
     let opt = |v: Option<u64>| v.map_or("–".to_owned(), |v| v.to_string());
     // Planned window by window: there is no whole model to count.
     let windowed = s.constraints == 0 && s.objective_bound.is_some();
@@ -320,6 +374,7 @@ fn stats_ui(ui: &mut egui::Ui, plan: &Plan) {
                 ),
                 ("continuous", size(s.continuous)),
                 ("rows", size(s.constraints)),
+                ("model built", horizon.clone()),
                 ("nodes", opt(s.nodes)),
                 ("LP iterations", opt(s.lp_iterations)),
                 ("seconds", format!("{:.2}", s.seconds)),
@@ -340,8 +395,29 @@ fn stats_ui(ui: &mut egui::Ui, plan: &Plan) {
                 ),
             ] {
                 ui.label(k);
-                ui.label(v);
+                let value = ui.label(v);
+                if k == "model built" {
+                    value.on_hover_text(
+                        "The steps the solved model was built over. \"cut\": the fast mode cut the horizon at its first plan's completion, so these counts are of a shorter model than the Formulation tab's (which counts the whole horizon); the optimum is the same.",
+                    );
+                }
                 ui.end_row();
             }
         });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_closed_gap_is_drawn_flat_not_blown_up() {
+        // Incumbent and bound equal to 1e-7: the axis spans 2 % of the objective.
+        let (lo, hi) = search_y_range(&[[0.0, 0.5]], &[[0.0, 0.5 - 1e-7]]);
+        assert!((hi - lo - 0.01).abs() < 1e-9, "{lo}..{hi}");
+        assert!(lo < 0.5 - 1e-7 && 0.5 < hi);
+        // A wide range is kept as it is.
+        assert_eq!(search_y_range(&[[0.0, 0.9]], &[[0.0, 0.1]]), (0.1, 0.9));
+        assert_eq!(search_y_range(&[], &[]), (0.0, 1.0));
+    }
 }

@@ -172,6 +172,28 @@ fn start_drag(
     })
 }
 
+/// Where a drag may put `item`'s centre: inside the workspace with the whole box (on each axis
+/// where the box fits at all), on the tenth of a millimetre (a position typed as 0.415 stays
+/// 0.415, never 0.41500000000000004).
+fn kept_in_workspace(scene: &Scene, item: Item, center: DVec3) -> DVec3 {
+    let Some((_, size)) = item.bounds(scene) else {
+        return center;
+    };
+    let (lo, hi) = (
+        scene.workspace.min + 0.5 * size,
+        scene.workspace.max - 0.5 * size,
+    );
+    let fits = lo.cmple(hi);
+    let clamped = DVec3::select(fits, center.clamp(lo.min(hi), hi.max(lo)), center);
+    // Divided by an exact integer, so that the result is the double nearest the decimal.
+    (clamped * POSITION_STEPS_PER_M).round() / POSITION_STEPS_PER_M
+}
+
+/// Dragged positions are whole multiples of 1 / this (m): a tenth of a millimetre, far below
+/// what the plan's geometry resolves, and enough that positions print as the decimals they
+/// are.
+const POSITION_STEPS_PER_M: f64 = 10_000.0;
+
 /// Moves the dragged box under the pointer; returns whether the scene changed.
 fn drag_to(scene: &mut Scene, projection: &Projection, drag: &Drag, p: Vec2, snap: bool) -> bool {
     let (origin, dir) = projection.ray(p);
@@ -194,6 +216,7 @@ fn drag_to(scene: &mut Scene, projection: &Projection, drag: &Drag, p: Vec2, sna
         let snapped = (new / GRID_M).round() * GRID_M;
         new = DVec3::select(moved, snapped, old);
     }
+    new = kept_in_workspace(scene, drag.item, new);
     if (new - old).length_squared() < 1e-18 {
         return false;
     }

@@ -23,13 +23,18 @@ mod page;
 pub struct WebApp {
     /// The app.
     pub app: PickApp,
+    /// Where its session is stored ([`page::storage_key`]).
+    storage_key: String,
 }
 
 impl WebApp {
-    /// Creates the app as [`PickApp::new`] does.
+    /// Creates the app as [`PickApp::new`] does, with the session of this page's
+    /// [`page::storage_key`].
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
+        let storage_key = page::storage_key();
         Self {
-            app: PickApp::new(cc),
+            app: PickApp::new_stored_under(cc, &storage_key),
+            storage_key,
         }
     }
 }
@@ -44,7 +49,7 @@ impl eframe::App for WebApp {
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        eframe::App::save(&mut self.app, storage);
+        self.app.save_under(storage, &self.storage_key);
     }
 
     fn auto_save_interval(&self) -> std::time::Duration {

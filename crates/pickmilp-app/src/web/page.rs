@@ -80,3 +80,46 @@ fn show_error(message: &str) {
     }
     set_display("pickmilp_error", "block");
 }
+
+/// The key the app's session is stored under on this page. The app on its own page uses
+/// eframe's; a page that embeds it (an iframe of a course page, whose `loadScene` calls would
+/// otherwise overwrite the user's saved scene) or names a session (`?storage=NAME`, letters,
+/// digits and `-`, at most 32) gets a key of its own.
+pub(super) fn storage_key() -> String {
+    let Some(window) = web_sys::window() else {
+        return eframe::APP_KEY.into();
+    };
+    let named = window
+        .location()
+        .search()
+        .ok()
+        .and_then(|q| session_name(&q).map(str::to_owned));
+    let embedded = window
+        .parent()
+        .ok()
+        .flatten()
+        .is_some_and(|parent| parent != window);
+    storage_key_of(named.as_deref(), embedded)
+}
+
+/// The session named by `?storage=NAME` in the query `search`, if it is a valid name.
+fn session_name(search: &str) -> Option<&str> {
+    search
+        .trim_start_matches('?')
+        .split('&')
+        .find_map(|pair| pair.strip_prefix("storage="))
+        .filter(|name| {
+            !name.is_empty()
+                && name.len() <= 32
+                && name.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'-')
+        })
+}
+
+/// [`storage_key`] from what the page says: a named session, an embedded app, or the app's own.
+fn storage_key_of(named: Option<&str>, embedded: bool) -> String {
+    match (named, embedded) {
+        (Some(name), _) => format!("{}:{name}", eframe::APP_KEY),
+        (None, true) => format!("{}:embedded", eframe::APP_KEY),
+        (None, false) => eframe::APP_KEY.into(),
+    }
+}

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use plotters::coord::ranged1d::SegmentValue;
+use plotters::coord::ranged1d::{AsRangedCoord, SegmentValue, ValueFormatter};
 use plotters::prelude::*;
 
 use super::stats::{kde, mean_ci99, mean_gap_curve, quantile, GapTrace};
@@ -35,9 +35,66 @@ fn colour(i: usize) -> RGBColor {
 pub struct Series<'a> {
     /// Legend label.
     pub label: &'a str,
-    /// The values.
+    /// The values, the censored ones included (at the value recorded for them).
     pub values: Vec<f64>,
+    /// The values of solves stopped by their time limit: censored, known only to be at least
+    /// this. Drawn as crosses and counted above their box.
+    pub censored: Vec<f64>,
 }
+
+/// The value axis of a figure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scale {
+    /// From 0, linear.
+    Linear,
+    /// Logarithmic, over the positive values (times that span milliseconds to minutes).
+    Log,
+}
+
+/// The range of a log axis that holds every positive value of `values`, with a little room.
+fn log_range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
+    if lo.is_finite() {
+        (lo / LOG_PAD)..(hi.max(lo * 10.0) * LOG_PAD)
+    } else {
+        1e-3..1.0
+    }
+}
+
+/// A log axis over `range` whose labelled ticks are 1, 2 and 5 times a power of ten and whose
+/// light mesh lines are every integer multiple of one: plotters' own log ticks leave whole
+/// decades unlabelled.
+fn log_axis(
+    range: std::ops::Range<f64>,
+) -> plotters::coord::combinators::WithKeyPoints<plotters::coord::combinators::LogCoord<f64>> {
+    let (from, to) = (
+        range.start.log10().floor() as i32,
+        range.end.log10().ceil() as i32,
+    );
+    let within = |v: &f64| range.start <= *v && *v <= range.end;
+    let multiples = |ms: &'static [f64]| {
+        (from..=to).flat_map(move |e| ms.iter().map(move |m| m * 10f64.powi(e)))
+    };
+    let bold: Vec<f64> = multiples(&[1.0, 2.0, 5.0]).filter(within).collect();
+    let light: Vec<f64> = multiples(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0])
+        .filter(within)
+        .collect();
+    range
+        .log_scale()
+        .with_key_points(bold)
+        .with_light_points(light)
+}
+
+/// A tick label of a log axis: as many decimals as the value's decade needs, no float noise.
+fn log_tick(v: &f64) -> String {
+    let decimals = (-v.log10().floor()).max(0.0) as usize;
+    format!("{v:.decimals$}")
+}
+
+/// Room at either end of a log axis (a factor).
+const LOG_PAD: f64 = 1.5;
 
 /// The category axis of `n` series. Plotters' segmented range `a..b` has a segment for
 /// every value of `a..=b`, so the range ends at `n − 1`.
@@ -52,7 +109,8 @@ fn legend_line(x: i32, y: i32, c: RGBColor) -> PathElement<(i32, i32)> {
     PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
 }
 
-/// Draws the legend of a chart with labelled series, boxed in the top right.
+/// Draws the legend of a chart with labelled series, boxed at `position` (plotters' default is
+/// the middle of the right side; a figure that keeps room above its data puts it at the top).
 fn draw_legend<
     'a,
     'b: 'a,
@@ -60,9 +118,11 @@ fn draw_legend<
     Y: plotters::coord::ranged1d::Ranged,
 >(
     chart: &mut ChartContext<'a, SVGBackend<'b>, Cartesian2d<X, Y>>,
+    position: SeriesLabelPosition,
 ) -> DrawResult {
     chart
         .configure_series_labels()
+        .position(position)
         .background_style(WHITE.mix(0.9))
         .border_style(BLACK)
         .draw()?;
@@ -77,55 +137,101 @@ fn upper(max: f64) -> f64 {
     }
 }
 
-/// The coordinates of a chart with one category per series along x and values along y.
-type CategoryCoords = Cartesian2d<
-    plotters::coord::ranged1d::SegmentedCoord<plotters::coord::types::RangedCoordusize>,
-    plotters::coord::types::RangedCoordf64,
->;
+/// The category axis: one segment per series.
+type CategoryAxis =
+    plotters::coord::ranged1d::SegmentedCoord<plotters::coord::types::RangedCoordusize>;
 
-/// A chart over [`CategoryCoords`] drawn into an SVG.
-type CategoryChart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, CategoryCoords>;
+/// A chart with one category per series along x and values along a `Y` axis, drawn into an SVG.
+type CategoryChart<'a, 'b, Y> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<CategoryAxis, Y>>;
 
-/// A chart with one category per series along x (labelled with the series' labels) and
-/// values from 0 to a little above `max` along y.
-fn category_chart<'a, 'b>(
+/// A chart with one category per series along x (labelled with the series' labels) and the
+/// value axis `y` (`0.0..max`, or a [`log_axis`] when `scale` says so).
+fn category_chart<'a, 'b, Y>(
     root: &'a DrawingArea<SVGBackend<'b>, plotters::coord::Shift>,
     title: &str,
     y_desc: &str,
     series: &[Series<'_>],
-    max: f64,
-) -> Result<CategoryChart<'a, 'b>, Box<dyn std::error::Error>> {
+    (y, scale): (Y, Scale),
+) -> Result<CategoryChart<'a, 'b, Y::CoordDescType>, Box<dyn std::error::Error>>
+where
+    Y: AsRangedCoord<Value = f64>,
+    Y::CoordDescType: ValueFormatter<f64>,
+{
     let mut chart = ChartBuilder::on(root)
         .caption(title, TITLE)
         .margin(15)
         .x_label_area_size(40)
         .y_label_area_size(80)
-        .build_cartesian_2d(category_range(series.len()), 0.0..upper(max))?;
+        .build_cartesian_2d(category_range(series.len()), y)?;
     let labels: Vec<String> = series.iter().map(|s| s.label.to_string()).collect();
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
+    let category = |v: &SegmentValue<usize>| match v {
+        SegmentValue::CenterOf(i) => labels.get(*i).cloned().unwrap_or_default(),
+        _ => String::new(),
+    };
+    let mut mesh = chart.configure_mesh();
+    mesh.disable_x_mesh()
         .x_desc("model")
         .y_desc(y_desc)
-        .x_label_formatter(&|v| match v {
-            SegmentValue::CenterOf(i) => labels.get(*i).cloned().unwrap_or_default(),
-            _ => String::new(),
-        })
-        .draw()?;
+        .x_label_formatter(&category);
+    if scale == Scale::Log {
+        mesh.y_label_formatter(&log_tick);
+    }
+    mesh.draw()?;
     Ok(chart)
 }
 
 /// Boxplot of a value per series (Fig. 6/7, panel 1): the box spans the quartiles, the line
 /// is the median, the whiskers reach the most extreme values within 1.5 IQR of the box, and
-/// the points beyond are drawn one by one.
-pub fn boxplot(path: &Path, title: &str, y_desc: &str, series: &[Series<'_>]) -> DrawResult {
+/// the points beyond are drawn one by one. Censored values are crosses, counted above the box
+/// ("k stopped"); the quartiles count them at their recorded value, a lower bound.
+pub fn boxplot(
+    path: &Path,
+    title: &str,
+    y_desc: &str,
+    series: &[Series<'_>],
+    scale: Scale,
+) -> DrawResult {
     let root = SVGBackend::new(path, SIZE).into_drawing_area();
     root.fill(&WHITE)?;
-    let max = series
-        .iter()
-        .flat_map(|s| s.values.iter().copied())
-        .fold(0.0, f64::max);
-    let mut chart = category_chart(&root, title, y_desc, series, max)?;
+    let all = || series.iter().flat_map(|s| s.values.iter().copied());
+    match scale {
+        Scale::Linear => {
+            let top = upper(all().fold(0.0, f64::max) * CENSOR_ROOM);
+            let mut chart =
+                category_chart(&root, title, y_desc, series, (0.0..top, Scale::Linear))?;
+            draw_boxes(&mut chart, series, top, Scale::Linear, top)?;
+        }
+        Scale::Log => {
+            let range = log_range(all());
+            let top = range.end / LOG_PAD.sqrt();
+            let mut chart = category_chart(
+                &root,
+                title,
+                y_desc,
+                series,
+                (log_axis(range.clone()), Scale::Log),
+            )?;
+            let measure = (range.end / range.start).ln();
+            draw_boxes(&mut chart, series, top, Scale::Log, measure)?;
+        }
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// Room above the highest value of a linear boxplot for the censored counts (a factor).
+const CENSOR_ROOM: f64 = 1.08;
+
+/// Draws the boxes of [`boxplot`] into `chart`; `top` is where the censored counts go, and
+/// `measure` the value axis' length in its own measure (its span, or the logarithm of its
+/// ratio), so that the median line is as thick on either scale.
+fn draw_boxes<Y: plotters::coord::ranged1d::Ranged<ValueType = f64>>(
+    chart: &mut CategoryChart<'_, '_, Y>,
+    series: &[Series<'_>],
+    top: f64,
+    scale: Scale,
+    measure: f64,
+) -> DrawResult {
     for (i, s) in series.iter().enumerate() {
         let (Some(q1), Some(med), Some(q3)) = (
             quantile(&s.values, 0.25),
@@ -151,32 +257,27 @@ pub fn boxplot(path: &Path, title: &str, y_desc: &str, series: &[Series<'_>]) ->
             .fold(f64::NEG_INFINITY, f64::max)
             .max(q3);
         let c = colour(i);
-        let mut body = Rectangle::new(
-            [
-                (SegmentValue::Exact(i), q1),
-                (SegmentValue::Exact(i + 1), q3),
-            ],
-            c.mix(0.25).filled(),
-        );
-        body.set_margin(0, 0, 20, 20);
-        let mut outline = Rectangle::new(
-            [
-                (SegmentValue::Exact(i), q1),
-                (SegmentValue::Exact(i + 1), q3),
-            ],
-            c.stroke_width(2),
-        );
-        outline.set_margin(0, 0, 20, 20);
-        let half_line = 0.004 * upper(max);
-        let mut median = Rectangle::new(
-            [
-                (SegmentValue::Exact(i), med - half_line),
-                (SegmentValue::Exact(i + 1), med + half_line),
-            ],
-            c.filled(),
-        );
-        median.set_margin(0, 0, 20, 20);
-        chart.draw_series([body, outline, median])?;
+        let bar = |from: f64, to: f64, style: ShapeStyle| {
+            let mut r = Rectangle::new(
+                [
+                    (SegmentValue::Exact(i), from),
+                    (SegmentValue::Exact(i + 1), to),
+                ],
+                style,
+            );
+            r.set_margin(0, 0, 20, 20);
+            r
+        };
+        let half = MEDIAN_HALF_WIDTH * measure;
+        let (m_lo, m_hi) = match scale {
+            Scale::Linear => (med - half, med + half),
+            Scale::Log => (med * (-half).exp(), med * half.exp()),
+        };
+        chart.draw_series([
+            bar(q1, q3, c.mix(0.25).filled()),
+            bar(q1, q3, c.stroke_width(2)),
+            bar(m_lo, m_hi, c.filled()),
+        ])?;
         chart.draw_series([
             PathElement::new(
                 vec![
@@ -193,41 +294,69 @@ pub fn boxplot(path: &Path, title: &str, y_desc: &str, series: &[Series<'_>]) ->
                 c.stroke_width(2),
             ),
         ])?;
+        let uncensored_outliers = s
+            .values
+            .iter()
+            .filter(|v| !inside(v) && !s.censored.contains(v));
         chart.draw_series(
-            s.values
-                .iter()
-                .filter(|v| !inside(v))
+            uncensored_outliers
                 .map(|&v| Circle::new((SegmentValue::CenterOf(i), v), 3, c.filled())),
         )?;
+        if s.censored.is_empty() {
+            continue;
+        }
+        chart.draw_series(
+            s.censored
+                .iter()
+                .map(|&v| Cross::new((SegmentValue::CenterOf(i), v), 5, BLACK.stroke_width(2))),
+        )?;
+        chart.draw_series(std::iter::once(Text::new(
+            format!("× {} of {} stopped", s.censored.len(), s.values.len()),
+            (SegmentValue::CenterOf(i), top),
+            ("sans-serif", 13).into_font().color(&BLACK).pos(
+                plotters::style::text_anchor::Pos::new(
+                    plotters::style::text_anchor::HPos::Center,
+                    plotters::style::text_anchor::VPos::Top,
+                ),
+            ),
+        )))?;
     }
-    root.present()?;
     Ok(())
 }
 
+/// Half the median line's thickness, as a share of the value axis' measure.
+const MEDIAN_HALF_WIDTH: f64 = 0.004;
+
 /// Histogram (translucent bars) with a kernel density estimate (solid line) per series
-/// (Fig. 6/7, panel 2).
+/// (Fig. 6/7, panel 2), over a log axis: times span milliseconds to minutes, so the bins are
+/// equal in the logarithm and the density is per decade. Censored values are binned at their
+/// recorded value, and the legend counts them.
 pub fn histogram_kde(path: &Path, title: &str, x_desc: &str, series: &[Series<'_>]) -> DrawResult {
     let root = SVGBackend::new(path, SIZE).into_drawing_area();
     root.fill(&WHITE)?;
-    let max = upper(
-        series
-            .iter()
-            .flat_map(|s| s.values.iter().copied())
-            .fold(0.0, f64::max),
-    );
-    const BINS: usize = 20;
-    let width = max / BINS as f64;
-    let xs: Vec<f64> = (0..=200).map(|i| max * i as f64 / 200.0).collect();
+    let range = log_range(series.iter().flat_map(|s| s.values.iter().copied()));
+    let (lo, hi) = (range.start.log10(), range.end.log10());
+    const BINS: usize = 24;
+    let width = (hi - lo) / BINS as f64;
+    let grid: Vec<f64> = (0..=200)
+        .map(|i| lo + (hi - lo) * i as f64 / 200.0)
+        .collect();
     let mut densities = Vec::new();
     let mut peak: f64 = 0.0;
     for s in series {
+        let logs: Vec<f64> = s
+            .values
+            .iter()
+            .filter(|v| **v > 0.0)
+            .map(|v| v.log10())
+            .collect();
         let mut counts = [0usize; BINS];
-        for &v in &s.values {
-            counts[((v / width) as usize).min(BINS - 1)] += 1;
+        for &v in &logs {
+            counts[(((v - lo) / width) as usize).min(BINS - 1)] += 1;
         }
-        let n = s.values.len().max(1) as f64;
+        let n = logs.len().max(1) as f64;
         let hist: Vec<f64> = counts.iter().map(|&c| c as f64 / (n * width)).collect();
-        let density = kde(&s.values, &xs);
+        let density = kde(&logs, &grid);
         peak = hist.iter().chain(&density).copied().fold(peak, f64::max);
         densities.push((hist, density));
     }
@@ -236,34 +365,48 @@ pub fn histogram_kde(path: &Path, title: &str, x_desc: &str, series: &[Series<'_
         .margin(15)
         .x_label_area_size(40)
         .y_label_area_size(70)
-        .build_cartesian_2d(0.0..max, 0.0..upper(peak))?;
+        .build_cartesian_2d(log_axis(range), 0.0..upper(peak) * LEGEND_ROOM)?;
     chart
         .configure_mesh()
-        .x_desc(x_desc)
-        .y_desc("density (1/s)")
+        .x_desc(format!("{x_desc} (log)"))
+        .x_label_formatter(&log_tick)
+        .y_desc("density (per decade)")
         .draw()?;
+    let at = |log10: f64| 10f64.powf(log10);
     for (i, (s, (hist, density))) in series.iter().zip(&densities).enumerate() {
         let c = colour(i);
         chart.draw_series(hist.iter().enumerate().map(|(b, &h)| {
             Rectangle::new(
-                [(b as f64 * width, 0.0), ((b + 1) as f64 * width, h)],
+                [
+                    (at(lo + b as f64 * width), 0.0),
+                    (at(lo + (b + 1) as f64 * width), h),
+                ],
                 c.mix(0.25).filled(),
             )
         }))?;
+        let label = if s.censored.is_empty() {
+            s.label.to_string()
+        } else {
+            format!("{} ({} stopped by the limit)", s.label, s.censored.len())
+        };
         chart
             .draw_series(LineSeries::new(
-                xs.iter().copied().zip(density.iter().copied()),
+                grid.iter().map(|&x| at(x)).zip(density.iter().copied()),
                 c.stroke_width(2),
             ))?
-            .label(s.label)
+            .label(label)
             .legend(move |(x, y)| legend_line(x, y, c));
     }
-    draw_legend(&mut chart)?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     root.present()?;
     Ok(())
 }
 
-/// Mean relative MIP gap over time with its 99 % confidence band (Fig. 6/7, panel 3).
+/// Room above the highest curve for the legend (a factor of the value axis).
+const LEGEND_ROOM: f64 = 1.45;
+
+/// Mean relative MIP gap over time with its 99 % confidence band (Fig. 6/7, panel 3), time on
+/// a log axis.
 pub fn gap_over_time(
     path: &Path,
     title: &str,
@@ -272,17 +415,22 @@ pub fn gap_over_time(
 ) -> DrawResult {
     let root = SVGBackend::new(path, SIZE).into_drawing_area();
     root.fill(&WHITE)?;
-    let horizon = horizon_secs.max(1e-3);
-    let grid: Vec<f64> = (0..=200).map(|i| horizon * i as f64 / 200.0).collect();
+    let horizon = horizon_secs.max(ANYTIME_FROM_SECS * 10.0);
+    // Log-spaced: the first second holds most of what a fast model does.
+    let ratio = horizon / ANYTIME_FROM_SECS;
+    let grid: Vec<f64> = (0..=200)
+        .map(|i| ANYTIME_FROM_SECS * ratio.powf(i as f64 / 200.0))
+        .collect();
     let mut chart = ChartBuilder::on(&root)
         .caption(title, TITLE)
         .margin(15)
         .x_label_area_size(40)
         .y_label_area_size(70)
-        .build_cartesian_2d(0.0..horizon, 0.0..105.0)?;
+        .build_cartesian_2d(log_axis(ANYTIME_FROM_SECS..horizon), 0.0..105.0)?;
     chart
         .configure_mesh()
-        .x_desc("time (s)")
+        .x_desc("time (s, log)")
+        .x_label_formatter(&log_tick)
         .y_desc("relative MIP gap (%)")
         .draw()?;
     for (i, (label, traces)) in series.iter().enumerate() {
@@ -310,7 +458,7 @@ pub fn gap_over_time(
             .label(*label)
             .legend(move |(x, y)| legend_line(x, y, c));
     }
-    draw_legend(&mut chart)?;
+    draw_legend(&mut chart, SeriesLabelPosition::MiddleRight)?;
     root.present()?;
     Ok(())
 }
@@ -352,10 +500,11 @@ pub fn anytime(path: &Path, title: &str, curves: &[Anytime<'_>], horizon_secs: f
         .margin(15)
         .x_label_area_size(40)
         .y_label_area_size(80)
-        .build_cartesian_2d((ANYTIME_FROM_SECS..end).log_scale(), (lo - pad)..(hi + pad))?;
+        .build_cartesian_2d(log_axis(ANYTIME_FROM_SECS..end), (lo - pad)..(hi + pad))?;
     chart
         .configure_mesh()
         .x_desc("time (s, log)")
+        .x_label_formatter(&log_tick)
         .y_desc("objective")
         .draw()?;
     // A step function held from each report to the next, and to the end.
@@ -382,7 +531,7 @@ pub fn anytime(path: &Path, title: &str, curves: &[Anytime<'_>], horizon_secs: f
             colour.mix(0.6).stroke_width(1),
         ))?;
     }
-    draw_legend(&mut chart)?;
+    draw_legend(&mut chart, SeriesLabelPosition::MiddleRight)?;
     root.present()?;
     Ok(())
 }
@@ -396,7 +545,13 @@ pub fn bars_ci(path: &Path, title: &str, y_desc: &str, series: &[Series<'_>]) ->
         .map(|s| mean_ci99(&s.values).unwrap_or((0.0, 0.0)))
         .collect();
     let max = stats.iter().map(|(m, h)| m + h).fold(0.0, f64::max);
-    let mut chart = category_chart(&root, title, y_desc, series, max)?;
+    let mut chart = category_chart(
+        &root,
+        title,
+        y_desc,
+        series,
+        (0.0..upper(max), Scale::Linear),
+    )?;
     for (i, &(m, hw)) in stats.iter().enumerate() {
         let c = colour(i);
         let mut bar = Rectangle::new(
@@ -481,10 +636,13 @@ pub fn sweep(path: &Path, title: &str, y_desc: &str, series: &[(&str, SweepPoint
                 .map(|&(x, m, _)| Circle::new((x, m), 3, c.filled())),
         )?;
     }
-    draw_legend(&mut chart)?;
+    draw_legend(&mut chart, SeriesLabelPosition::MiddleRight)?;
     root.present()?;
     Ok(())
 }
+
+/// Room above the highest bar of the main figure for its legend, as a share of the bars' span.
+const VERSUS_LEGEND_ROOM: f64 = 0.3;
 
 /// One model's change of median time against the Baseline (percent), ours and the paper's.
 pub struct VersusPaper {
@@ -498,7 +656,8 @@ pub struct VersusPaper {
 
 /// The main figure: per number of deliveries and model, this run's change of median time
 /// against the Baseline beside the paper's claimed change, as pairs of bars from zero.
-pub fn versus_paper(path: &Path, title: &str, rows: &[VersusPaper]) -> DrawResult {
+/// `solver` names this run's backend in the legend, which sits in room kept above the bars.
+pub fn versus_paper(path: &Path, title: &str, solver: &str, rows: &[VersusPaper]) -> DrawResult {
     let root = SVGBackend::new(path, (SIZE.0 + 200, SIZE.1)).into_drawing_area();
     root.fill(&WHITE)?;
     let values: Vec<f64> = rows
@@ -515,7 +674,10 @@ pub fn versus_paper(path: &Path, title: &str, rows: &[VersusPaper]) -> DrawResul
         .margin(15)
         .x_label_area_size(60)
         .y_label_area_size(80)
-        .build_cartesian_2d(category_range(rows.len()), (lo - pad)..(hi + pad))?;
+        .build_cartesian_2d(
+            category_range(rows.len()),
+            (lo - pad)..(hi + pad + VERSUS_LEGEND_ROOM * (hi - lo).max(10.0)),
+        )?;
     chart
         .configure_mesh()
         .disable_x_mesh()
@@ -537,8 +699,9 @@ pub fn versus_paper(path: &Path, title: &str, rows: &[VersusPaper]) -> DrawResul
     // gaps at its outside and in its middle.
     let category_px = (f64::from(SIZE.0 + 200) - 110.0) / rows.len().max(1) as f64;
     let (outer, inner) = ((0.12 * category_px) as u32, (0.5 * category_px) as u32);
+    let ours = format!("this run ({solver})");
     for (which, (name, c)) in [
-        ("this run (HiGHS)", colour(0)),
+        (ours.as_str(), colour(0)),
         ("the paper (Gurobi)", colour(1)),
     ]
     .into_iter()
@@ -567,7 +730,7 @@ pub fn versus_paper(path: &Path, title: &str, rows: &[VersusPaper]) -> DrawResul
             .label(name)
             .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], c.filled()));
     }
-    draw_legend(&mut chart)?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     root.present()?;
     Ok(())
 }

@@ -254,6 +254,7 @@ fn write(
     record.jobs = shards.iter().map(|s| s.record.jobs).max().unwrap_or(1);
     record.machine = machines.join("; ");
     record.command = command.clone();
+    record.merged_from = Some(count);
     record.write(out)?;
     let settings = settings_of(&record, command, record.machine.clone(), Some(count))?;
     summary::write_report(out, &settings, rows, progress)?;

@@ -5,11 +5,14 @@
 //! every plan, and writes `results.csv` (one row per solve), `progress.csv` (the bounds over
 //! time), the figures as SVG and `summary.md`. It is resumable: rows already in `results.csv`
 //! are not solved again. With `--shard K/N` it makes only its share of the solves (`spec`);
-//! `pickmilp bench merge` joins the shards into the report a single run would write (`merge`).
+//! `pickmilp bench merge` joins the shards into the report a single run would write (`merge`);
+//! `pickmilp bench report` writes a run's report again from its rows (`report`).
 
 mod figures;
+mod inference;
 mod merge;
 mod paired;
+mod report;
 mod rows;
 mod spec;
 mod stats;
@@ -27,10 +30,11 @@ use pickmilp::formulation::{Model, ModelOptions};
 use pickmilp::scene::instances::{MAX_INSTANCE_GRIPPERS, STEPS_PER_DELIVERY};
 use pickmilp::scene::rearrangement::Family;
 use pickmilp::scene::tables::{MAX_TABLE_DELIVERIES, MAX_TABLE_GRIPPERS};
-use pickmilp::solver::{SolveOptions, SolveStatus, SolverKind, SolverProfile, DEFAULT_MIP_REL_GAP};
+use pickmilp::solver::{SolveOptions, SolverKind, DEFAULT_MIP_REL_GAP};
 use pickmilp::SolveRequest;
 
 use rows::{Key, ProgressRow, ResultRow, PROGRESS_COLUMNS, RESULT_COLUMNS};
+pub use spec::recorded_command;
 use spec::{RunRecord, RunSpec, Shard, RUN_FORMAT};
 
 /// `pickmilp bench`: a run (the options), or `pickmilp bench merge`.
@@ -52,6 +56,10 @@ pub enum BenchAction {
     /// rows, the instances, the figures and `summary.md` a single run would write. Refuses
     /// shards of other settings, and missing or duplicated solves.
     Merge(merge::MergeArgs),
+    /// Write DIR's `summary.md` and figures again from its `results.csv` (and `progress.csv`,
+    /// where kept), as this version of the program reports: a run need not be repeated to read
+    /// its rows with new statistics or figures.
+    Report(report::ReportArgs),
 }
 
 /// The options of `pickmilp bench`.
@@ -255,6 +263,13 @@ fn parse_sweep(text: &str) -> anyhow::Result<Vec<u64>> {
 }
 
 fn read_results(path: &Path) -> anyhow::Result<Vec<ResultRow>> {
+    read_rows(path, true)
+}
+
+/// The rows of `path`; with `exact_columns`, only if they have exactly this version's columns
+/// (a run resuming, a merge), otherwise also an older run's, missing only the
+/// [`rows::LATER_COLUMNS`] (a report written again).
+fn read_rows(path: &Path, exact_columns: bool) -> anyhow::Result<Vec<ResultRow>> {
     if !path.exists() {
         return Ok(Vec::new());
     }
@@ -264,7 +279,12 @@ fn read_results(path: &Path) -> anyhow::Result<Vec<ResultRow>> {
         return Ok(Vec::new());
     };
     let header: Vec<&str> = header.split(',').collect();
-    if header != RESULT_COLUMNS {
+    let older = RESULT_COLUMNS
+        .iter()
+        .filter(|c| !rows::LATER_COLUMNS.contains(c))
+        .copied()
+        .collect::<Vec<_>>();
+    if header != RESULT_COLUMNS && (exact_columns || header != older) {
         bail!(
             "{} has other columns than this version writes; use another --out",
             path.display()
@@ -336,7 +356,7 @@ fn solve_job(
     let root_lp_bound = if job.constructive_start {
         None
     } else {
-        root_lp_bound(&job.scene, job.model, solver)?
+        pickmilp::pipeline::root_lp_bound(&job.scene, job.model, solver.backend()?.as_ref())?
     };
     let row = ResultRow {
         key: job.key.clone(),
@@ -364,29 +384,6 @@ fn solve_job(
         time_limit: options.time_limit_secs.unwrap_or(f64::INFINITY),
     };
     Ok((row, progress))
-}
-
-/// The optimum of the LP relaxation of `scene`'s model as built, by `solver` (the same
-/// number for every backend, up to its tolerances); `None` when it did not solve to
-/// optimality.
-fn root_lp_bound(
-    scene: &pickmilp::Scene,
-    model: ModelOptions,
-    solver: SolverKind,
-) -> anyhow::Result<Option<f64>> {
-    let formulation = pickmilp::formulation::build(scene, model)?;
-    let relaxation = formulation.milp.relaxation();
-    let solution = solver.backend()?.solve(
-        &relaxation,
-        &SolveOptions {
-            profile: SolverProfile::Default,
-            ..SolveOptions::default()
-        },
-        &mut |_| {},
-    )?;
-    Ok((solution.status == SolveStatus::Optimal)
-        .then_some(solution.objective)
-        .flatten())
 }
 
 /// Why a bench run stopped.
@@ -483,6 +480,7 @@ fn prepare(args: &BenchArgs) -> anyhow::Result<Prepared> {
 pub fn run(cli: BenchCli, command: String) -> Result<PathBuf, BenchError> {
     match cli.action {
         Some(BenchAction::Merge(args)) => merge::run(&args),
+        Some(BenchAction::Report(args)) => report::run(&args),
         None => run_bench(&cli.run, command),
     }
 }
@@ -500,6 +498,7 @@ fn run_bench(args: &BenchArgs, command: String) -> Result<PathBuf, BenchError> {
         jobs: args.jobs,
         machine: summary::machine(),
         command,
+        merged_from: None,
     };
     check_resume(&out, &record).map_err(BenchError::Invalid)?;
     execute(&out, &record, solver).map_err(BenchError::Failed)

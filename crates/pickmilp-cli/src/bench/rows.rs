@@ -37,6 +37,11 @@ pub const RESULT_COLUMNS: &[&str] = &[
     "time_limit",
 ];
 
+/// Optional columns added to [`RESULT_COLUMNS`] after the first runs were recorded: a row of an
+/// older run reads them as not measured, so that `pickmilp bench report` can write its report
+/// again. (A run resumes only into rows of exactly its own columns.)
+pub const LATER_COLUMNS: [&str; 3] = ["last_plan_seconds", "last_plan_nodes", "root_lp_bound"];
+
 /// The columns of `progress.csv`.
 pub const PROGRESS_COLUMNS: &[&str] = &[
     "instance",
@@ -173,9 +178,12 @@ impl ResultRow {
         }
         let map: HashMap<&str, &str> = header.iter().copied().zip(cells).collect();
         let get = |name: &str| -> Result<&str, String> {
-            map.get(name)
-                .copied()
-                .ok_or_else(|| format!("no column {name}"))
+            match map.get(name) {
+                Some(cell) => Ok(*cell),
+                // A column added after a run was made: that run did not measure it.
+                None if LATER_COLUMNS.contains(&name) => Ok(""),
+                None => Err(format!("no column {name}")),
+            }
         };
         fn num<T: std::str::FromStr>(name: &str, s: &str) -> Result<T, String> {
             s.parse()
@@ -224,6 +232,12 @@ impl ResultRow {
     /// Whether the solve proved optimality with a verified plan.
     pub fn is_optimal(&self) -> bool {
         self.status == "optimal" && self.verified
+    }
+
+    /// Whether the solve was stopped by its time limit before a proof (with or without a
+    /// plan): its time is a lower bound on the time to proof, censored data.
+    pub fn stopped_by_limit(&self) -> bool {
+        matches!(self.status.as_str(), "feasible" | "time_limit")
     }
 
     /// The model and variant as one label, e.g. `hard` or `hard (printed)`.

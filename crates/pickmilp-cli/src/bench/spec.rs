@@ -308,6 +308,9 @@ pub struct RunRecord {
     pub machine: String,
     /// The command line.
     pub command: String,
+    /// For a run joined by `pickmilp bench merge`: how many shards it was joined from.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub merged_from: Option<usize>,
 }
 
 impl RunRecord {
@@ -338,6 +341,29 @@ impl RunRecord {
         std::fs::write(&path, text + "\n")
             .with_context(|| format!("cannot write {}", path.display()))
     }
+}
+
+/// The command line as a report records it: the program named by its path in the repository
+/// (`target/release/pickmilp` for a cargo build of either profile, wherever its target
+/// directory is), not by where it sits on one machine; the arguments as given.
+pub fn recorded_command(args: &[String]) -> String {
+    let program = args.first().map(Path::new);
+    let name = program
+        .and_then(|p| p.file_name())
+        .map_or("pickmilp".into(), |n| n.to_string_lossy().into_owned());
+    let profile = program
+        .and_then(|p| p.parent())
+        .and_then(|p| p.file_name())
+        .map(|p| p.to_string_lossy().into_owned())
+        .filter(|p| p == "release" || p == "debug");
+    let program = match profile {
+        Some(profile) => format!("target/{profile}/{name}"),
+        None => name,
+    };
+    std::iter::once(program)
+        .chain(args.iter().skip(1).cloned())
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// The command line of one shard with `--shard` taken out and `--out` made `out`: the single
@@ -374,6 +400,23 @@ pub fn slots_by_shard(slots: &[Slot], count: usize) -> HashMap<Key, usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_recorded_command_names_the_program_by_its_path_in_the_repository() {
+        let words = |s: &str| s.split(' ').map(String::from).collect::<Vec<_>>();
+        assert_eq!(
+            recorded_command(&words("/home/me/build/release/pickmilp bench --out X")),
+            "target/release/pickmilp bench --out X"
+        );
+        assert_eq!(
+            recorded_command(&words("./target/debug/pickmilp bench")),
+            "target/debug/pickmilp bench"
+        );
+        assert_eq!(
+            recorded_command(&words("/usr/local/bin/pickmilp bench")),
+            "pickmilp bench"
+        );
+    }
 
     fn spec() -> RunSpec {
         RunSpec {

@@ -216,6 +216,7 @@ pub fn write_report(
         figures::versus_paper(
             &fig_dir.join(file),
             "median time against the Baseline: this run and the paper's claims",
+            &settings.solver,
             &versus,
         )
         .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
@@ -586,6 +587,11 @@ fn write_figures(
             .map(|n| Series {
                 label: n,
                 values: per_label[n].iter().filter_map(|r| f(r)).collect(),
+                censored: per_label[n]
+                    .iter()
+                    .filter(|r| r.stopped_by_limit())
+                    .filter_map(|r| f(r))
+                    .collect(),
             })
             .collect()
     };
@@ -593,15 +599,15 @@ fn write_figures(
     let files = [
         (
             format!("time-boxplot-d{d}.svg"),
-            "computation time per model",
+            "computation time per model, log axis; crosses are solves stopped by the limit (censored)",
         ),
         (
             format!("time-histogram-d{d}.svg"),
-            "computation time: histogram and kernel density",
+            "computation time: histogram and kernel density, log axis",
         ),
         (
             format!("gap-d{d}.svg"),
-            "mean relative MIP gap over time, 99 % confidence band",
+            "mean relative MIP gap over time (log axis), 99 % confidence band",
         ),
         (
             format!("binaries-d{d}.svg"),
@@ -616,8 +622,9 @@ fn write_figures(
     figures::boxplot(
         &fig_dir.join(&files[0].0),
         &title("time"),
-        "computation time (s)",
+        "computation time (s, log)",
         &series(&|r| Some(r.seconds)),
+        figures::Scale::Log,
     )
     .map_err(|e| anyhow::anyhow!("{}: {e}", files[0].0))?;
     figures::histogram_kde(
@@ -631,13 +638,18 @@ fn write_figures(
         .iter()
         .map(|n| (n.as_str(), traces(&per_label[n], by_key)))
         .collect();
-    figures::gap_over_time(
-        &fig_dir.join(&files[2].0),
-        &title("MIP gap"),
-        &gap_series,
-        horizon,
-    )
-    .map_err(|e| anyhow::anyhow!("{}: {e}", files[2].0))?;
+    // A report written again without the run's progress (`pickmilp bench report` of a folder
+    // that kept only its results) keeps the gap figure the run drew, and says so.
+    let gap_kept = by_key.is_empty() && fig_dir.join(&files[2].0).exists();
+    if !gap_kept {
+        figures::gap_over_time(
+            &fig_dir.join(&files[2].0),
+            &title("MIP gap"),
+            &gap_series,
+            horizon,
+        )
+        .map_err(|e| anyhow::anyhow!("{}: {e}", files[2].0))?;
+    }
     figures::bars_ci(
         &fig_dir.join(&files[3].0),
         &title("binaries"),
@@ -653,9 +665,51 @@ fn write_figures(
     )
     .map_err(|e| anyhow::anyhow!("{}: {e}", files[4].0))?;
     let _ = writeln!(md, "\nFigures:\n");
-    for (file, what) in &files {
-        let _ = writeln!(md, "- [{what}](figures/{file})");
+    for (k, (file, what)) in files.iter().enumerate() {
+        let kept = if k == 2 && gap_kept {
+            " (drawn by the run, linear time axis: this report was written again without its progress.csv)"
+        } else {
+            ""
+        };
+        let _ = writeln!(md, "- [{what}](figures/{file}){kept}");
     }
+    write_root_gap_figure(md, fig_dir, d, &names, per_label, &title)
+}
+
+/// The tightness figure: per model, the root gaps of its proven optima (the relaxation's
+/// bound against the optimum), when the run measured the bound.
+fn write_root_gap_figure(
+    md: &mut String,
+    fig_dir: &Path,
+    deliveries: usize,
+    names: &[String],
+    per_label: &BTreeMap<String, Vec<&ResultRow>>,
+    title: &dyn Fn(&str) -> String,
+) -> anyhow::Result<()> {
+    let series: Vec<Series<'_>> = names
+        .iter()
+        .map(|n| Series {
+            label: n,
+            values: per_label[n]
+                .iter()
+                .filter_map(|r| super::paired::root_gap(r).map(|g| 100.0 * g))
+                .collect(),
+            censored: Vec::new(),
+        })
+        .collect();
+    if series.iter().all(|s| s.values.is_empty()) {
+        return Ok(());
+    }
+    let file = format!("root-gap-d{deliveries}.svg");
+    figures::boxplot(
+        &fig_dir.join(&file),
+        &title("root gap"),
+        "root gap (%): (optimum − LP bound) / optimum",
+        &series,
+        figures::Scale::Linear,
+    )
+    .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+    let _ = writeln!(md, "- [the root gap of each model's proven optima: how far below the optimum its LP relaxation's bound lies](figures/{file})");
     Ok(())
 }
 

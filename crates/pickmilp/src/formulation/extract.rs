@@ -9,7 +9,7 @@ use crate::plan::{
     PLAN_FORMAT,
 };
 use crate::scene::Scene;
-use crate::solver::{MilpSolution, SolverKind};
+use crate::solver::{MilpSolution, SolveStats, SolverKind};
 
 /// Reads the plan out of a MILP solution. `verified` is left false: the caller runs the
 /// verifier.
@@ -31,7 +31,10 @@ pub fn extract(
         j_dist: None,
         j_route: None,
         completion_step: None,
-        stats: solution.stats.clone(),
+        stats: SolveStats {
+            steps_built: Some(formulation.steps),
+            ..solution.stats.clone()
+        },
         verified: false,
         violations: Vec::new(),
         reasons: Vec::new(),

@@ -217,6 +217,36 @@ pub fn solve_observed(
     Ok(plan)
 }
 
+/// The optimum of the LP relaxation of `scene`'s model as built with `model`'s options over
+/// the whole horizon, without the fast mode's bounds (every column continuous; no cut, no
+/// presolve of ours), solved by `backend` with its defaults: the same number for every
+/// backend, up to its tolerances. `None` when the relaxation did not solve to optimality.
+/// It bounds every plan of the model from below, and its distance from the optimum is the
+/// formulation's root gap.
+pub fn root_lp_bound(
+    scene: &Scene,
+    model: ModelOptions,
+    backend: &dyn solver::MilpSolver,
+) -> Result<Option<f64>, PlanError> {
+    let whole = ModelOptions {
+        tightened: false,
+        horizon: None,
+        ..model
+    };
+    let formulation = formulation::build(scene, whole)?;
+    let solution = backend.solve(
+        &formulation.milp.relaxation(),
+        &SolveOptions {
+            profile: solver::SolverProfile::Default,
+            ..SolveOptions::default()
+        },
+        &mut |_| {},
+    )?;
+    Ok((solution.status == SolveStatus::Optimal)
+        .then_some(solution.objective)
+        .flatten())
+}
+
 /// What is left of a time limit given for a whole call ([`solve_observed`]).
 struct Budget {
     started: web_time::Instant,

@@ -152,6 +152,12 @@ fn positive(field: &str, v: DVec3, what: &str) -> Result<(), SceneError> {
     }
 }
 
+/// A point in a message (m), to the tenth of a millimetre: `[0.4150, 0.1000, 0.0250]`, never
+/// a double's noise (`0.41500000000000004`).
+fn metres(v: DVec3) -> String {
+    format!("[{:.4}, {:.4}, {:.4}]", v.x, v.y, v.z)
+}
+
 fn inside(field: &str, what: &str, b: &Aabb, scene: &Scene) -> Result<(), SceneError> {
     let ws = &scene.workspace;
     if b.is_inside(ws.min, ws.max, SCENE_TOLERANCE_M) {
@@ -161,11 +167,11 @@ fn inside(field: &str, what: &str, b: &Aabb, scene: &Scene) -> Result<(), SceneE
             SceneErrorKind::OutsideWorkspace,
             field,
             format!(
-                "{what} spans {:?}..{:?}, outside the workspace {:?}..{:?}",
-                b.min.to_array(),
-                b.max.to_array(),
-                ws.min.to_array(),
-                ws.max.to_array()
+                "{what} spans {}..{}, outside the workspace {}..{}",
+                metres(b.min),
+                metres(b.max),
+                metres(ws.min),
+                metres(ws.max)
             ),
         ))
     }
@@ -393,7 +399,7 @@ fn deliveries(scene: &Scene) -> Result<(), SceneError> {
             return Err(SceneError::new(
                 SceneErrorKind::Negative,
                 format!("deliveries[{j}].margin"),
-                format!("must not be negative, got {:?}", d.margin.to_array()),
+                format!("must not be negative, got {}", metres(d.margin)),
             ));
         }
     }

@@ -347,6 +347,18 @@ pub struct SolveStats {
     /// run). [`solve_checked`] needs it to know whether a second solve would fit the limit.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub first_report_seconds: Option<f64>,
+    /// The time steps the solved model was built over (t = 0..=this), set when the plan is
+    /// read from a model: fewer than the scene's `planning.steps` where the fast mode cut the
+    /// horizon at a plan's completion, so that its counts are told apart from the whole
+    /// horizon's (the Formulation tab's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steps_built: Option<usize>,
+    /// The optimum of the LP relaxation of the model as built over the whole horizon (no
+    /// bound of the fast mode, no cut, no presolve), where the caller asked for it
+    /// ([`crate::pipeline::root_lp_bound`]): how far below the optimum the formulation's
+    /// relaxation starts the search, the paper's tightness argument.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub root_lp_bound: Option<f64>,
 }
 
 impl SolveStats {
