@@ -24,9 +24,7 @@ pub struct CompareEntry {
     pub search: Vec<pickmilp::solver::Progress>,
 }
 
-/// The largest model (estimated columns) the comparison builds just to count it, on the UI
-/// thread when it starts: a few milliseconds for the scenes a comparison is for.
-pub const COUNTED_MAX_COLUMNS: usize = 100_000;
+pub use super::job::COUNTED_MAX_COLUMNS;
 
 impl CompareEntry {
     /// The model's name in the table, e.g. `Hard (as printed)`.
@@ -139,8 +137,7 @@ impl Comparison {
                         format!("{:.3}", s.seconds),
                         opt(p.j_time.map(|v| format!("{v:.4}"))),
                         opt(s.root_lp_bound.map(|v| format!("{v:.4}"))),
-                        opt(crate::ui::compare_ui::root_gap(p)
-                            .map(|g| format!("{:.1} %", 100.0 * g))),
+                        opt(root_gap(p).map(|g| format!("{:.1} %", 100.0 * g))),
                         opt(e.whole_binaries.map(|b| b.to_string())),
                         s.binaries.to_string(),
                         opt(s.binaries_presolved.map(|b| b.to_string())),
@@ -194,6 +191,14 @@ impl Comparison {
             .map(|row| row.iter().map(quoted).collect::<Vec<_>>().join(",") + "\n")
             .collect()
     }
+}
+
+/// The root gap of a verified, proven optimum: how far below it the model's LP relaxation's
+/// bound lies, relative to it.
+pub fn root_gap(plan: &Plan) -> Option<f64> {
+    let (optimum, bound) = (plan.objective?, plan.stats.root_lp_bound?);
+    (plan.verified && plan.status == pickmilp::SolveStatus::Optimal && optimum.abs() > 0.0)
+        .then(|| (optimum - bound) / optimum.abs())
 }
 
 /// The columns of [`Comparison::table`], as the Compare tab names them.

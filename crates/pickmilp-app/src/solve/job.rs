@@ -32,8 +32,7 @@ pub struct SolveSettings {
     pub report_presolved_size: bool,
     /// Also solve the LP relaxation of the model as built over the whole horizon after the
     /// timed solve, for `stats.root_lp_bound` ([`pickmilp::pipeline::root_lp_bound`]; the
-    /// Compare view's tightness columns). Only for models the comparison counts
-    /// ([`super::compare::COUNTED_MAX_COLUMNS`]).
+    /// Compare view's tightness columns). Only for models up to [`COUNTED_MAX_COLUMNS`].
     pub report_root_bound: bool,
 }
 
@@ -69,6 +68,11 @@ pub fn solver_available(solver: SolverKind) -> bool {
         solver.is_available()
     }
 }
+
+/// The largest model (estimated columns) a comparison builds just to count it (on the UI
+/// thread when it starts: a few milliseconds for the scenes a comparison is for) and whose LP
+/// relaxation a solve with `report_root_bound` solves after the timed solve.
+pub const COUNTED_MAX_COLUMNS: usize = 100_000;
 
 /// Time limit a new user gets: long enough for the bundled two-delivery scenes natively.
 pub const DEFAULT_TIME_LIMIT_SECS: f64 = 30.0;
@@ -191,8 +195,7 @@ pub fn run(
         Ok(mut plan) => {
             // After the timed solve, so its time is the solve's alone; a plan made window by
             // window (no whole model) and a model too large to count get none.
-            let counted = pickmilp::formulation::estimated_columns(&scene)
-                <= super::compare::COUNTED_MAX_COLUMNS;
+            let counted = pickmilp::formulation::estimated_columns(&scene) <= COUNTED_MAX_COLUMNS;
             if request.settings.report_root_bound && counted && plan.stats.steps_built.is_some() {
                 plan.stats.root_lp_bound =
                     pickmilp::pipeline::root_lp_bound(&scene, solve_request.model, backend)

@@ -4,7 +4,7 @@
 use eframe::egui::{self, Color32, RichText};
 use pickmilp::Plan;
 
-use crate::solve::compare::{CompareEntry, Comparison};
+use crate::solve::compare::{root_gap, CompareEntry, Comparison};
 
 /// One colour per model of a comparison, in its order (table swatch, bars, paths in 3D).
 pub const MODEL_COLORS: [Color32; 5] = [
@@ -197,14 +197,6 @@ fn row_ui(
     ui.label(cell(s.lp_iterations));
     ui.label(float(plan.j_dist, 4));
     ui.label(float(plan.j_route, 3));
-}
-
-/// The root gap of a verified, proven optimum: how far below it the model's LP relaxation's
-/// bound lies, relative to it.
-pub fn root_gap(plan: &Plan) -> Option<f64> {
-    let (optimum, bound) = (plan.objective?, plan.stats.root_lp_bound?);
-    (plan.verified && plan.status == pickmilp::SolveStatus::Optimal && optimum.abs() > 0.0)
-        .then(|| (optimum - bound) / optimum.abs())
 }
 
 /// The search of every model on one plot: the incumbent (solid) and the bound (thin) against

@@ -363,7 +363,7 @@ fn comparison_json(c: &crate::solve::compare::Comparison) -> String {
                     "binaries": p.stats.binaries, "rows": p.stats.constraints,
                     "wholeBinaries": e.whole_binaries, "stepsBuilt": p.stats.steps_built,
                     "rootLpBound": p.stats.root_lp_bound,
-                    "rootGap": crate::ui::compare_ui::root_gap(p),
+                    "rootGap": crate::solve::compare::root_gap(p),
                     "binariesPresolved": p.stats.binaries_presolved, "nodes": p.stats.nodes,
                     "lpIterations": p.stats.lp_iterations, "seconds": p.stats.seconds,
                     "jTime": p.j_time, "jDist": p.j_dist, "jRoute": p.j_route,
