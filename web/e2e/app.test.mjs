@@ -509,18 +509,18 @@ try {
       || document.getElementById('status').textContent.includes('failed'), [id, done], { timeout: 240_000 });
     return lessonText(id);
   };
-  const loaded = await lessonStep('load', 'status', 'Scene loaded');
-  check(loaded.includes('Scene loaded'), `the lesson loads its scene (${loaded})`);
-  const compared = await lessonStep('compare', 'compared', 'relaxation');
-  check(['Baseline', 'Hard', 'Hard+Soft', 'root gap', 'relaxation'].every((w) => compared.includes(w)),
-    `the lesson's comparison shows each model's size, time, optimum, LP bound and root gap (${compared.slice(0, 400)})`);
-  const refused = await lessonStep('printed', 'rejected', 'REFUSED');
-  check(refused.includes('REFUSED') && refused.includes('collide'), `the lesson shows the printed Hard model's refused plan and why (${refused.slice(0, 200)})`);
-  const inspecting = await page.evaluate(() => document.getElementById('app').contentWindow.pickmilp.rejection());
-  check(inspecting && inspecting.violations.length > 0, 'the app in the lesson holds the rejected plan');
+  const lessonLoaded = await lessonStep('load', 'status', 'Scene loaded');
+  check(lessonLoaded.includes('Scene loaded'), `the lesson loads its scene (${lessonLoaded})`);
+  const lessonCompared = await lessonStep('compare', 'compared', 'relaxation');
+  check(['Baseline', 'Hard', 'Hard+Soft', 'root gap', 'relaxation'].every((w) => lessonCompared.includes(w)),
+    `the lesson's comparison shows each model's size, time, optimum, LP bound and root gap (${lessonCompared.slice(0, 400)})`);
+  const lessonRefused = await lessonStep('printed', 'rejected', 'REFUSED');
+  check(lessonRefused.includes('REFUSED') && lessonRefused.includes('collide'), `the lesson shows the printed Hard model's refused plan and why (${lessonRefused.slice(0, 200)})`);
+  const lessonInspecting = await page.evaluate(() => document.getElementById('app').contentWindow.pickmilp.rejection());
+  check(lessonInspecting && lessonInspecting.violations.length > 0, 'the app in the lesson holds the rejected plan');
   await page.screenshot({ path: join(out, 'lesson-rejected.png') });
-  const planned = await lessonStep('fixed', 'planned', 'verified');
-  check(planned.includes('optimal, verified'), `the lesson's last step plans with the project's Hard model (${planned})`);
+  const lessonPlanned = await lessonStep('fixed', 'planned', 'verified');
+  check(lessonPlanned.includes('optimal, verified'), `the lesson's last step plans with the project's Hard model (${lessonPlanned})`);
   await page.screenshot({ path: join(out, 'lesson.png') });
 
   // After an internal error the app's state is whatever it was at the panic: every call must

@@ -4,7 +4,7 @@
 use eframe::egui::{self, Color32, RichText};
 use pickmilp::Plan;
 
-use crate::solve::compare::{root_gap, CompareEntry, Comparison};
+use crate::solve::compare::{root_gap, CompareEntry, Comparison, TABLE_HEADER};
 
 /// One colour per model of a comparison, in its order (table swatch, bars, paths in 3D).
 pub const MODEL_COLORS: [Color32; 5] = [
@@ -109,25 +109,14 @@ fn table_ui(ui: &mut egui::Ui, c: &Comparison, shown: Option<&Plan>, actions: &m
         egui::Grid::new("compare table")
             .striped(true)
             .show(ui, |ui| {
-                // What the claim is about first, so that it is in view in a narrow panel.
-                for title in [
-                    "model",
-                    "verified",
-                    "",
-                    "time (s)",
-                    "J_time",
-                    "LP bound",
-                    "root gap",
-                    "binaries",
-                    "binaries solved",
-                    "binaries presolved",
-                    "rows solved",
-                    "nodes",
-                    "LP iterations",
-                    "J_dist",
-                    "J_route",
-                ] {
-                    ui.strong(title);
+                // What the claim is about first, so that it is in view in a narrow panel: the
+                // exported table's columns, with the play button's beside the verdict.
+                let titles = TABLE_HEADER[..2]
+                    .iter()
+                    .chain(&[""])
+                    .chain(&TABLE_HEADER[2..]);
+                for title in titles {
+                    ui.strong(*title);
                 }
                 ui.end_row();
                 for (i, e) in c.entries.iter().enumerate() {

@@ -110,9 +110,9 @@ fn limits_ui(ui: &mut egui::Ui, settings: &mut SolveSettings) {
         // What each setting does, said where it is set (a class switches it to see the
         // difference, and should not be surprised by it).
         let what = if settings.fast && !settings.printed_hard {
-            "On: the same optimum, sooner. The bounds often let the solver prove it at the root,              so the search may show one report, or none."
+            "On: the same optimum, sooner. The bounds often let the solver prove it at the root, so the search may show one report, or none."
         } else {
-            "Off: the model as built over the whole horizon, as the paper solves it. Slower:              within the time limit it may stop with a worse plan than the fast mode proves              optimal (the status then gives its gap)."
+            "Off: the model as built over the whole horizon, as the paper solves it. Slower: within the time limit it may stop with a worse plan than the fast mode proves optimal (the status then gives its gap)."
         };
         ui.label(RichText::new(what).small());
     });
