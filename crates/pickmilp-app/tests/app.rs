@@ -328,8 +328,8 @@ fn solve_on_the_default_scene_gives_a_verified_plan_and_its_timeline() {
     );
     assert_eq!(
         svg.matches("<polyline").count(),
-        h.state().scene.end_effectors.len(),
-        "one path per gripper"
+        h.state().scene.end_effectors.len() + h.state().scene.deliveries.len(),
+        "one path per gripper and one per delivery"
     );
     let _ = std::fs::remove_file(&picture);
 }

@@ -5,10 +5,11 @@
 //! replacement is one undo step, so a wrong file is undone like an edit.
 
 use eframe::egui;
-use pickmilp::Scene;
+use pickmilp::plan::PLAN_FORMAT;
+use pickmilp::{Plan, Scene};
 
-use super::PickApp;
-use crate::document::files::FileEvent;
+use super::{PickApp, ShownPlan};
+use crate::document::files::{self, FileEvent};
 use crate::view3d::camera::ViewPreset;
 
 /// The bundled default scene. The presets are checked by the core's tests; should one ever be
@@ -56,30 +57,128 @@ fn minimal_scene() -> Scene {
     }
 }
 
+/// What Scene → New gives: the default scene's workspace and planning with one gripper and
+/// one box, no obstacle and no buffer zone.
+pub fn new_scene() -> Scene {
+    let mut scene = default_scene();
+    scene.name = "new scene".to_owned();
+    scene.description = String::new();
+    scene.obstacles.clear();
+    scene.buffers.clear();
+    scene.end_effectors.truncate(1);
+    scene.deliveries.truncate(1);
+    scene
+}
+
+/// Whether `text` is a plan file (its `format` says so), whatever else it holds.
+fn is_plan_file(text: &str) -> bool {
+    serde_json::from_str::<serde_json::Value>(text).is_ok_and(|v| {
+        v.get("format")
+            .and_then(serde_json::Value::as_str)
+            .is_some_and(|f| f.starts_with("pickmilp-plan/"))
+    })
+}
+
 impl PickApp {
     /// Replaces the scene with the one in `text` if it is valid; otherwise says why and keeps
-    /// the current scene. The replacement is one undo step.
+    /// the current scene. The replacement is one undo step. A plan file opened by mistake is
+    /// shown as the plan of the scene on screen when the verifier accepts it there
+    /// ([`PickApp::open_plan`]), and otherwise named as a plan, not a scene.
     pub fn import(&mut self, text: &str, source: &str) -> Result<(), String> {
         match Scene::from_json(text) {
             Ok(scene) => {
-                self.rt.history.observe(&self.scene, true);
-                self.scene = scene;
-                self.selection = None;
-                self.forget_results();
-                self.view.camera.fit(
-                    ViewPreset::Isometric,
-                    self.scene.workspace.min.as_vec3(),
-                    self.scene.workspace.max.as_vec3(),
-                );
+                self.replace_scene(scene);
                 self.notify(format!("opened {source}"), false);
                 Ok(())
             }
+            Err(_) if is_plan_file(text) => self.open_plan(text, source),
             Err(e) => {
                 let text = format!("{source} was not opened: {e}");
                 self.notify(text.clone(), true);
                 Err(text)
             }
         }
+    }
+
+    /// Scene → New: a table with one gripper and one box, the default scene's workspace and
+    /// planning, nothing else of the scene before (one undo step, like an import).
+    pub fn new_scene(&mut self) {
+        self.replace_scene(new_scene());
+        self.notify(
+            "new scene: one gripper, one box — add boxes on the left".into(),
+            false,
+        );
+    }
+
+    /// Puts `scene` on screen as one undo step, forgetting every result of the one before and
+    /// fitting the camera to it.
+    fn replace_scene(&mut self, scene: Scene) {
+        self.rt.history.observe(&self.scene, true);
+        self.scene = scene;
+        self.selection = None;
+        self.forget_results();
+        self.view.camera.fit(
+            ViewPreset::Isometric,
+            self.scene.workspace.min.as_vec3(),
+            self.scene.workspace.max.as_vec3(),
+        );
+    }
+
+    /// A plan file (`pickmilp-plan/1`, as `pickmilp solve --out` and Export write it) opened
+    /// where a scene was expected: a plan carries no scene, so it is shown as the plan of the
+    /// scene on screen if the verifier accepts it against that scene, and refused by name
+    /// otherwise. Its `verified` flag is the file's claim and is never trusted.
+    fn open_plan(&mut self, text: &str, source: &str) -> Result<(), String> {
+        let refused = |why: String| {
+            format!("{source} is a plan ({PLAN_FORMAT}), not a scene, and {why}: open the scene it was made for first, then the plan")
+        };
+        let outcome = match Plan::from_json(text) {
+            Err(e) => Err(refused(format!("it does not read ({e})"))),
+            Ok(_) if self.rt.error.is_some() => {
+                Err(refused("the scene on screen is invalid".into()))
+            }
+            Ok(mut plan) => {
+                let verification = pickmilp::verify::verify(&self.scene, &plan);
+                match verification.violations.first() {
+                    Some(v) => Err(refused(format!(
+                        "the verifier refuses it for the scene on screen ({v})"
+                    ))),
+                    None => {
+                        plan.verified = true;
+                        plan.violations.clear();
+                        Ok(plan)
+                    }
+                }
+            }
+        };
+        match outcome {
+            Ok(plan) => {
+                self.forget_results();
+                self.shown = Some(ShownPlan {
+                    plan,
+                    scene: self.scene.clone(),
+                    search: Vec::new(),
+                });
+                self.playback.playing = true;
+                self.notify_plan(
+                    format!("opened the plan {source}: verified against the scene on screen"),
+                    false,
+                );
+                Ok(())
+            }
+            Err(text) => {
+                self.notify(text.clone(), true);
+                Err(text)
+            }
+        }
+    }
+
+    /// Scene → Save… and Ctrl+S: the scene's JSON through the file dialog.
+    pub(super) fn save_scene_dialog(&mut self) {
+        let name = format!("{}.json", files::file_stem(&self.scene.name));
+        self.rt
+            .files
+            .save("Save scene", &name, self.scene.to_json());
     }
 
     /// Forgets every result of the scene before a replacement: the plan on screen and its

@@ -7,7 +7,6 @@
 //! dragged) comes back into the state.
 
 use eframe::egui::{self, Color32, RichText};
-use glam::DVec3;
 use pickmilp::formulation::Formulation;
 use pickmilp::Plan;
 
@@ -20,7 +19,7 @@ use crate::ui::rejected_ui::{rejected_banner_ui, violations_ui};
 use crate::ui::solve_ui::{plan_summary_ui, search_plot_ui, solve_settings_ui, STALE_COLOR};
 use crate::ui::timeline::{self, timeline_ui};
 use crate::view3d::svg::view_svg;
-use crate::view3d::{view_toolbar_ui, view_ui, Overlay};
+use crate::view3d::{gripper_paths_in, plan_paths, view_toolbar_ui, view_ui, Overlay};
 
 /// Widest a side panel gets (points): the 3D view keeps most of the window.
 const MAX_SIDE_PANEL_POINTS: f32 = 460.0;
@@ -148,23 +147,32 @@ impl PickApp {
         ui.horizontal(|ui| {
             ui.heading(RichText::new("PickMILP").strong());
             ui.menu_button("Scene", |ui| {
+                if ui
+                    .button("New")
+                    .on_hover_text("One gripper and one box on an empty table")
+                    .clicked()
+                {
+                    self.new_scene();
+                    ui.close();
+                }
                 ui.menu_button("Presets", |ui| {
                     for (name, json) in pickmilp::scene::presets::PRESETS {
-                        if ui.button(*name).clicked() {
+                        if ui.button(*name).on_hover_text(preset_line(json)).clicked() {
                             let _ = self.import(json, &format!("preset {name}"));
                             ui.close();
                         }
                     }
                 });
-                if ui.button("Open…").clicked() {
+                if ui
+                    .button("Open…")
+                    .on_hover_text("Ctrl+O: a scene, or a plan of the scene on screen")
+                    .clicked()
+                {
                     self.rt.files.open();
                     ui.close();
                 }
-                if ui.button("Save…").clicked() {
-                    let name = format!("{}.json", files::file_stem(&self.scene.name));
-                    self.rt
-                        .files
-                        .save("Save scene", &name, self.scene.to_json());
+                if ui.button("Save…").on_hover_text("Ctrl+S").clicked() {
+                    self.save_scene_dialog();
                     ui.close();
                 }
                 if ui.button("Copy share link").clicked() {
@@ -175,6 +183,12 @@ impl PickApp {
                 }
             });
             self.plan_menu_ui(ui);
+            ui.menu_button("Help", |ui| {
+                if ui.button("Keys").on_hover_text("F1").clicked() {
+                    self.rt.show_keys = true;
+                    ui.close();
+                }
+            });
             let can_undo = self.rt.history.can_undo(&self.scene);
             if ui
                 .add_enabled(can_undo, egui::Button::new("Undo"))
@@ -432,9 +446,7 @@ impl PickApp {
         let inspected = self.inspected();
         let plan = inspected.map(|r| &r.plan).or(self.current_plan());
         let frame = plan.and_then(|p| timeline::frame_at(p, self.playback.t_secs));
-        let paths = plan
-            .map(|p| gripper_paths(p, self.scene.end_effectors.len()))
-            .unwrap_or_default();
+        let paths = plan.map(plan_paths).unwrap_or_default();
         let (highlight_items, highlight_pairs) = match self.rt.highlight {
             Some(g) => formulation_ui::highlight(g, &self.scene),
             None => (vec![], vec![]),
@@ -447,11 +459,7 @@ impl PickApp {
                     .iter()
                     .enumerate()
                     .filter_map(|(i, e)| e.verified_plan().map(|p| (i, p)))
-                    .flat_map(|(i, p)| {
-                        gripper_paths(p, self.scene.end_effectors.len())
-                            .into_iter()
-                            .map(move |path| (model_color(i), path))
-                    })
+                    .flat_map(|(i, p)| gripper_paths_in(p, model_color(i)))
                     .collect()
             })
             .unwrap_or_default();
@@ -512,16 +520,15 @@ impl PickApp {
     }
 }
 
-/// Each of the `grippers`' positions through the plan's steps.
-fn gripper_paths(plan: &Plan, grippers: usize) -> Vec<Vec<DVec3>> {
-    (0..grippers)
-        .map(|i| {
-            plan.steps
-                .iter()
-                .filter_map(|s| s.end_effectors.get(i).map(|e| e.position))
-                .collect()
-        })
-        .collect()
+/// A preset's line in the menu: the first sentence of its description.
+fn preset_line(json: &str) -> String {
+    let description = pickmilp::Scene::from_json(json)
+        .map(|s| s.description)
+        .unwrap_or_default();
+    match description.find(". ") {
+        Some(end) => description[..=end].to_owned(),
+        None => description,
+    }
 }
 
 /// The formulation of the last valid scene, if it built. It takes the one field, so that the

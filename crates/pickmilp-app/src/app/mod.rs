@@ -29,8 +29,9 @@ mod rejected;
 mod shortcuts;
 mod solve_flow;
 
-pub use import::default_scene;
+pub use import::{default_scene, new_scene};
 pub use rejected::RejectedPlan;
+pub use shortcuts::KEYS;
 
 use crate::document::files::Files;
 use crate::document::{History, Item};
@@ -135,6 +136,8 @@ pub struct Runtime {
     pub loads: u64,
     /// `loads` when the running solve started.
     pub solve_loads: u64,
+    /// Whether the list of keys is open (F1, or Help → Keys).
+    pub show_keys: bool,
 }
 
 /// The PickMILP app.
@@ -317,6 +320,7 @@ impl PickApp {
             }
         }
         let dragging = self.panels_ui(ui);
+        self.keys_ui(&ctx);
         self.revalidate();
         let pointer_down = ctx.input(|i| i.pointer.any_down());
         self.rt

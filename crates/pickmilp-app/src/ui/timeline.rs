@@ -141,10 +141,15 @@ pub fn action_name(action: Action) -> &'static str {
     }
 }
 
+/// The lanes' name for assistive technology (and for the UI tests that find them).
+pub const TIMELINE_LANES_LABEL: &str = "timeline lanes";
+/// Width of the lanes' right margin (points).
+pub const LANES_RIGHT_MARGIN: f32 = 4.0;
+
 /// Height of one lane (points).
-const LANE_HEIGHT: f32 = 26.0;
+pub const LANE_HEIGHT: f32 = 26.0;
 /// Width of the lane labels (points).
-const LABEL_WIDTH: f32 = 90.0;
+pub const LABEL_WIDTH: f32 = 90.0;
 
 /// The timeline panel: transport controls, a lane per gripper, the playhead to scrub.
 pub fn timeline_ui(ui: &mut egui::Ui, plan: &Plan, scene: &Scene, playback: &mut Playback) {
@@ -226,15 +231,18 @@ fn lanes_ui(ui: &mut egui::Ui, plan: &Plan, scene: &Scene, playback: &mut Playba
         egui::vec2(width, LANE_HEIGHT * lanes as f32 + 18.0),
         Sense::click_and_drag(),
     );
+    response
+        .widget_info(|| egui::WidgetInfo::labeled(egui::Role::Group, true, TIMELINE_LANES_LABEL));
     let painter = ui.painter_at(rect);
     let track = Track {
         rect: Rect::from_min_max(
             rect.min + egui::vec2(LABEL_WIDTH, 0.0),
-            egui::pos2(rect.max.x - 4.0, rect.max.y - 18.0),
+            egui::pos2(rect.max.x - LANES_RIGHT_MARGIN, rect.max.y - 18.0),
         ),
         duration,
     };
     let text_color = ui.visuals().text_color();
+    let mut cells = Vec::new();
     for (i, ee) in scene.end_effectors.iter().enumerate() {
         let y0 = track.rect.min.y + i as f32 * LANE_HEIGHT;
         painter.text(
@@ -244,7 +252,11 @@ fn lanes_ui(ui: &mut egui::Ui, plan: &Plan, scene: &Scene, playback: &mut Playba
             egui::FontId::proportional(14.0),
             text_color,
         );
-        draw_lane(&painter, &track, plan, i, y0);
+        cells.extend(
+            draw_lane(&painter, &track, plan, i, y0)
+                .into_iter()
+                .map(|(cell, what)| (cell, format!("{}: {what}", ee.name))),
+        );
     }
     draw_ticks(&painter, &track, plan, text_color);
     painter.rect_stroke(
@@ -261,6 +273,15 @@ fn lanes_ui(ui: &mut egui::Ui, plan: &Plan, scene: &Scene, playback: &mut Playba
         ],
         Stroke::new(2.0, Color32::RED),
     );
+    // Every segment, however short, says what it is under the pointer.
+    let hovered = response.hover_pos().and_then(|pos| {
+        cells
+            .iter()
+            .find(|(cell, _)| cell.expand(1.0).contains(pos))
+    });
+    if let Some((_, what)) = hovered {
+        response.clone().on_hover_text_at_pointer(what);
+    }
     if let Some(pos) = response.interact_pointer_pos() {
         let f = ((pos.x - track.rect.min.x) / track.rect.width()).clamp(0.0, 1.0) as f64;
         playback.t_secs = f * duration;
@@ -268,9 +289,22 @@ fn lanes_ui(ui: &mut egui::Ui, plan: &Plan, scene: &Scene, playback: &mut Playba
     }
 }
 
+/// Narrowest segment (points) that is named in full ("carry B"); a narrower one down to
+/// [`SHORT_LABEL_POINTS`] shows its delivery's name only, and every one its tooltip.
+const FULL_LABEL_POINTS: f32 = 30.0;
+/// Narrowest segment (points) that shows its delivery's name.
+const SHORT_LABEL_POINTS: f32 = 10.0;
+
 /// The coloured segments of gripper `i`'s lane, its top at `y0`, named where they are wide
-/// enough.
-fn draw_lane(painter: &egui::Painter, track: &Track, plan: &Plan, i: usize, y0: f32) {
+/// enough; returns each segment's cell and what it is, for the tooltip.
+fn draw_lane(
+    painter: &egui::Painter,
+    track: &Track,
+    plan: &Plan,
+    i: usize,
+    y0: f32,
+) -> Vec<(Rect, String)> {
+    let mut cells = Vec::new();
     for seg in lane(plan, i) {
         // A step's state holds over the segment to the next step; the last step is a point.
         let end = (seg.last + 1)
@@ -289,16 +323,35 @@ fn draw_lane(painter: &egui::Painter, track: &Track, plan: &Plan, i: usize, y0: 
             Some(d) => format!("{} {d}", action_name(seg.action)),
             None => action_name(seg.action).to_owned(),
         };
-        if cell.width() > 30.0 {
+        let label = if cell.width() > FULL_LABEL_POINTS {
+            Some(text.clone())
+        } else if cell.width() > SHORT_LABEL_POINTS {
+            seg.delivery.clone()
+        } else {
+            None
+        };
+        if let Some(label) = label {
             painter.text(
                 cell.center(),
                 egui::Align2::CENTER_CENTER,
-                text,
+                label,
                 egui::FontId::proportional(12.0),
                 Color32::BLACK,
             );
         }
+        let steps = if seg.first == seg.last {
+            format!("step {}", seg.first)
+        } else {
+            format!("steps {}–{}", seg.first, seg.last)
+        };
+        let what = format!(
+            "{text}, {steps} ({:.2}–{:.2} s)",
+            seg.first as f64 * plan.dt,
+            (seg.last + 1) as f64 * plan.dt
+        );
+        cells.push((cell, what));
     }
+    cells
 }
 
 /// A tick under the lanes at every step, longer and numbered every fifth.

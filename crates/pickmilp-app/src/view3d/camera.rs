@@ -16,6 +16,20 @@ const MAX_DISTANCE_M: f32 = 50.0;
 const MAX_PITCH_RAD: f32 = 1.5;
 /// Orbit speed (rad per point dragged).
 const ORBIT_RAD_PER_POINT: f32 = 0.008;
+/// Zoom speed: the distance shrinks by a factor e per this many points scrolled (a browser's
+/// wheel notch is about 50–100 points, so a notch is a tenth of the way or less).
+const ZOOM_POINTS_PER_E: f32 = 1000.0;
+/// Closest zoom, as a fraction of the distance at which the scene fits the view: a box of
+/// the scene still fills the view, and the camera never dives into the table.
+const CLOSEST_ZOOM_OF_FIT: f32 = 0.15;
+/// Farthest zoom, as a multiple of the fitting distance: the scene stays a few hundred points
+/// wide, never a dot.
+const FARTHEST_ZOOM_OF_FIT: f32 = 4.0;
+/// The view's width over its height before it has been drawn once.
+const DEFAULT_ASPECT: f32 = 1.6;
+/// A change of the view's width over height smaller than this is no change (a pixel's
+/// rounding as panels settle).
+const ASPECT_TOLERANCE: f32 = 0.01;
 
 /// The standard views.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -73,6 +87,13 @@ pub struct OrbitCamera {
     pub pitch_rad: f32,
     /// Eye–target distance (m).
     pub distance_m: f32,
+    /// The distance at which the last fitted box filled the view (m); zoom stays within
+    /// [`CLOSEST_ZOOM_OF_FIT`] and [`FARTHEST_ZOOM_OF_FIT`] of it. 0: never fitted.
+    pub fit_distance_m: f32,
+    /// The view's width over its height, as last drawn (`fit` sees the whole box across
+    /// the narrower of the two angles of view).
+    #[serde(skip)]
+    pub aspect: f32,
 }
 
 impl Default for OrbitCamera {
@@ -83,6 +104,8 @@ impl Default for OrbitCamera {
             yaw_rad,
             pitch_rad,
             distance_m: 1.4,
+            fit_distance_m: 0.0,
+            aspect: DEFAULT_ASPECT,
         }
     }
 }
@@ -94,9 +117,37 @@ impl OrbitCamera {
         self.yaw_rad = yaw;
         self.pitch_rad = pitch;
         self.target = (min + max) * 0.5;
+        self.distance_m = self.fitting_distance(min, max);
+        self.fit_distance_m = self.distance_m;
+    }
+
+    /// The distance at which the box `[min, max]` fills the view, across the narrower of its
+    /// two angles of view (a view narrower than tall sees less across than up).
+    fn fitting_distance(&self, min: Vec3, max: Vec3) -> f32 {
         let radius = (max - min).length() * 0.5;
-        self.distance_m =
-            (radius / (FOV_Y_RAD * 0.5).tan() * 1.1).clamp(MIN_DISTANCE_M, MAX_DISTANCE_M);
+        let aspect = if self.aspect > 0.0 {
+            self.aspect
+        } else {
+            DEFAULT_ASPECT
+        };
+        let half_tan = (FOV_Y_RAD * 0.5).tan() * aspect.min(1.0);
+        (radius / half_tan * 1.1).clamp(MIN_DISTANCE_M, MAX_DISTANCE_M)
+    }
+
+    /// Tells the camera the view's shape as drawn. A camera still at its fitted distance (not
+    /// zoomed since) is fitted again to `[min, max]` from where it looks: a first frame in a
+    /// narrow window, or a panel dragged wider, never cuts the scene off.
+    pub fn set_aspect(&mut self, aspect: f32, min: Vec3, max: Vec3) {
+        if (self.aspect - aspect).abs() <= ASPECT_TOLERANCE {
+            return;
+        }
+        let at_fit = self.fit_distance_m > 0.0
+            && (self.distance_m - self.fit_distance_m).abs() <= self.fit_distance_m * 1e-4;
+        self.aspect = aspect;
+        if at_fit {
+            self.distance_m = self.fitting_distance(min, max);
+            self.fit_distance_m = self.distance_m;
+        }
     }
 
     /// Eye position (m).
@@ -142,8 +193,16 @@ impl OrbitCamera {
 
     /// Zooms by a scroll of `scroll_points` (positive: closer).
     pub fn zoom(&mut self, scroll_points: f32) {
-        self.distance_m = (self.distance_m * (-scroll_points * 0.002).exp())
-            .clamp(MIN_DISTANCE_M, MAX_DISTANCE_M);
+        let (closest, farthest) = if self.fit_distance_m > 0.0 {
+            (
+                (self.fit_distance_m * CLOSEST_ZOOM_OF_FIT).max(MIN_DISTANCE_M),
+                (self.fit_distance_m * FARTHEST_ZOOM_OF_FIT).min(MAX_DISTANCE_M),
+            )
+        } else {
+            (MIN_DISTANCE_M, MAX_DISTANCE_M)
+        };
+        self.distance_m =
+            (self.distance_m * (-scroll_points / ZOOM_POINTS_PER_E).exp()).clamp(closest, farthest);
     }
 }
 
@@ -262,20 +321,59 @@ mod tests {
         assert!(ray_box(origin, dir, p + 10.0 * half, p + 12.0 * half).is_none());
     }
 
+    /// Every corner of `[min, max]` on screen in a viewport of `size` points.
+    fn all_corners_seen(camera: &OrbitCamera, min: Vec3, max: Vec3, size: Vec2) -> bool {
+        let projection = Projection::new(camera, Vec2::ZERO, size);
+        (0..8).all(|k| {
+            let corner = Vec3::new(
+                if k & 1 == 0 { min.x } else { max.x },
+                if k & 2 == 0 { min.y } else { max.y },
+                if k & 4 == 0 { min.z } else { max.z },
+            );
+            projection.to_screen(corner).is_some_and(|(s, _)| {
+                s.x > -1.0 && s.x < size.x + 1.0 && s.y > -1.0 && s.y < size.y + 1.0
+            })
+        })
+    }
+
     #[test]
-    fn fit_sees_the_whole_box() {
-        let mut camera = OrbitCamera::default();
+    fn fit_sees_the_whole_box_in_wide_and_in_narrow_views() {
         let (min, max) = (Vec3::new(0.0, -0.3, 0.0), Vec3::new(0.8, 0.3, 0.4));
-        for preset in ViewPreset::ALL {
-            camera.fit(preset, min, max);
-            let projection = Projection::new(&camera, Vec2::ZERO, Vec2::new(800.0, 600.0));
-            for corner in [min, max, Vec3::new(min.x, max.y, max.z)] {
-                let (s, _) = projection.to_screen(corner).expect("in front");
+        // 800 × 600, and what is left between the side panels at 1280 × 800.
+        for size in [Vec2::new(800.0, 600.0), Vec2::new(560.0, 640.0)] {
+            let mut camera = OrbitCamera {
+                aspect: size.x / size.y,
+                ..OrbitCamera::default()
+            };
+            for preset in ViewPreset::ALL {
+                camera.fit(preset, min, max);
                 assert!(
-                    s.x > -1.0 && s.x < 801.0 && s.y > -1.0 && s.y < 601.0,
-                    "{preset:?} {s}"
+                    all_corners_seen(&camera, min, max, size),
+                    "{preset:?} {size}"
                 );
             }
         }
+    }
+
+    #[test]
+    fn zoom_stays_within_reach_of_the_fitted_scene() {
+        let (min, max) = (Vec3::new(0.0, -0.3, 0.0), Vec3::new(0.8, 0.3, 0.4));
+        let mut camera = OrbitCamera::default();
+        camera.fit(ViewPreset::Isometric, min, max);
+        let fitted = camera.distance_m;
+        for _ in 0..50 {
+            camera.zoom(-100.0);
+        }
+        assert!((camera.distance_m - fitted * FARTHEST_ZOOM_OF_FIT).abs() < 1e-4);
+        for _ in 0..100 {
+            camera.zoom(100.0);
+        }
+        assert!((camera.distance_m - fitted * CLOSEST_ZOOM_OF_FIT).abs() < 1e-4);
+        // Five wheel notches out from the fit still show the whole scene, small.
+        camera.fit(ViewPreset::Isometric, min, max);
+        for _ in 0..5 {
+            camera.zoom(-100.0);
+        }
+        assert!(all_corners_seen(&camera, min, max, Vec2::new(800.0, 600.0)));
     }
 }

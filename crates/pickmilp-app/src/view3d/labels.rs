@@ -10,32 +10,35 @@ use pickmilp::Scene;
 
 use super::camera::Projection;
 use super::geometry::{palette, with_alpha};
-use super::Overlay;
+use super::{delivery_color, gripper_color, Overlay};
 use crate::document::Item;
 
-/// Each gripper's path through the plan's steps, a dot at each step.
+/// The plan's paths ([`Overlay::paths`]) over the compared models' ones, a dot at each step
+/// of a gripper's.
 pub(super) fn draw_paths(painter: &egui::Painter, projection: &Projection, overlay: &Overlay<'_>) {
-    let compared = overlay.compared_paths.iter().map(|(c, p)| (*c, p));
-    let own = overlay.paths.iter().map(|p| (PATH_COLOR, p));
-    for (color, path) in compared.chain(own) {
+    for path in overlay.compared_paths.iter().chain(&overlay.paths) {
         let points: Vec<egui::Pos2> = path
+            .points
             .iter()
             .filter_map(|p| projection.to_screen(p.as_vec3()))
             .map(|(s, _)| egui::pos2(s.x, s.y))
             .collect();
         painter.add(egui::Shape::line(
             points.clone(),
-            egui::Stroke::new(2.0, color),
+            egui::Stroke::new(path.width, path.color),
         ));
-        for p in points {
-            painter.circle_filled(p, 2.5, color);
+        if path.dots {
+            for p in points {
+                painter.circle_filled(p, 2.5, path.color);
+            }
         }
     }
 }
 
-/// The name of each box (a target as its delivery's name with a prime) and the world point
-/// above it where the label goes, where the playhead puts the box.
-pub(super) fn label_anchors(scene: &Scene, overlay: &Overlay<'_>) -> Vec<(String, DVec3)> {
+/// The name of each box (a target as its delivery's name with a prime), the world point
+/// above it where the label goes (where the playhead puts the box) and its colour: a
+/// gripper's or a delivery's own (its path's), the others' [`LABEL_COLOR`].
+pub(super) fn label_anchors(scene: &Scene, overlay: &Overlay<'_>) -> Vec<(String, DVec3, Color32)> {
     let frame = overlay.frame.as_ref();
     let mut out = Vec::new();
     for item in Item::all(scene) {
@@ -60,7 +63,12 @@ pub(super) fn label_anchors(scene: &Scene, overlay: &Overlay<'_>) -> Vec<(String
             Item::Target(j) => format!("{}'", scene.deliveries[j].name),
             _ => item.name(scene),
         };
-        out.push((text, top));
+        let color = match item {
+            Item::Gripper(i) => gripper_color(i),
+            Item::Delivery(j) | Item::Target(j) => delivery_color(j),
+            _ => LABEL_COLOR,
+        };
+        out.push((text, top, color));
     }
     out
 }
@@ -72,7 +80,7 @@ pub(super) fn draw_labels(
     scene: &Scene,
     overlay: &Overlay<'_>,
 ) {
-    for (text, top) in label_anchors(scene, overlay) {
+    for (text, top, color) in label_anchors(scene, overlay) {
         let Some((s, _)) = projection.to_screen(top.as_vec3()) else {
             continue;
         };
@@ -81,16 +89,13 @@ pub(super) fn draw_labels(
             egui::Align2::CENTER_BOTTOM,
             text,
             egui::FontId::proportional(13.0),
-            LABEL_COLOR,
+            color,
         );
     }
 }
 
 /// The labels' colour.
 pub(super) const LABEL_COLOR: Color32 = Color32::from_rgb(20, 20, 30);
-
-/// The paths' colour.
-pub(super) const PATH_COLOR: Color32 = Color32::from_rgb(30, 70, 200);
 
 /// The validator's message in a red bubble beside the top of the box it is about.
 pub(super) fn draw_problem(

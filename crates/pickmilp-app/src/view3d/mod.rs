@@ -60,7 +60,10 @@ impl Default for ViewOptions {
     fn default() -> Self {
         Self {
             camera: OrbitCamera::default(),
-            show_regions: true,
+            // Off at first: a selected box's regions fill much of the view, and a newcomer
+            // should see the scene and its plan first (the Formulation tab still points at
+            // the regions of a hovered group).
+            show_regions: false,
             all_regions: false,
             snap: true,
             labels: true,
@@ -92,16 +95,113 @@ pub struct Overlay<'a> {
     pub formulation: Option<&'a Formulation>,
     /// Positions under the playhead, when a current plan is shown.
     pub frame: Option<Frame>,
-    /// Each gripper's path through the plan's steps.
-    pub paths: Vec<Vec<DVec3>>,
+    /// The plan's paths: each gripper's in its colour, each delivery's (its centre) in its.
+    pub paths: Vec<PathLine>,
     /// The paths of the compared models' plans, each in its model's colour.
-    pub compared_paths: Vec<(egui::Color32, Vec<DVec3>)>,
+    pub compared_paths: Vec<PathLine>,
     /// Boxes the formulation panel points at.
     pub highlight_items: Vec<Item>,
     /// Pair kinds whose regions the formulation panel points at.
     pub highlight_pairs: Vec<PairKind>,
     /// Whether wgpu drawing is available.
     pub wgpu: bool,
+}
+
+/// A line through a plan's steps, drawn over the scene (and into the SVG picture).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PathLine {
+    /// Its colour: the gripper's or the delivery's ([`gripper_color`], [`delivery_color`]),
+    /// or a compared model's.
+    pub color: Color32,
+    /// The points, one per step.
+    pub points: Vec<DVec3>,
+    /// Stroke width (points).
+    pub width: f32,
+    /// Whether a dot marks each step (the grippers' paths: one dot per time step shows the
+    /// speed; a delivery rests at most steps, so its dots would pile up).
+    pub dots: bool,
+}
+
+/// Stroke width of a gripper's path (points).
+const GRIPPER_PATH_WIDTH: f32 = 2.0;
+/// Stroke width of a delivery's path (points): wider and lighter than a gripper's, as the
+/// box it follows is wider than the gripper's centre.
+const DELIVERY_PATH_WIDTH: f32 = 3.5;
+
+/// The colours of the grippers' paths and names, in scene order (then again from the first).
+const GRIPPER_COLORS: [Color32; 4] = [
+    Color32::from_rgb(30, 70, 200),
+    Color32::from_rgb(130, 40, 170),
+    Color32::from_rgb(0, 120, 120),
+    Color32::from_rgb(120, 80, 20),
+];
+
+/// The colours of the deliveries' paths and names (a target's name too), in scene order:
+/// distinct from each other and from the grippers', the obstacles' and the problem's red.
+const DELIVERY_COLORS: [Color32; 8] = [
+    Color32::from_rgb(225, 115, 0),
+    Color32::from_rgb(40, 145, 40),
+    Color32::from_rgb(205, 40, 140),
+    Color32::from_rgb(0, 145, 200),
+    Color32::from_rgb(140, 135, 0),
+    Color32::from_rgb(110, 90, 230),
+    Color32::from_rgb(160, 70, 50),
+    Color32::from_rgb(60, 125, 95),
+];
+
+/// Gripper `i`'s colour.
+pub fn gripper_color(i: usize) -> Color32 {
+    GRIPPER_COLORS[i % GRIPPER_COLORS.len()]
+}
+
+/// Delivery `j`'s colour.
+pub fn delivery_color(j: usize) -> Color32 {
+    DELIVERY_COLORS[j % DELIVERY_COLORS.len()]
+}
+
+/// Every path of `plan`: each gripper's centre and each delivery's centre through the steps,
+/// in their colours; the deliveries first, so that the grippers' lines are drawn on top.
+pub fn plan_paths(plan: &pickmilp::Plan) -> Vec<PathLine> {
+    let grippers = plan.steps.first().map_or(0, |s| s.end_effectors.len());
+    let deliveries = plan.steps.first().map_or(0, |s| s.deliveries.len());
+    let delivery_paths = (0..deliveries).map(|j| PathLine {
+        color: delivery_color(j).gamma_multiply(0.6),
+        points: plan
+            .steps
+            .iter()
+            .filter_map(|s| s.deliveries.get(j).copied())
+            .collect(),
+        width: DELIVERY_PATH_WIDTH,
+        dots: false,
+    });
+    let gripper_paths = (0..grippers).map(|i| PathLine {
+        color: gripper_color(i),
+        points: gripper_points(plan, i),
+        width: GRIPPER_PATH_WIDTH,
+        dots: true,
+    });
+    delivery_paths.chain(gripper_paths).collect()
+}
+
+/// The grippers' paths of `plan`, all in `color` (a compared model's).
+pub fn gripper_paths_in(plan: &pickmilp::Plan, color: Color32) -> Vec<PathLine> {
+    let grippers = plan.steps.first().map_or(0, |s| s.end_effectors.len());
+    (0..grippers)
+        .map(|i| PathLine {
+            color,
+            points: gripper_points(plan, i),
+            width: GRIPPER_PATH_WIDTH,
+            dots: true,
+        })
+        .collect()
+}
+
+/// Gripper `i`'s centre at each step of `plan`.
+fn gripper_points(plan: &pickmilp::Plan, i: usize) -> Vec<DVec3> {
+    plan.steps
+        .iter()
+        .filter_map(|s| s.end_effectors.get(i).map(|e| e.position))
+        .collect()
 }
 
 /// What happened in the view this frame.
@@ -134,7 +234,9 @@ pub fn view_toolbar_ui(ui: &mut egui::Ui, options: &mut ViewOptions, scene: &Sce
         }
         ui.separator();
         ui.checkbox(&mut options.show_regions, "Regions")
-            .on_hover_text("Collision-free regions (Arantes): where a box's centre may be");
+            .on_hover_text(
+                "Collision-free regions (Arantes): where a box's centre may be beside another; select a box to see its pairs' regions",
+            );
         ui.add_enabled_ui(options.show_regions, |ui| {
             ui.checkbox(&mut options.all_regions, "of all pairs")
                 .on_hover_text("Off: only the regions of the selected box's pairs");
@@ -156,6 +258,11 @@ pub fn view_ui(
 ) -> ViewResponse {
     let size = ui.available_size().max(egui::vec2(64.0, 64.0));
     let (rect, response) = ui.allocate_exact_size(size, Sense::click_and_drag());
+    options.camera.set_aspect(
+        rect.width() / rect.height(),
+        scene.workspace.min.as_vec3(),
+        scene.workspace.max.as_vec3(),
+    );
     let projection = Projection::new(
         &options.camera,
         Vec2::new(rect.min.x, rect.min.y),

@@ -45,10 +45,14 @@ pub fn build_geometry(
     obstacles(&mut g, scene, &look);
     deliveries(&mut g, scene, &look);
     grippers(&mut g, scene, &look);
-    if options.show_regions {
-        if let Some(f) = overlay.formulation {
-            regions(&mut g, scene, f, options.all_regions, &look);
-        }
+    // Regions on: the selected box's (or every pair's); off, only those the Formulation tab
+    // points at while a group is hovered, so that its explanation is seen either way.
+    if let Some(f) = overlay.formulation {
+        let shown = RegionsShown {
+            all: options.show_regions && options.all_regions,
+            of_selection: options.show_regions,
+        };
+        regions(&mut g, scene, f, shown, &look);
     }
     g
 }
@@ -243,14 +247,24 @@ fn other_center(scene: &Scene, frame: Option<&Frame>, kind: PairKind, b: usize) 
 /// The regions of the formulation's pairs: for each pair shown (all of them, those a panel
 /// points at, or those of the selected box), its regions in world coordinates around the other
 /// box, from [`pickmilp::analysis::regions::Region::world_box`], clipped to the workspace.
-fn regions(g: &mut Geometry, scene: &Scene, f: &Formulation, all: bool, look: &Look<'_>) {
+/// Which pairs' regions are drawn besides those the Formulation tab points at.
+#[derive(Clone, Copy)]
+struct RegionsShown {
+    /// Every pair's.
+    all: bool,
+    /// The selected box's pairs'.
+    of_selection: bool,
+}
+
+fn regions(g: &mut Geometry, scene: &Scene, f: &Formulation, shown: RegionsShown, look: &Look<'_>) {
     let (wmin, wmax) = (scene.workspace.min, scene.workspace.max);
     for pair in &f.vars.pairs {
-        let shown = all
+        let shown = shown.all
             || look.overlay.highlight_pairs.contains(&pair.kind)
-            || look
-                .selection
-                .is_some_and(|s| pair_involves(pair.kind, pair.a, pair.b, s));
+            || (shown.of_selection
+                && look
+                    .selection
+                    .is_some_and(|s| pair_involves(pair.kind, pair.a, pair.b, s)));
         if !shown {
             continue;
         }

@@ -10,7 +10,7 @@ use pickmilp::Scene;
 
 use super::camera::Projection;
 use super::geometry::Rgba;
-use super::labels::{label_anchors, LABEL_COLOR, PATH_COLOR};
+use super::labels::label_anchors;
 use super::render::Vertex;
 use super::scene_geometry::build_geometry;
 use super::{Overlay, ViewOptions, BACKGROUND};
@@ -76,7 +76,7 @@ pub fn view_svg(scene: &Scene, options: &ViewOptions, overlay: &Overlay<'_>, siz
         paths(&mut svg, &projection, overlay);
     }
     if options.labels {
-        for (text, top) in label_anchors(scene, overlay) {
+        for (text, top, color) in label_anchors(scene, overlay) {
             let Some((s, _)) = projection.to_screen(top.as_vec3()) else {
                 continue;
             };
@@ -85,7 +85,7 @@ pub fn view_svg(scene: &Scene, options: &ViewOptions, overlay: &Overlay<'_>, siz
                 r#"<text x="{:.2}" y="{:.2}" text-anchor="middle" font-family="sans-serif" font-size="13" fill="{}">{}</text>"#,
                 s.x,
                 s.y,
-                hex(LABEL_COLOR),
+                hex(color),
                 escape(&text)
             );
         }
@@ -94,23 +94,28 @@ pub fn view_svg(scene: &Scene, options: &ViewOptions, overlay: &Overlay<'_>, siz
     svg
 }
 
-/// Each gripper's path as a polyline with a dot at each step (the compared models' paths first,
-/// each in its model's colour).
+/// The paths as polylines, a dot at each step of a gripper's (the compared models' paths
+/// first, each in its model's colour), as the view draws them (`labels::draw_paths`).
 fn paths(svg: &mut String, projection: &Projection, overlay: &Overlay<'_>) {
-    let compared = overlay.compared_paths.iter().map(|(c, p)| (*c, p));
-    let own = overlay.paths.iter().map(|p| (PATH_COLOR, p));
-    for (color, path) in compared.chain(own) {
+    for path in overlay.compared_paths.iter().chain(&overlay.paths) {
         let points: Vec<Vec2> = path
+            .points
             .iter()
             .filter_map(|p| projection.to_screen(p.as_vec3()))
             .map(|(s, _)| s)
             .collect();
+        let color = path.color;
         let _ = writeln!(
             svg,
-            r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="2"/>"#,
+            r#"<polyline points="{}" fill="none" stroke="{}" stroke-opacity="{:.3}" stroke-width="{}"/>"#,
             points_attr(&points),
-            hex(color)
+            hex(color),
+            f32::from(color.a()) / 255.0,
+            path.width
         );
+        if !path.dots {
+            continue;
+        }
         for p in points {
             let _ = writeln!(
                 svg,
@@ -169,10 +174,15 @@ mod tests {
             formulation: None,
             frame: None,
             compared_paths: vec![],
-            paths: vec![vec![
-                glam::DVec3::new(0.1, 0.0, 0.2),
-                glam::DVec3::new(0.3, 0.0, 0.2),
-            ]],
+            paths: vec![crate::view3d::PathLine {
+                color: crate::view3d::gripper_color(0),
+                points: vec![
+                    glam::DVec3::new(0.1, 0.0, 0.2),
+                    glam::DVec3::new(0.3, 0.0, 0.2),
+                ],
+                width: 2.0,
+                dots: true,
+            }],
             highlight_items: vec![],
             highlight_pairs: vec![],
             wgpu: false,
