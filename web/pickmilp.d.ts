@@ -153,6 +153,8 @@ export interface PickmilpApi {
   inspectRejected(on?: boolean): boolean;
   /** Frames the app has painted. */
   frameCount(): number;
+  /** The Plan panel's settings (what the user or a share link set), in `solve()`'s option names. */
+  settings(): Required<PickmilpSolveOptions>;
 }
 
 declare global {

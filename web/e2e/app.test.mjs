@@ -464,6 +464,21 @@ try {
   const linked = JSON.parse(await page.evaluate(() => window.pickmilp.scene()));
   check(linked.name === shared.name, 'a share link opens its scene');
   check(!(await page.evaluate(() => location.hash.includes('scene='))), 'the link is consumed, so a reload keeps later edits');
+  // A link's settings come with its scene: the model and the solver of a solve without options.
+  await page.goto(`${url}#${fragment}&model=baseline&printed-hard=0&solver=microlp&fast=0&time-limit=20`);
+  await page.waitForFunction(() => window.pickmilp !== undefined, null, { timeout: 180_000 });
+  await page.waitForTimeout(300);
+  const linkedSettings = await page.evaluate(() => window.pickmilp.settings());
+  check(linkedSettings.model === 'baseline' && linkedSettings.solver === 'microlp' && linkedSettings.fast === false && linkedSettings.timeLimitSecs === 20,
+    `a link's settings are the Plan panel's (${JSON.stringify(linkedSettings)})`);
+  const linkedRun = await page.evaluate(async () => JSON.parse(await window.pickmilp.solve(window.pickmilp.settings())));
+  check(linkedRun.model === 'baseline' && linkedRun.solver === 'microlp' && linkedRun.verified === true,
+    `solve(settings()) solves as the panel would (model ${linkedRun.model}, solver ${linkedRun.solver})`);
+  await page.goto(`${url}#${fragment}&model=hardest`);
+  await page.waitForFunction(() => window.pickmilp !== undefined, null, { timeout: 180_000 });
+  await page.waitForTimeout(300);
+  check((JSON.parse(await page.evaluate(() => window.pickmilp.scene()))).name === shared.name, 'a link with a bad setting still opens its scene');
+  check((await page.evaluate(() => window.pickmilp.settings().model)) === 'baseline', 'and takes none of its settings (the model stays the one before)');
   await page.goto(`${url}#scene=not-a-scene`);
   await page.waitForFunction(() => window.pickmilp !== undefined, null, { timeout: 180_000 });
   await page.waitForTimeout(300);

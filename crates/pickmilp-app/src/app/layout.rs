@@ -175,8 +175,15 @@ impl PickApp {
                     self.save_scene_dialog();
                     ui.close();
                 }
-                if ui.button("Copy share link").clicked() {
-                    let link = share::share_link(&self.scene.to_json());
+                if ui
+                    .button("Copy share link")
+                    .on_hover_text(
+                        "The scene and the Plan tab's model, solver, fast mode and time limit",
+                    )
+                    .clicked()
+                {
+                    let link =
+                        share::share_link(&self.scene.to_json(), &self.settings.link_params());
                     ui.ctx().copy_text(link);
                     self.notify("share link copied to the clipboard".into(), false);
                     ui.close();

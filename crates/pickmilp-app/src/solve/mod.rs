@@ -11,5 +11,6 @@ pub mod compare;
 #[cfg(target_arch = "wasm32")]
 pub mod highs_js;
 pub mod job;
+pub mod link;
 pub mod runner;
 pub mod worker;

@@ -2,7 +2,7 @@
 //! `scene()` / `sceneObject()`, `solve(opts)` (a promise of the plan's JSON), `cancel()`,
 //! `plan()` / `planObject()`, `on(event, listener)` / `off(event, listener)` for `progress` and
 //! `plan` events, `compare(opts)` (a promise of the Compare tab's rows), `rejection()` / `inspectRejected(on)` (the rejected-plan mode: the verifier's
-//! reasons only, never the refused trajectory), and `frameCount()`; documented for course pages in `docs/js-api.md`, typed in
+//! reasons only, never the refused trajectory), `frameCount()` and `settings()`; documented for course pages in `docs/js-api.md`, typed in
 //! `web/pickmilp.d.ts`. Scenes and plans cross as JSON text everywhere, and as objects from the
 //! `*Object` functions and in the events' payloads.
 //!
@@ -58,6 +58,8 @@ struct Shared {
     plan: Option<Plan>,
     plan_json: Option<String>,
     frames: u64,
+    /// The Plan panel's settings (`settings()`).
+    settings: SolveSettings,
     commands: Vec<Command>,
     waiting: VecDeque<(js_sys::Function, js_sys::Function)>,
     /// Listeners of `progress` and of `plan` events, in the order they were added.
@@ -263,6 +265,7 @@ fn publish(s: &mut Shared, app: &PickApp, finished: Vec<Result<Plan, String>>) -
         }
     }
     s.frames = app.rt.frames;
+    s.settings.clone_from(&app.settings);
     s.rejection_json = rejection_json(app);
     if let Some(c) = app.rt.comparison.as_ref().filter(|c| c.is_done()) {
         if let Some((resolve, _)) = s.compare_waiting.take() {
@@ -517,6 +520,7 @@ fn install(ctx: &egui::Context) -> Result<(), JsValue> {
     set("rejection", &rejection_fn())?;
     set("inspectRejected", &inspect_rejected_fn(ctx))?;
     set("frameCount", &frame_count_fn())?;
+    set("settings", &settings_fn())?;
     js_sys::Reflect::set(&window, &JsValue::from_str("pickmilp"), &api)?;
     #[cfg(debug_assertions)]
     js_sys::Reflect::set(
@@ -781,6 +785,27 @@ fn frame_count_fn() -> JsValue {
     Closure::<dyn Fn() -> Result<f64, JsValue>>::new(|| {
         alive()?;
         Ok(SHARED.with(|s| s.borrow().frames as f64))
+    })
+    .into_js_value()
+}
+
+/// `settings()`: the Plan panel's settings, in `solve()`'s option names (what a share link
+/// set, or the user).
+fn settings_fn() -> JsValue {
+    Closure::<dyn Fn() -> Result<JsValue, JsValue>>::new(|| {
+        alive()?;
+        let json = SHARED.with(|s| {
+            let settings = &s.borrow().settings;
+            serde_json::json!({
+                "model": settings.model.name(),
+                "solver": settings.solver.name(),
+                "timeLimitSecs": settings.time_limit_secs,
+                "printedHard": settings.printed_hard,
+                "fast": settings.fast,
+            })
+            .to_string()
+        });
+        Ok(parsed(&json))
     })
     .into_js_value()
 }

@@ -1,5 +1,6 @@
-//! Scenes from links: a page opened with `#scene=…` (see `document::share`) imports that scene,
-//! then drops the fragment so that a reload keeps the edits made since.
+//! Scenes from links: a page opened with `#scene=…` (see `document::share`) imports that scene
+//! and takes the solve settings after it (`solve::link`), then drops the fragment so that a
+//! reload keeps the edits made since.
 
 use wasm_bindgen::prelude::*;
 
@@ -15,9 +16,26 @@ pub(super) fn open_link_scene(app: &mut PickApp) {
     if hash.len() <= 1 {
         return;
     }
-    match share::scene_from_fragment(&hash) {
-        Ok(Some(json)) => {
-            let _ = app.import(&json, "the scene from the link");
+    match share::read_fragment(&hash) {
+        Ok(Some(link)) => {
+            if app
+                .import(&link.scene_json, "the scene from the link")
+                .is_ok()
+            {
+                // The settings only with their scene: a broken scene keeps the user's.
+                match app.settings.with_link_params(&link.params) {
+                    Ok(read) => {
+                        app.settings = read.settings;
+                        if let Some(note) = read.note {
+                            app.notify(format!("opened the scene from the link; {note}"), false);
+                        }
+                    }
+                    Err(e) => app.notify(
+                        format!("opened the scene from the link, not its settings: {e}"),
+                        true,
+                    ),
+                }
+            }
         }
         Ok(None) => return,
         Err(e) => app.notify(format!("the link's scene was not opened: {e}"), true),
