@@ -65,6 +65,22 @@ export interface PickmilpSolveOptions {
   fast?: boolean;
 }
 
+/** The LP relaxation of a scene's model (`relax()`): fractional, never a plan. */
+export interface PickmilpRelaxation {
+  model: 'baseline' | 'hard' | 'hard-soft';
+  printedHard: boolean;
+  /** The relaxation's optimum: the model's root LP bound. */
+  objective: number;
+  /** endEffectors[i][t]: gripper i's centre at step t (m). */
+  endEffectors: [number, number, number][][];
+  /** deliveries[j][t]: delivery j's centre at step t (m). */
+  deliveries: [number, number, number][][];
+  /** grasp[i][j][t] in [0, 1]. */
+  grasp: number[][][];
+  /** Each collision pair's region values z[r][t] in [0, 1]. */
+  pairs: { kind: string; a: number; b: number; z: number[][] }[];
+}
+
 /** A progress report of a running solve (null where the backend cannot say). */
 export interface PickmilpProgress {
   seconds: number;
@@ -153,6 +169,8 @@ export interface PickmilpApi {
   inspectRejected(on?: boolean): boolean;
   /** Frames the app has painted. */
   frameCount(): number;
+  /** Solves the LP relaxation of the scene's model (`options.model`, with `options.solver`) and draws it in the view in place of the plan; never a plan. */
+  relax(options?: PickmilpSolveOptions): Promise<PickmilpRelaxation>;
   /** The Plan panel's settings (what the user or a share link set), in `solve()`'s option names. */
   settings(): Required<PickmilpSolveOptions>;
 }

@@ -396,6 +396,21 @@ try {
   await page.waitForTimeout(1500);
   await page.screenshot({ path: join(out, 'solved-highs-wasm.png') });
 
+  // The LP relaxation, for the class: below the optimum, a box through the wall that every
+  // plan carries it over, drawn in the view in place of the plan (which stays the app's).
+  const relaxed = await page.evaluate(async () => await window.pickmilp.relax({ model: 'baseline', solver: 'highs-wasm' }));
+  const wallBox = JSON.parse(wall).obstacles[0];
+  const throughWall = relaxed.deliveries.flat().some((p) => p.every((c, a) => Math.abs(c - wallBox.center[a]) < wallBox.size[a] / 2));
+  check(relaxed.model === 'baseline' && relaxed.objective < highs.plan.objective && throughWall
+    && relaxed.pairs.length > 0 && relaxed.pairs.every((p) => p.z.flat().every((z) => z > -1e-6 && z < 1 + 1e-6)),
+    `relax() gives the LP relaxation: bound ${relaxed.objective} below the optimum ${highs.plan.objective}, a box through the wall (${throughWall})`);
+  const stillPlan = await page.evaluate(() => window.pickmilp.plan());
+  check(stillPlan !== null && JSON.parse(stillPlan).objective === highs.plan.objective, 'the relaxation is never a plan: plan() is still the solved plan');
+  await page.waitForTimeout(800);
+  await page.screenshot({ path: join(out, 'relaxation.png') });
+  const badRelax = await page.evaluate(async () => { try { await window.pickmilp.relax({ model: 'hardest' }); return null; } catch (e) { return e.message; } });
+  check(badRelax !== null && badRelax.includes('relax(opts): opts.model'), `relax() refuses a bad option by name (${badRelax})`);
+
 
   const malformed = await page.evaluate(() => {
     try { window.pickmilp.loadScene('{"format": "pickmilp-scene/1", "workspace": '); return null; } catch (e) { return String(e.message); }

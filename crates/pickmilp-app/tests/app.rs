@@ -365,6 +365,24 @@ fn the_formulation_panel_counts_are_the_cores_and_follow_an_edit() {
         "panel shows {edited} after the edit"
     );
     assert!(h.query_by_label_contains(&summary).is_none());
+    // The big-M table: each group's M as the core reads it off the rows.
+    assert!(h.query_by_label("Big-M constants").is_some());
+    let core = pickmilp::formulation::build(&h.state().scene, h.state().settings.model_options())
+        .expect("builds");
+    let region = core
+        .milp
+        .big_m_groups()
+        .into_iter()
+        .find(|g| g.group == pickmilp::milp::Group::EeObsRegion18)
+        .expect("region rows are big-M rows");
+    assert!(h
+        .query_all_by_label(&region.rows.to_string())
+        .next()
+        .is_some());
+    assert!(h
+        .query_all_by_label(&format!("{:.3}", region.needed_max))
+        .next()
+        .is_some());
     assert!(h
         .query_by_label_contains("we read the pick state as the first step of a grasp")
         .is_some());

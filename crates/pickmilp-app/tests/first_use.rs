@@ -199,3 +199,63 @@ fn every_timeline_segment_says_what_it_is_under_the_pointer() {
         "a tooltip {expected:?} at {pos:?}"
     );
 }
+
+#[test]
+fn a_click_on_a_box_the_playhead_moved_selects_that_box() {
+    use pickmilp_app::document::Item;
+    use pickmilp_app::ui::timeline;
+    use pickmilp_app::view3d::camera::Projection;
+    let mut h = on_one_delivery();
+    let plan = plan_of(h.state());
+    h.state_mut()
+        .import(&plan.to_json(), "plan.json")
+        .expect("fits");
+    // Halfway through the carry: the box is drawn far from where the scene starts it.
+    let carry = timeline::lane(&plan, 0)
+        .into_iter()
+        .find(|s| s.action == pickmilp::Action::Carry)
+        .expect("the plan carries A");
+    let t_secs = (carry.first + carry.last) as f64 * 0.5 * plan.dt;
+    h.state_mut().playback.playing = false;
+    h.state_mut().playback.t_secs = t_secs;
+    h.run_steps(2);
+    let drawn = timeline::frame_at(&plan, t_secs)
+        .expect("a frame")
+        .deliveries[0];
+    let start = h.state().scene.deliveries[0].start;
+    assert!(
+        (drawn - start).length() > 0.1,
+        "the box has moved: {drawn} {start}"
+    );
+    let app = h.state();
+    let rect = app.rt.view_rect.expect("the view was drawn");
+    let projection = Projection::new(
+        &app.view.camera,
+        glam::Vec2::new(rect.min.x, rect.min.y),
+        glam::Vec2::new(rect.width(), rect.height()),
+    );
+    // Below its centre, clear of the gripper on top of it.
+    let aim = drawn - glam::DVec3::new(0.0, 0.0, 0.015);
+    let (s, _) = projection.to_screen(aim.as_vec3()).expect("in front");
+    let at = egui::pos2(s.x, s.y);
+    for event in [
+        egui::Event::PointerMoved(at),
+        egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Primary,
+            pressed: true,
+            modifiers: egui::Modifiers::NONE,
+        },
+        egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Primary,
+            pressed: false,
+            modifiers: egui::Modifiers::NONE,
+        },
+    ] {
+        h.input_mut().events.push(event);
+        h.step();
+    }
+    h.run_steps(1);
+    assert_eq!(h.state().selection, Some(Item::Delivery(0)));
+}

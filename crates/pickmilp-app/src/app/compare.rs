@@ -13,7 +13,7 @@ use eframe::egui;
 
 use super::{PickApp, ShownPlan};
 use crate::solve::compare::{CompareEntry, Comparison};
-use crate::solve::job::{JobEvent, JobRequest};
+use crate::solve::job::{JobEvent, JobRequest, JobTask};
 use crate::solve::runner::{Outcome, RunningSolve};
 
 impl PickApp {
@@ -63,6 +63,7 @@ impl PickApp {
         let request = JobRequest {
             scene_json: c.scene.to_json(),
             settings: c.entries[i].settings.clone(),
+            task: JobTask::Solve,
         };
         let scene = c.scene.clone();
         match RunningSolve::start(ctx, request, &mut self.rt.workers) {
@@ -104,6 +105,9 @@ impl PickApp {
         let result = match outcome {
             Outcome::Finished(JobEvent::Done { plan }) => Ok(*plan),
             Outcome::Finished(JobEvent::Failed { message }) => Err(message),
+            Outcome::Finished(JobEvent::Relaxed { .. }) => {
+                Err("a relaxation where a solve was asked for".to_string())
+            }
             Outcome::Finished(JobEvent::Progress(_) | JobEvent::Incumbent { .. })
             | Outcome::Cancelled => {
                 c.cancelled = true;

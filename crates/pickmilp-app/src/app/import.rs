@@ -191,6 +191,12 @@ impl PickApp {
             c.cancelled = true;
         }
         self.shown = None;
+        self.rt.relaxation = None;
+        if self.rt.relaxing.take().is_some() {
+            self.rt
+                .relaxed
+                .push(Err(super::solve_flow::REPLACED.into()));
+        }
         self.rt.rejected = None;
         self.rt.inspecting = false;
         self.rt.last_progress = None;

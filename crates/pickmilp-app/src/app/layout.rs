@@ -10,16 +10,19 @@ use eframe::egui::{self, Color32, RichText};
 use pickmilp::formulation::Formulation;
 use pickmilp::Plan;
 
-use super::{CachedFormulation, PickApp, RightTab};
+use super::{relaxation_frame, CachedFormulation, PickApp, RightTab};
 use crate::document::{files, share, Item};
 use crate::ui::compare_ui::{compare_ui, model_color};
 use crate::ui::formulation_ui::{self, formulation_ui};
 use crate::ui::inspector::{inspector_ui, planning_ui, scene_list_ui};
 use crate::ui::rejected_ui::{rejected_banner_ui, violations_ui};
+use crate::ui::relaxation_ui::relaxation_banner_ui;
 use crate::ui::solve_ui::{plan_summary_ui, search_plot_ui, solve_settings_ui, STALE_COLOR};
-use crate::ui::timeline::{self, timeline_ui};
+use crate::ui::timeline::{self, playhead_ui, timeline_ui};
 use crate::view3d::svg::view_svg;
-use crate::view3d::{gripper_paths_in, plan_paths, view_toolbar_ui, view_ui, Overlay};
+use crate::view3d::{
+    gripper_paths_in, plan_paths, relaxation_paths, view_toolbar_ui, view_ui, Overlay,
+};
 
 /// Widest a side panel gets (points): the 3D view keeps most of the window.
 const MAX_SIDE_PANEL_POINTS: f32 = 460.0;
@@ -282,51 +285,55 @@ impl PickApp {
             ui.selectable_value(&mut self.right_tab, RightTab::Compare, "Compare");
         });
         ui.separator();
-        egui::ScrollArea::vertical().show(ui, |ui| match self.right_tab {
-            RightTab::Solve => {
-                let running = self.rt.solve.as_ref().map(|(r, _)| r);
-                let valid = self.rt.error.is_none();
-                let actions = solve_settings_ui(ui, &mut self.settings, running, valid);
-                if actions.solve {
-                    let settings = self.settings.clone();
-                    if let Err(e) = self.start_solve(ui.ctx(), settings) {
-                        self.notify(e, true);
+        // Each tab keeps its own scroll position.
+        egui::ScrollArea::vertical()
+            .id_salt(self.right_tab)
+            .show(ui, |ui| match self.right_tab {
+                RightTab::Solve => {
+                    let running = self.rt.solve.as_ref().map(|(r, _)| r);
+                    let valid = self.rt.error.is_none();
+                    let actions = solve_settings_ui(ui, &mut self.settings, running, valid);
+                    if actions.solve {
+                        let settings = self.settings.clone();
+                        if let Err(e) = self.start_solve(ui.ctx(), settings) {
+                            self.notify(e, true);
+                        }
                     }
+                    if actions.cancel {
+                        self.cancel_solve();
+                    }
+                    // The search: live while a solve runs, then with its plan.
+                    let search = match (&self.rt.solve, &self.shown) {
+                        (Some((run, _)), _) => Some(run.history.as_slice()),
+                        (None, Some(shown)) => Some(shown.search.as_slice()),
+                        (None, None) => None,
+                    };
+                    if let Some(history) = search.filter(|h| !h.is_empty()) {
+                        search_plot_ui(ui, history);
+                    }
+                    if let Some(shown) = &self.shown {
+                        ui.separator();
+                        plan_summary_ui(
+                            ui,
+                            &shown.plan,
+                            shown.scene != self.scene,
+                            shown.scene.steps(),
+                        );
+                    }
+                    self.rejected_controls_ui(ui);
+                    self.relaxation_controls_ui(ui);
                 }
-                if actions.cancel {
-                    self.cancel_solve();
+                RightTab::Compare => self.compare_tab_ui(ui),
+                RightTab::Formulation => {
+                    let step = self.current_plan().and_then(|p| {
+                        timeline::frame_at(p, self.playback.t_secs).map(|f| (p, f.step))
+                    });
+                    let scene = self.rt.valid.clone().unwrap_or_else(|| self.scene.clone());
+                    let built = self.formulation().ok_or(self.formulation_error());
+                    let response = formulation_ui(ui, &scene, built, step);
+                    self.rt.highlight = response.hovered;
                 }
-                // The search: live while a solve runs, then with its plan.
-                let search = match (&self.rt.solve, &self.shown) {
-                    (Some((run, _)), _) => Some(run.history.as_slice()),
-                    (None, Some(shown)) => Some(shown.search.as_slice()),
-                    (None, None) => None,
-                };
-                if let Some(history) = search.filter(|h| !h.is_empty()) {
-                    search_plot_ui(ui, history);
-                }
-                if let Some(shown) = &self.shown {
-                    ui.separator();
-                    plan_summary_ui(
-                        ui,
-                        &shown.plan,
-                        shown.scene != self.scene,
-                        shown.scene.steps(),
-                    );
-                }
-                self.rejected_controls_ui(ui);
-            }
-            RightTab::Compare => self.compare_tab_ui(ui),
-            RightTab::Formulation => {
-                let step = self
-                    .current_plan()
-                    .and_then(|p| timeline::frame_at(p, self.playback.t_secs).map(|f| (p, f.step)));
-                let scene = self.rt.valid.clone().unwrap_or_else(|| self.scene.clone());
-                let built = self.formulation().ok_or(self.formulation_error());
-                let response = formulation_ui(ui, &scene, built, step);
-                self.rt.highlight = response.hovered;
-            }
-        });
+            });
     }
 
     /// The Compare tab, and what its buttons ask for.
@@ -412,6 +419,14 @@ impl PickApp {
                 });
             return;
         }
+        let relaxed = self
+            .drawn_relaxation()
+            .map(|r| self.relaxation_duration_secs(r));
+        if let (None, Some(duration)) = (self.current_plan(), relaxed) {
+            // No plan: the playhead alone scrubs the relaxation.
+            playhead_ui(ui, &mut self.playback, duration);
+            return;
+        }
         let Some(plan) = self.current_plan().cloned() else {
             let text = match &self.shown {
                 Some(s) if s.scene != self.scene => {
@@ -431,6 +446,8 @@ impl PickApp {
         view_toolbar_ui(ui, &mut self.view, &self.scene);
         if self.inspected().is_some() {
             rejected_banner_ui(ui);
+        } else if let Some(r) = self.drawn_relaxation() {
+            relaxation_banner_ui(ui, r);
         }
         let mut overlay = self.overlay_parts();
         overlay.formulation = built(&self.rt.formulation);
@@ -452,8 +469,19 @@ impl PickApp {
     fn overlay_parts(&self) -> Overlay<'static> {
         let inspected = self.inspected();
         let plan = inspected.map(|r| &r.plan).or(self.current_plan());
-        let frame = plan.and_then(|p| timeline::frame_at(p, self.playback.t_secs));
-        let paths = plan.map(plan_paths).unwrap_or_default();
+        let relaxed = self.drawn_relaxation();
+        // The relaxation, when asked for, in place of the plan (never both: one is a plan).
+        let (frame, paths) = match relaxed {
+            Some(r) => (
+                relaxation_frame(r, self.scene.planning.dt, self.playback.t_secs),
+                relaxation_paths(r),
+            ),
+            None => (
+                plan.and_then(|p| timeline::frame_at(p, self.playback.t_secs)),
+                plan.map(plan_paths).unwrap_or_default(),
+            ),
+        };
+        let relaxed_regions = relaxed.map(|r| r.pairs.clone());
         let (highlight_items, highlight_pairs) = match self.rt.highlight {
             Some(g) => formulation_ui::highlight(g, &self.scene),
             None => (vec![], vec![]),
@@ -490,6 +518,7 @@ impl PickApp {
             compared_paths,
             highlight_items,
             highlight_pairs,
+            relaxed_regions,
             wgpu: self.rt.wgpu,
         }
     }

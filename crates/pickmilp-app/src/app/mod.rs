@@ -12,8 +12,9 @@
 //! `impl PickApp`: `layout` (where the panels go and what they are given), `solve_flow` (a
 //! solve from Solve to its plan), `import` (scenes coming in, and the default one), `derived`
 //! (validation and the cached model), `shortcuts` (the keyboard), `rejected` (a plan the
-//! verifier refused, inspected for teaching, never a plan), `compare` (the models solved one
-//! after another, side by side).
+//! verifier refused, inspected for teaching, never a plan), `relaxation` (the model's LP
+//! relaxation, drawn for teaching, never a plan), `compare` (the models solved one after
+//! another, side by side).
 
 use eframe::egui;
 use pickmilp::formulation::Formulation;
@@ -26,11 +27,13 @@ mod derived;
 mod import;
 mod layout;
 mod rejected;
+mod relaxation;
 mod shortcuts;
 mod solve_flow;
 
 pub use import::{default_scene, new_scene};
 pub use rejected::RejectedPlan;
+pub use relaxation::{relaxation_frame, RelaxationResult, ShownRelaxation};
 pub use shortcuts::KEYS;
 
 use crate::document::files::Files;
@@ -51,7 +54,7 @@ const MAX_FRAME_DT_SECS: f64 = 0.1;
 const SOLVE_REPAINT_SECS: f64 = 0.1;
 
 /// The tabs of the right panel.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum RightTab {
     /// Solve settings and results.
     Solve,
@@ -138,6 +141,13 @@ pub struct Runtime {
     pub solve_loads: u64,
     /// Whether the list of keys is open (F1, or Help → Keys).
     pub show_keys: bool,
+    /// The LP relaxation being solved and the scene it relaxes (`relaxation`).
+    pub relaxing: Option<(RunningSolve, Scene)>,
+    /// The last LP relaxation solved, with its scene: drawn only while that is the scene on
+    /// screen.
+    pub relaxation: Option<ShownRelaxation>,
+    /// Ends of relaxations not yet collected by their requester (the JS API).
+    pub relaxed: Vec<RelaxationResult>,
 }
 
 /// The PickMILP app.
@@ -312,6 +322,7 @@ impl PickApp {
         self.rt.frames += 1;
         let ctx = ui.ctx().clone();
         self.poll_solve(&ctx);
+        self.poll_relaxation();
         self.file_events(&ctx);
         self.shortcuts(&ctx);
         if let Some(s) = self.selection {
@@ -330,13 +341,18 @@ impl PickApp {
 
         let dt = f64::from(ctx.input(|i| i.stable_dt)).min(MAX_FRAME_DT_SECS);
         let playing = self.inspected().map(|r| &r.plan).or(self.current_plan());
-        if let Some(duration) = playing.map(timeline::duration_secs) {
+        let duration = match (playing, self.drawn_relaxation()) {
+            (Some(plan), _) => Some(timeline::duration_secs(plan)),
+            (None, Some(r)) => Some(self.relaxation_duration_secs(r)),
+            (None, None) => None,
+        };
+        if let Some(duration) = duration {
             self.playback.advance(dt, duration);
             if self.playback.playing {
                 ctx.request_repaint();
             }
         }
-        if self.rt.solve.is_some() {
+        if self.rt.solve.is_some() || self.rt.relaxing.is_some() {
             ctx.request_repaint_after(std::time::Duration::from_secs_f64(SOLVE_REPAINT_SECS));
         }
     }

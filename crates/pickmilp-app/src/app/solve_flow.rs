@@ -15,7 +15,7 @@ use eframe::egui;
 use pickmilp::{Plan, Scene, SolveStatus};
 
 use super::{PickApp, RightTab, ShownPlan, SolveResult};
-use crate::solve::job::{self, JobEvent, JobRequest, SolveSettings};
+use crate::solve::job::{self, JobEvent, JobRequest, JobTask, SolveSettings};
 use crate::solve::runner::{Outcome, RunningSolve};
 
 impl PickApp {
@@ -30,6 +30,7 @@ impl PickApp {
         let request = JobRequest {
             scene_json: scene.to_json(),
             settings,
+            task: JobTask::Solve,
         };
         let run = RunningSolve::start(ctx, request, &mut self.rt.workers)?;
         self.rt.solve = Some((run, scene));
@@ -153,6 +154,11 @@ impl PickApp {
             }
             Outcome::Finished(JobEvent::Failed { message }) => {
                 self.notify(format!("the solve could not run: {message}"), true);
+                Err(message)
+            }
+            Outcome::Finished(JobEvent::Relaxed { .. }) => {
+                let message = "a relaxation ended where a solve was asked for".to_owned();
+                self.notify(message.clone(), true);
                 Err(message)
             }
             Outcome::Finished(JobEvent::Progress(_) | JobEvent::Incumbent { .. })

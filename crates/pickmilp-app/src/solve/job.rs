@@ -121,6 +121,21 @@ pub struct JobRequest {
     pub scene_json: String,
     /// How to solve it.
     pub settings: SolveSettings,
+    /// What to do with it: plan it, or solve its model's LP relaxation.
+    #[serde(default)]
+    pub task: JobTask,
+}
+
+/// What a job does with its scene.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JobTask {
+    /// Plan it: the solve the settings describe.
+    #[default]
+    Solve,
+    /// Solve the LP relaxation of the settings' model as built, for the teaching view
+    /// ([`pickmilp::pipeline::relaxation::relax`]); never a plan.
+    Relaxation,
 }
 
 /// What a running solve reports.
@@ -139,6 +154,11 @@ pub enum JobEvent {
         /// The plan, verified or carrying its violations.
         plan: Box<Plan>,
     },
+    /// A relaxation job ended: the relaxation, or none when it did not solve to optimality.
+    Relaxed {
+        /// The relaxation.
+        relaxation: Option<Box<pickmilp::pipeline::relaxation::Relaxation>>,
+    },
     /// The solve could not run (invalid scene, missing backend).
     Failed {
         /// Why, in words.
@@ -149,7 +169,10 @@ pub enum JobEvent {
 impl JobEvent {
     /// Whether the event ends the solve.
     pub fn is_end(&self) -> bool {
-        matches!(self, JobEvent::Done { .. } | JobEvent::Failed { .. })
+        matches!(
+            self,
+            JobEvent::Done { .. } | JobEvent::Relaxed { .. } | JobEvent::Failed { .. }
+        )
     }
 }
 
@@ -190,6 +213,22 @@ pub fn run(
             }
         },
     };
+    if request.task == JobTask::Relaxation {
+        let relaxed = pickmilp::pipeline::relaxation::relax(
+            &scene,
+            solve_request.model,
+            backend,
+            &solve_request.options,
+        );
+        return match relaxed {
+            Ok(relaxation) => JobEvent::Relaxed {
+                relaxation: relaxation.map(Box::new),
+            },
+            Err(e) => JobEvent::Failed {
+                message: e.to_string(),
+            },
+        };
+    }
     let result = pickmilp::solve_observed(&scene, &solve_request, backend, progress, incumbent);
     match result {
         Ok(mut plan) => {
@@ -248,6 +287,7 @@ mod tests {
                 solver: SolverKind::default_for_build(),
                 ..SolveSettings::default()
             },
+            task: JobTask::Solve,
         };
         let mut offered: Vec<Plan> = Vec::new();
         let mut done_after = None;
@@ -276,6 +316,34 @@ mod tests {
         let mut early = 0;
         let _ = run(&plain, None, None, &mut |_| {}, &mut |_| early += 1);
         assert_eq!(early, 0);
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    #[test]
+    fn a_relaxation_job_ends_with_the_relaxation_and_no_plan() {
+        let request = JobRequest {
+            scene_json: pickmilp::scene::presets::PRESETS[0].1.to_owned(),
+            settings: SolveSettings {
+                solver: SolverKind::default_for_build(),
+                ..SolveSettings::default()
+            },
+            task: JobTask::Relaxation,
+        };
+        // Over JSON, as the worker gets it.
+        let request: JobRequest =
+            serde_json::from_str(&serde_json::to_string(&request).expect("writes")).expect("reads");
+        let mut offered = 0;
+        let end = run(&request, None, None, &mut |_| {}, &mut |_| offered += 1);
+        assert!(end.is_end());
+        let JobEvent::Relaxed {
+            relaxation: Some(r),
+        } = end
+        else {
+            panic!("a relaxation: {end:?}");
+        };
+        assert_eq!(offered, 0, "no plan");
+        assert_eq!(r.model, request.settings.model);
+        assert!(r.objective > 0.0);
     }
 
     #[test]

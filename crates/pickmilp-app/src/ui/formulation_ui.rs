@@ -140,6 +140,10 @@ pub fn formulation_ui(
     );
     out.hovered = groups_ui(ui, f);
     ui.separator();
+    if let Some(group) = big_m_ui(ui, f) {
+        out.hovered = Some(group);
+    }
+    ui.separator();
     table_one_ui(ui);
     ui.separator();
     ui.strong("Where this project reads the paper differently");
@@ -209,6 +213,68 @@ fn groups_ui(ui: &mut egui::Ui, f: &Formulation) -> Option<Group> {
                 ui.end_row();
             }
         });
+    hovered_group
+}
+
+/// Each big-M group's M values and what the columns' bounds say they must exceed
+/// (`Milp::big_m_groups`). Returns the group under the mouse.
+fn big_m_ui(ui: &mut egui::Ui, f: &Formulation) -> Option<Group> {
+    let groups = f.milp.big_m_groups();
+    if groups.is_empty() {
+        return None;
+    }
+    ui.strong("Big-M constants").on_hover_text(
+        "A big-M row d + M·z ≤ b + M holds d ≤ b when z = 1 and must say nothing when z = 0: M must be at least the largest d less b. A larger M is valid but loosens the LP relaxation: a fractional z switches the row off for less.",
+    );
+    let mut hovered_group = None;
+    egui::Grid::new("big-M groups")
+        .striped(true)
+        .num_columns(5)
+        .show(ui, |ui| {
+            ui.strong("eq.");
+            ui.strong("rows");
+            ui.strong("M");
+            ui.strong("must exceed");
+            ui.strong("slack");
+            ui.end_row();
+            for g in groups {
+                let mut hovered = false;
+                hovered |= ui.label(g.group.label()).hovered();
+                hovered |= ui.label(g.rows.to_string()).hovered();
+                let m = if (g.m_max - g.m_min).abs() < 1e-9 {
+                    format!("{:.3}", g.m_max)
+                } else {
+                    format!("{:.3}–{:.3}", g.m_min, g.m_max)
+                };
+                hovered |= ui.label(m).hovered();
+                hovered |= ui.label(format!("{:.3}", g.needed_max)).hovered();
+                let (excess, why) = if g.below_needed > 0 {
+                    (
+                        format!("{} rows under", g.below_needed),
+                        format!("{} rows have an M below what the columns' bounds alone need: they hold through other rows (e.g. a speed limit), a tighter M than the bounds give; the largest slack elsewhere is {:.3}", g.below_needed, g.excess_max),
+                    )
+                } else if g.excess_max < 5e-4 {
+                    ("0".to_owned(), "every M as small as the columns' bounds allow".to_owned())
+                } else {
+                    (
+                        format!("≤ {:.3}", g.excess_max),
+                        format!("the most an M exceeds what its row needs by the columns' bounds: {:.3} (a position fixed by its bounds, as the start's, needs less)", g.excess_max),
+                    )
+                };
+                hovered |= ui.label(excess).on_hover_text(why).hovered();
+                if hovered {
+                    hovered_group = Some(g.group);
+                }
+                ui.end_row();
+            }
+        });
+    ui.label(
+        RichText::new(
+            "In the row's unit (metres for positions); \"must exceed\": the largest value the switched-off side takes within the columns' bounds, less the switched-on limit. Read from the rows of the model as built, with the fast mode's bounds when it is on.",
+        )
+        .small()
+        .weak(),
+    );
     hovered_group
 }
 

@@ -10,5 +10,6 @@ pub mod compare_ui;
 pub mod formulation_ui;
 pub mod inspector;
 pub mod rejected_ui;
+pub mod relaxation_ui;
 pub mod solve_ui;
 pub mod timeline;

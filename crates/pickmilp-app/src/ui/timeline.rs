@@ -165,6 +165,19 @@ pub fn timeline_ui(ui: &mut egui::Ui, plan: &Plan, scene: &Scene, playback: &mut
     lanes_ui(ui, plan, scene, playback, duration);
 }
 
+/// The transport and the playhead alone, over `duration` seconds (the LP relaxation drawn
+/// without a plan: nothing to put in lanes).
+pub fn playhead_ui(ui: &mut egui::Ui, playback: &mut Playback, duration: f64) {
+    transport_ui(ui, playback, duration);
+    ui.label(format!("t = {:.2} s of {duration:.2} s", playback.t_secs));
+    ui.spacing_mut().slider_width = (ui.available_width() - 120.0).max(100.0);
+    ui.add(
+        egui::Slider::new(&mut playback.t_secs, 0.0..=duration.max(1e-9))
+            .text("playhead (s)")
+            .show_value(false),
+    );
+}
+
 /// Play / Pause, Restart, Loop and the speeds.
 fn transport_ui(ui: &mut egui::Ui, playback: &mut Playback, duration: f64) {
     ui.horizontal(|ui| {

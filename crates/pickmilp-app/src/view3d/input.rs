@@ -10,7 +10,7 @@ use glam::{DVec3, Vec2, Vec3};
 use pickmilp::Scene;
 
 use super::camera::{ray_box, ray_plane, OrbitCamera, Projection};
-use super::{ViewOptions, ViewRuntime, GRID_M};
+use super::{drawn_bounds, OnScreen, ViewOptions, ViewRuntime, GRID_M};
 use crate::document::Item;
 
 /// Below this pitch (rad) the camera counts as level: drags move in the view's plane.
@@ -43,7 +43,7 @@ pub(super) struct InputOutcome {
 pub(super) fn handle_input(
     ui: &egui::Ui,
     response: &egui::Response,
-    projection: &Projection,
+    on_screen: &OnScreen<'_>,
     options: &mut ViewOptions,
     runtime: &mut ViewRuntime,
     scene: &mut Scene,
@@ -53,8 +53,9 @@ pub(super) fn handle_input(
         .hover_pos()
         .or(response.interact_pointer_pos())
         .map(to_vec2);
+    let projection = on_screen.projection;
     let mut out = InputOutcome {
-        hovered: pointer.and_then(|p| pick(scene, projection, p)),
+        hovered: pointer.and_then(|p| pick(scene, on_screen, p)),
         ..InputOutcome::default()
     };
     if response.drag_started_by(egui::PointerButton::Primary) {
@@ -63,7 +64,7 @@ pub(super) fn handle_input(
             .map(to_vec2)
             .or(pointer);
         let shift = ui.input(|i| i.modifiers.shift);
-        runtime.drag = grab(scene, &options.camera, projection, press, shift, selection);
+        runtime.drag = grab(scene, &options.camera, on_screen, press, shift, selection);
     }
     if response.dragged_by(egui::PointerButton::Primary) {
         match (runtime.drag, pointer) {
@@ -107,23 +108,23 @@ fn to_vec2(p: egui::Pos2) -> Vec2 {
 fn grab(
     scene: &Scene,
     camera: &OrbitCamera,
-    projection: &Projection,
+    on_screen: &OnScreen<'_>,
     press: Option<Vec2>,
     vertical_only: bool,
     selection: &mut Option<Item>,
 ) -> Option<Drag> {
     let p = press?;
-    let item = pick(scene, projection, p)?;
+    let item = pick(scene, on_screen, p)?;
     *selection = Some(item);
-    start_drag(scene, camera, projection, item, p, vertical_only)
+    start_drag(scene, camera, on_screen, item, p, vertical_only)
 }
 
 /// The box under the screen point `p`: the nearest hit.
-fn pick(scene: &Scene, projection: &Projection, p: Vec2) -> Option<Item> {
-    let (origin, dir) = projection.ray(p);
+fn pick(scene: &Scene, on_screen: &OnScreen<'_>, p: Vec2) -> Option<Item> {
+    let (origin, dir) = on_screen.projection.ray(p);
     let mut best: Option<(f32, Item)> = None;
     for item in Item::all(scene) {
-        let Some((center, size)) = item.bounds(scene) else {
+        let Some((center, size)) = drawn_bounds(item, scene, on_screen.frame) else {
             continue;
         };
         let (c, h) = (center.as_vec3(), (size * 0.5).as_vec3());
@@ -147,12 +148,13 @@ fn pick(scene: &Scene, projection: &Projection, p: Vec2) -> Option<Item> {
 fn start_drag(
     scene: &Scene,
     camera: &OrbitCamera,
-    projection: &Projection,
+    on_screen: &OnScreen<'_>,
     item: Item,
     p: Vec2,
     vertical_only: bool,
 ) -> Option<Drag> {
-    let (center, _) = item.bounds(scene)?;
+    // Held where it is drawn: a box the playhead moved follows the pointer from there.
+    let (center, _) = drawn_bounds(item, scene, on_screen.frame)?;
     let c = center.as_vec3();
     let forward = camera.forward();
     let level = camera.pitch_rad.abs() < LEVEL_PITCH_RAD;
@@ -161,7 +163,7 @@ fn start_drag(
     } else {
         Vec3::Z
     };
-    let (origin, dir) = projection.ray(p);
+    let (origin, dir) = on_screen.projection.ray(p);
     let hit = ray_plane(origin, dir, c, plane_normal)?;
     Some(Drag {
         item,

@@ -10,7 +10,7 @@ use pickmilp::Scene;
 
 use super::camera::Projection;
 use super::geometry::{palette, with_alpha};
-use super::{delivery_color, gripper_color, Overlay};
+use super::{delivery_color, drawn_bounds, gripper_color, Overlay};
 use crate::document::Item;
 
 /// The plan's paths ([`Overlay::paths`]) over the compared models' ones, a dot at each step
@@ -39,25 +39,11 @@ pub(super) fn draw_paths(painter: &egui::Painter, projection: &Projection, overl
 /// above it where the label goes (where the playhead puts the box) and its colour: a
 /// gripper's or a delivery's own (its path's), the others' [`LABEL_COLOR`].
 pub(super) fn label_anchors(scene: &Scene, overlay: &Overlay<'_>) -> Vec<(String, DVec3, Color32)> {
-    let frame = overlay.frame.as_ref();
     let mut out = Vec::new();
     for item in Item::all(scene) {
-        let Some((mut center, size)) = item.bounds(scene) else {
+        let Some((center, size)) = drawn_bounds(item, scene, overlay.frame.as_ref()) else {
             continue;
         };
-        match item {
-            Item::Gripper(i) => {
-                center = frame
-                    .and_then(|f| f.end_effectors.get(i).copied())
-                    .unwrap_or(center)
-            }
-            Item::Delivery(j) => {
-                center = frame
-                    .and_then(|f| f.deliveries.get(j).copied())
-                    .unwrap_or(center)
-            }
-            _ => {}
-        }
         let top = center + DVec3::new(0.0, 0.0, size.z * 0.5 + 0.01);
         let text = match item {
             Item::Target(j) => format!("{}'", scene.deliveries[j].name),

@@ -46,6 +46,8 @@ pub struct ViewOptions {
     pub camera: OrbitCamera,
     /// Draw the collision-free regions.
     pub show_regions: bool,
+    /// Draw the LP relaxation of the scene on screen (when one was solved) instead of the plan.
+    pub show_relaxation: bool,
     /// Regions of every pair instead of those of the selected box.
     pub all_regions: bool,
     /// Snap dragged boxes to the grid.
@@ -64,6 +66,7 @@ impl Default for ViewOptions {
             // should see the scene and its plan first (the Formulation tab still points at
             // the regions of a hovered group).
             show_regions: false,
+            show_relaxation: false,
             all_regions: false,
             snap: true,
             labels: true,
@@ -82,6 +85,31 @@ pub struct Frame {
     pub deliveries: Vec<DVec3>,
     /// The step the instant falls in.
     pub step: usize,
+}
+
+/// Where `item` is drawn: a gripper or a delivery where the playhead's `frame` puts it (when
+/// a plan plays), everything else where the scene has it; (centre, size) in metres. Picking
+/// and the labels use it, so that what the pointer aims at is what is drawn there.
+pub(crate) fn drawn_bounds(
+    item: Item,
+    scene: &Scene,
+    frame: Option<&Frame>,
+) -> Option<(DVec3, DVec3)> {
+    let (center, size) = item.bounds(scene)?;
+    let moved = match item {
+        Item::Gripper(i) => frame.and_then(|f| f.end_effectors.get(i).copied()),
+        Item::Delivery(j) => frame.and_then(|f| f.deliveries.get(j).copied()),
+        _ => None,
+    };
+    Some((moved.unwrap_or(center), size))
+}
+
+/// What is on screen this frame: the projection and where the playhead puts the boxes.
+pub(crate) struct OnScreen<'a> {
+    /// The view's projection.
+    pub projection: &'a Projection,
+    /// The positions under the playhead, when a plan plays.
+    pub frame: Option<&'a Frame>,
 }
 
 /// Everything the view draws besides the scene itself.
@@ -103,6 +131,9 @@ pub struct Overlay<'a> {
     pub highlight_items: Vec<Item>,
     /// Pair kinds whose regions the formulation panel points at.
     pub highlight_pairs: Vec<PairKind>,
+    /// The LP relaxation's region values, when the relaxation is drawn: each drawn region is
+    /// shaded by its value at the playhead's step (0: not drawn, 1: as a plan's).
+    pub relaxed_regions: Option<Vec<pickmilp::pipeline::relaxation::RelaxedPair>>,
     /// Whether wgpu drawing is available.
     pub wgpu: bool,
 }
@@ -164,19 +195,37 @@ pub fn delivery_color(j: usize) -> Color32 {
 pub fn plan_paths(plan: &pickmilp::Plan) -> Vec<PathLine> {
     let grippers = plan.steps.first().map_or(0, |s| s.end_effectors.len());
     let deliveries = plan.steps.first().map_or(0, |s| s.deliveries.len());
-    let delivery_paths = (0..deliveries).map(|j| PathLine {
+    let delivery_points = (0..deliveries)
+        .map(|j| {
+            plan.steps
+                .iter()
+                .filter_map(|s| s.deliveries.get(j).copied())
+                .collect()
+        })
+        .collect::<Vec<_>>();
+    let gripper_points = (0..grippers)
+        .map(|i| gripper_points(plan, i))
+        .collect::<Vec<_>>();
+    coloured_paths(&gripper_points, &delivery_points)
+}
+
+/// The paths of the LP relaxation's fractional positions, coloured as a plan's are.
+pub fn relaxation_paths(relaxation: &pickmilp::pipeline::relaxation::Relaxation) -> Vec<PathLine> {
+    coloured_paths(&relaxation.end_effectors, &relaxation.deliveries)
+}
+
+/// Gripper `i`'s path in its colour with a dot per step, delivery `j`'s in its own; the
+/// deliveries first, so that the grippers' lines are drawn on top.
+fn coloured_paths(grippers: &[Vec<DVec3>], deliveries: &[Vec<DVec3>]) -> Vec<PathLine> {
+    let delivery_paths = deliveries.iter().enumerate().map(|(j, points)| PathLine {
         color: delivery_color(j).gamma_multiply(0.6),
-        points: plan
-            .steps
-            .iter()
-            .filter_map(|s| s.deliveries.get(j).copied())
-            .collect(),
+        points: points.clone(),
         width: DELIVERY_PATH_WIDTH,
         dots: false,
     });
-    let gripper_paths = (0..grippers).map(|i| PathLine {
+    let gripper_paths = grippers.iter().enumerate().map(|(i, points)| PathLine {
         color: gripper_color(i),
-        points: gripper_points(plan, i),
+        points: points.clone(),
         width: GRIPPER_PATH_WIDTH,
         dots: true,
     });
@@ -268,14 +317,12 @@ pub fn view_ui(
         Vec2::new(rect.min.x, rect.min.y),
         Vec2::new(rect.width(), rect.height()),
     );
+    let on_screen = OnScreen {
+        projection: &projection,
+        frame: overlay.frame.as_ref(),
+    };
     let input = input::handle_input(
-        ui,
-        &response,
-        &projection,
-        options,
-        runtime,
-        scene,
-        selection,
+        ui, &response, &on_screen, options, runtime, scene, selection,
     );
 
     let geometry = build_geometry(scene, options, *selection, input.hovered, overlay);

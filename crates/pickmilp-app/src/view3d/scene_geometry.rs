@@ -247,6 +247,10 @@ fn other_center(scene: &Scene, frame: Option<&Frame>, kind: PairKind, b: usize) 
 /// The regions of the formulation's pairs: for each pair shown (all of them, those a panel
 /// points at, or those of the selected box), its regions in world coordinates around the other
 /// box, from [`pickmilp::analysis::regions::Region::world_box`], clipped to the workspace.
+/// The smallest relaxation value of a region that is drawn: below it the region's box would
+/// be invisible anyway, and leaving it out keeps the view readable.
+const MIN_DRAWN_REGION_VALUE: f64 = 0.02;
+
 /// Which pairs' regions are drawn besides those the Formulation tab points at.
 #[derive(Clone, Copy)]
 struct RegionsShown {
@@ -271,13 +275,36 @@ fn regions(g: &mut Geometry, scene: &Scene, f: &Formulation, shown: RegionsShown
         let Some(center) = other_center(scene, look.frame(), pair.kind, pair.b) else {
             continue;
         };
-        for region in &pair.regions.regions {
+        // The relaxation's value of each region at the playhead's step, when it is drawn.
+        let relaxed = look.overlay.relaxed_regions.as_ref().map(|pairs| {
+            let step = look.frame().map_or(0, |f| f.step);
+            pairs
+                .iter()
+                .find(|p| (p.kind, p.a, p.b) == (pair.kind, pair.a, pair.b))
+                .map(|p| {
+                    p.z.iter()
+                        .map(|per_t| per_t.get(step).copied().unwrap_or(0.0))
+                        .collect::<Vec<f64>>()
+                })
+        });
+        for (r, region) in pair.regions.regions.iter().enumerate() {
             let (lo, hi) = region.world_box(center, pair.d_range.0, pair.d_range.1);
             let (lo, hi) = (lo.max(wmin), hi.min(wmax));
             if lo.cmpge(hi).any() {
                 continue;
             }
-            let color = palette::REGION_AXES[region.face.axis()];
+            let mut color = palette::REGION_AXES[region.face.axis()];
+            if let Some(values) = &relaxed {
+                let z = values
+                    .as_ref()
+                    .and_then(|v| v.get(r).copied())
+                    .unwrap_or(0.0)
+                    .clamp(0.0, 1.0);
+                if z < MIN_DRAWN_REGION_VALUE {
+                    continue;
+                }
+                color[3] *= z as f32;
+            }
             g.solid_box(lo, hi, color);
             g.box_edges(lo, hi, with_alpha(color, 0.35));
         }

@@ -185,6 +185,7 @@ mod tests {
             }],
             highlight_items: vec![],
             highlight_pairs: vec![],
+            relaxed_regions: None,
             wgpu: false,
         }
     }

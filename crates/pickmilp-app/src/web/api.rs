@@ -47,6 +47,11 @@ enum Command {
         resolve: js_sys::Function,
         reject: js_sys::Function,
     },
+    Relax {
+        settings: SolveSettings,
+        resolve: js_sys::Function,
+        reject: js_sys::Function,
+    },
 }
 
 /// State shared between the app and the JS API's functions.
@@ -72,6 +77,8 @@ struct Shared {
     rejection_json: Option<String>,
     /// The promise of a running `compare()`.
     compare_waiting: Option<(js_sys::Function, js_sys::Function)>,
+    /// The promises of `relax()` calls, in the order their relaxations end.
+    relax_waiting: VecDeque<(js_sys::Function, js_sys::Function)>,
 }
 
 /// The events `on(event, listener)` knows.
@@ -224,6 +231,19 @@ pub(super) fn before_frame(app: &mut PickApp, ctx: &egui::Context) {
                     arg: Arg::Error(e),
                 }),
             },
+            Command::Relax {
+                settings,
+                resolve,
+                reject,
+            } => match app.start_relaxation(ctx, settings) {
+                Ok(()) => {
+                    SHARED.with(|s| s.borrow_mut().relax_waiting.push_back((resolve, reject)))
+                }
+                Err(e) => calls.push(Call::Settle {
+                    function: reject,
+                    arg: Arg::Error(format!("relax: {e}")),
+                }),
+            },
         }
     }
     make(calls);
@@ -236,7 +256,9 @@ pub(super) fn after_frame(app: &mut PickApp) {
         return;
     }
     let finished: Vec<Result<Plan, String>> = std::mem::take(&mut app.rt.finished);
-    let calls = SHARED.with(|s| publish(&mut s.borrow_mut(), app, finished));
+    let relaxed = std::mem::take(&mut app.rt.relaxed);
+    let mut calls = SHARED.with(|s| publish(&mut s.borrow_mut(), app, finished));
+    calls.extend(SHARED.with(|s| settle_relaxations(&mut s.borrow_mut(), relaxed)));
     make(calls);
 }
 
@@ -294,6 +316,49 @@ fn publish(s: &mut Shared, app: &PickApp, finished: Vec<Result<Plan, String>>) -
     calls
 }
 
+/// The calls that settle the `relax()` promises of the relaxations that ended this frame.
+fn settle_relaxations(s: &mut Shared, relaxed: Vec<crate::app::RelaxationResult>) -> Vec<Call> {
+    let mut calls = Vec::new();
+    for result in relaxed {
+        let Some((resolve, reject)) = s.relax_waiting.pop_front() else {
+            continue;
+        };
+        calls.push(match result {
+            Ok(r) => Call::Settle {
+                function: resolve,
+                arg: Arg::Object(relaxation_json(&r)),
+            },
+            Err(e) => Call::Settle {
+                function: reject,
+                arg: Arg::Error(format!("relax: {e}")),
+            },
+        });
+    }
+    calls
+}
+
+/// A relaxation as `relax()` hands it out, in the API's names.
+fn relaxation_json(r: &pickmilp::pipeline::relaxation::Relaxation) -> String {
+    let points = |paths: &[Vec<glam::DVec3>]| -> Vec<Vec<[f64; 3]>> {
+        paths
+            .iter()
+            .map(|p| p.iter().map(|v| v.to_array()).collect())
+            .collect()
+    };
+    serde_json::json!({
+        "model": r.model.name(),
+        "printedHard": r.printed_hard,
+        "objective": r.objective,
+        "endEffectors": points(&r.end_effectors),
+        "deliveries": points(&r.deliveries),
+        "grasp": r.grasp,
+        "pairs": r.pairs.iter().map(|p| serde_json::json!({
+            "kind": p.kind, "a": p.a, "b": p.b, "z": p.z,
+        })).collect::<Vec<_>>(),
+    })
+    .to_string()
+}
+
 /// After a panic: rejects every promise still waiting (a queued or running `solve()` or
 /// `compare()`), so that no page waits forever for an app that has stopped. Called by the
 /// panic hook; when the panic came while the shared state was borrowed, the promises cannot be
@@ -303,8 +368,12 @@ pub(super) fn abandon(why: &str) {
         let mut s = s.try_borrow_mut().ok()?;
         let mut rejects: Vec<js_sys::Function> = s.waiting.drain(..).map(|(_, r)| r).collect();
         rejects.extend(s.compare_waiting.take().map(|(_, r)| r));
+        rejects.extend(s.relax_waiting.drain(..).map(|(_, r)| r));
         for command in std::mem::take(&mut s.commands) {
-            if let Command::Solve { reject, .. } | Command::Compare { reject, .. } = command {
+            if let Command::Solve { reject, .. }
+            | Command::Compare { reject, .. }
+            | Command::Relax { reject, .. } = command
+            {
                 rejects.push(reject);
             }
         }
@@ -521,6 +590,7 @@ fn install(ctx: &egui::Context) -> Result<(), JsValue> {
     set("inspectRejected", &inspect_rejected_fn(ctx))?;
     set("frameCount", &frame_count_fn())?;
     set("settings", &settings_fn())?;
+    set("relax", &relax_fn(ctx))?;
     js_sys::Reflect::set(&window, &JsValue::from_str("pickmilp"), &api)?;
     #[cfg(debug_assertions)]
     js_sys::Reflect::set(
@@ -785,6 +855,24 @@ fn frame_count_fn() -> JsValue {
     Closure::<dyn Fn() -> Result<f64, JsValue>>::new(|| {
         alive()?;
         Ok(SHARED.with(|s| s.borrow().frames as f64))
+    })
+    .into_js_value()
+}
+
+/// `relax(opts)`: a promise of the LP relaxation of the scene's model (`opts.model`, with
+/// `opts.solver`), drawn in the view in place of the plan once it is solved.
+fn relax_fn(ctx: &egui::Context) -> JsValue {
+    let repaint = ctx.clone();
+    Closure::<dyn Fn(JsValue) -> js_sys::Promise>::new(move |opts: JsValue| {
+        let parsed = settings_from(&opts, &SolveSettings::default())
+            .map_err(|e| e.replacen("solve(opts)", "relax(opts)", 1));
+        queued_promise(&parsed, &repaint, |settings, resolve, reject| {
+            Command::Relax {
+                settings,
+                resolve,
+                reject,
+            }
+        })
     })
     .into_js_value()
 }

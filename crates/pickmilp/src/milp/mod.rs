@@ -2,12 +2,14 @@
 //! equation group that made them, and a linear objective with a constant.
 //!
 //! It is ours rather than a modelling crate's because the product needs what those hide:
-//! row and column counts per equation group (the teaching panel, the benchmark tables),
-//! LP/MPS export for any solver, a row-by-row check of a candidate solution, and one model
+//! row and column counts per equation group (the teaching panel, the benchmark tables), the
+//! big-M constants of each group and what they must exceed ([`big_m`]), LP/MPS export for any
+//! solver, a row-by-row check of a candidate solution, and one model
 //! fed to several backends.
 
 use serde::{Deserialize, Serialize};
 
+pub mod big_m;
 pub mod export;
 
 /// Which of the paper's models to build.

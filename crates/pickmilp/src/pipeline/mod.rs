@@ -6,6 +6,7 @@
 pub mod decompose;
 pub mod differential;
 pub mod lexicographic;
+pub mod relaxation;
 pub mod rolling;
 pub mod schedule_rows;
 mod split;
@@ -228,23 +229,7 @@ pub fn root_lp_bound(
     model: ModelOptions,
     backend: &dyn solver::MilpSolver,
 ) -> Result<Option<f64>, PlanError> {
-    let whole = ModelOptions {
-        tightened: false,
-        horizon: None,
-        ..model
-    };
-    let formulation = formulation::build(scene, whole)?;
-    let solution = backend.solve(
-        &formulation.milp.relaxation(),
-        &SolveOptions {
-            profile: solver::SolverProfile::Default,
-            ..SolveOptions::default()
-        },
-        &mut |_| {},
-    )?;
-    Ok((solution.status == SolveStatus::Optimal)
-        .then_some(solution.objective)
-        .flatten())
+    Ok(relaxation::relax(scene, model, backend, &SolveOptions::default())?.map(|r| r.objective))
 }
 
 /// What is left of a time limit given for a whole call ([`solve_observed`]).
