@@ -544,6 +544,9 @@ try {
   const lessonCompared = await lessonStep('compare', 'compared', 'relaxation');
   check(['Baseline', 'Hard', 'Hard+Soft', 'root gap', 'relaxation'].every((w) => lessonCompared.includes(w)),
     `the lesson's comparison shows each model's size, time, optimum, LP bound and root gap (${lessonCompared.slice(0, 400)})`);
+  const lessonRelaxed = await lessonStep('relax', 'relaxed', 'LP bound');
+  check(lessonRelaxed.includes('LP bound') && lessonRelaxed.includes('drawn in the view'), `the lesson draws the Baseline's LP relaxation (${lessonRelaxed.slice(0, 300)})`);
+  await page.screenshot({ path: join(out, 'lesson-relaxation.png') });
   const lessonRefused = await lessonStep('printed', 'rejected', 'REFUSED');
   check(lessonRefused.includes('REFUSED') && lessonRefused.includes('collide'), `the lesson shows the printed Hard model's refused plan and why (${lessonRefused.slice(0, 200)})`);
   const lessonInspecting = await page.evaluate(() => document.getElementById('app').contentWindow.pickmilp.rejection());

@@ -40,6 +40,27 @@ fn plan_of(app: &PickApp) -> pickmilp::Plan {
     plan
 }
 
+/// Opens the plan HiGHS makes of the scene on screen as a plan file, as a user would; returns
+/// it.
+fn open_its_plan(h: &mut Harness<'static, PickApp>) -> pickmilp::Plan {
+    let plan = plan_of(h.state());
+    h.state_mut()
+        .import(&plan.to_json(), "plan.json")
+        .expect("the plan fits the scene on screen");
+    plan
+}
+
+/// The 3D view's rectangle and projection as the app last drew it.
+fn view_projection(app: &PickApp) -> (egui::Rect, pickmilp_app::view3d::camera::Projection) {
+    let rect = app.rt.view_rect.expect("the view was drawn");
+    let projection = pickmilp_app::view3d::camera::Projection::new(
+        &app.view.camera,
+        glam::Vec2::new(rect.min.x, rect.min.y),
+        glam::Vec2::new(rect.width(), rect.height()),
+    );
+    (rect, projection)
+}
+
 #[test]
 fn a_plan_file_of_the_scene_on_screen_opens_as_its_plan_and_plays_with_space() {
     let mut h = on_one_delivery();
@@ -92,10 +113,7 @@ fn a_plan_file_of_another_scene_is_named_a_plan_and_changes_nothing() {
 #[test]
 fn scene_new_gives_a_table_with_one_box_and_nothing_of_the_last_scene() {
     let mut h = on_one_delivery();
-    let plan = plan_of(h.state());
-    h.state_mut()
-        .import(&plan.to_json(), "plan.json")
-        .expect("fits");
+    open_its_plan(&mut h);
     h.run_steps(1);
     h.get_by_label("Scene").click();
     h.run_steps(2);
@@ -136,21 +154,15 @@ fn f1_lists_every_key_and_ctrl_s_asks_where_to_save() {
 
 #[test]
 fn the_whole_workspace_is_in_view_in_a_laptops_window() {
-    use pickmilp_app::view3d::camera::Projection;
     let mut h = Harness::builder()
         .with_size(egui::vec2(1280.0, 800.0))
         .build_eframe(|cc| PickApp::new(cc));
     h.run_steps(3);
     let app = h.state();
-    let rect = app.rt.view_rect.expect("the view was drawn");
+    let (rect, projection) = view_projection(app);
     assert!(
         rect.width() < rect.height() * 1.2,
         "a narrow view: {rect:?}"
-    );
-    let projection = Projection::new(
-        &app.view.camera,
-        glam::Vec2::new(rect.min.x, rect.min.y),
-        glam::Vec2::new(rect.width(), rect.height()),
     );
     let (min, max) = (
         app.scene.workspace.min.as_vec3(),
@@ -174,10 +186,7 @@ fn the_whole_workspace_is_in_view_in_a_laptops_window() {
 fn every_timeline_segment_says_what_it_is_under_the_pointer() {
     use pickmilp_app::ui::timeline;
     let mut h = on_one_delivery();
-    let plan = plan_of(h.state());
-    h.state_mut()
-        .import(&plan.to_json(), "plan.json")
-        .expect("fits");
+    let plan = open_its_plan(&mut h);
     h.state_mut().playback.playing = false;
     h.run_steps(2);
     let lanes = h.get_by_label(timeline::TIMELINE_LANES_LABEL).rect();
@@ -204,12 +213,8 @@ fn every_timeline_segment_says_what_it_is_under_the_pointer() {
 fn a_click_on_a_box_the_playhead_moved_selects_that_box() {
     use pickmilp_app::document::Item;
     use pickmilp_app::ui::timeline;
-    use pickmilp_app::view3d::camera::Projection;
     let mut h = on_one_delivery();
-    let plan = plan_of(h.state());
-    h.state_mut()
-        .import(&plan.to_json(), "plan.json")
-        .expect("fits");
+    let plan = open_its_plan(&mut h);
     // Halfway through the carry: the box is drawn far from where the scene starts it.
     let carry = timeline::lane(&plan, 0)
         .into_iter()
@@ -228,12 +233,7 @@ fn a_click_on_a_box_the_playhead_moved_selects_that_box() {
         "the box has moved: {drawn} {start}"
     );
     let app = h.state();
-    let rect = app.rt.view_rect.expect("the view was drawn");
-    let projection = Projection::new(
-        &app.view.camera,
-        glam::Vec2::new(rect.min.x, rect.min.y),
-        glam::Vec2::new(rect.width(), rect.height()),
-    );
+    let (_, projection) = view_projection(app);
     // Below its centre, clear of the gripper on top of it.
     let aim = drawn - glam::DVec3::new(0.0, 0.0, 0.015);
     let (s, _) = projection.to_screen(aim.as_vec3()).expect("in front");

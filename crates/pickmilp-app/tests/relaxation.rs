@@ -114,6 +114,23 @@ fn with_a_plan_on_screen_the_relaxation_names_the_root_gap() {
     assert!(h
         .query_by_label_contains(&format!("a root gap of {gap:.0} %"))
         .is_some());
-    // The plan is still the app's, and plays again when the relaxation is unticked.
+    // The plan is still the app's; a new solve's plan takes the view back.
     assert!(h.state().current_plan().is_some());
+    assert!(h.state().drawn_relaxation().is_some());
+    h.get_by_label("Solve").click();
+    h.run_steps(1);
+    while h.state().rt.solve.is_some() {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.step();
+    }
+    h.run_steps(2);
+    assert!(h.state().current_plan().is_some());
+    assert!(
+        h.state().drawn_relaxation().is_none(),
+        "the new plan is drawn"
+    );
+    assert!(
+        h.state().current_relaxation().is_some(),
+        "the relaxation is kept"
+    );
 }

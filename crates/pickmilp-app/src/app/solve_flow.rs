@@ -203,6 +203,10 @@ impl PickApp {
         self.notify_plan(text, !plan.verified);
         self.playback.t_secs = 0.0;
         self.playback.playing = plan.verified;
+        if plan.verified {
+            // A new plan is what the user asked to see: the relaxation gives way to it.
+            self.view.show_relaxation = false;
+        }
         self.shown = Some(ShownPlan {
             plan: plan.clone(),
             scene,
