@@ -259,3 +259,29 @@ fn a_click_on_a_box_the_playhead_moved_selects_that_box() {
     h.run_steps(1);
     assert_eq!(h.state().selection, Some(Item::Delivery(0)));
 }
+
+#[test]
+fn export_saves_the_plan_as_an_animation_for_slides() {
+    let mut h = on_one_delivery();
+    let plan = open_its_plan(&mut h);
+    h.run_steps(2);
+    let path = std::env::temp_dir().join(format!("pickmilp-animation-{}.svg", std::process::id()));
+    h.get_by_label("Export").click();
+    h.run_steps(2);
+    h.get_by_label("Save animation (SVG)…").click();
+    h.run_steps(4);
+    h.get_by_label("File name")
+        .set_text_value_accesskit(&path.to_string_lossy());
+    h.run_steps(2);
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    let svg = std::fs::read_to_string(&path).expect("the animation was written");
+    let _ = std::fs::remove_file(&path);
+    let frames = pickmilp_app::view3d::animation::frame_times(
+        pickmilp_app::ui::timeline::duration_secs(&plan),
+    )
+    .len();
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    assert_eq!(svg.matches("<animate ").count(), frames, "one per frame");
+    assert!(svg.contains("delivery A"), "with a legend");
+}

@@ -19,6 +19,7 @@ use crate::ui::rejected_ui::{rejected_banner_ui, violations_ui};
 use crate::ui::relaxation_ui::relaxation_banner_ui;
 use crate::ui::solve_ui::{plan_summary_ui, search_plot_ui, solve_settings_ui, STALE_COLOR};
 use crate::ui::timeline::{self, playhead_ui, timeline_ui};
+use crate::view3d::animation::animated_svg;
 use crate::view3d::svg::view_svg;
 use crate::view3d::{
     gripper_paths_in, plan_paths, relaxation_paths, view_toolbar_ui, view_ui, Overlay,
@@ -90,6 +91,18 @@ impl PickApp {
                 self.rt
                     .files
                     .save("Save picture", &format!("{stem}-view.svg"), svg);
+                ui.close();
+            }
+            if ui
+                .add_enabled(has_plan, egui::Button::new("Save animation (SVG)…"))
+                .on_hover_text("The plan played in a loop as one animated SVG picture, with a legend: opens in a browser and in slides that embed SVG")
+                .clicked()
+            {
+                if let Some(svg) = self.plan_animation() {
+                    self.rt
+                        .files
+                        .save("Save animation", &format!("{stem}-animation.svg"), svg);
+                }
                 ui.close();
             }
             if ui
@@ -531,6 +544,27 @@ impl PickApp {
             glam::Vec2::new(r.width(), r.height())
         });
         view_svg(&self.scene, &self.view, &overlay, size)
+    }
+
+    /// The plan on screen played as an animated SVG, the view's size and camera; none without
+    /// a verified plan of the scene on screen.
+    fn plan_animation(&self) -> Option<String> {
+        let plan = self.current_plan()?.clone();
+        let mut overlay = self.overlay_parts();
+        overlay.formulation = built(&self.rt.formulation);
+        // The plan's own paths, whatever the view draws now (the relaxation is never exported).
+        overlay.paths = plan_paths(&plan);
+        overlay.relaxed_regions = None;
+        let size = self.rt.view_rect.map_or(DEFAULT_PICTURE_SIZE, |r| {
+            glam::Vec2::new(r.width(), r.height())
+        });
+        Some(animated_svg(
+            &self.scene,
+            &self.view,
+            &mut overlay,
+            &plan,
+            size,
+        ))
     }
 
     /// The box the validator complains about, and its message.

@@ -18,6 +18,7 @@ use pickmilp::formulation::{Formulation, PairKind};
 use pickmilp::Scene;
 use serde::{Deserialize, Serialize};
 
+pub mod animation;
 pub mod camera;
 pub mod geometry;
 mod input;

@@ -18,8 +18,14 @@ use super::{Overlay, ViewOptions, BACKGROUND};
 /// The picture of `scene` as the view shows it with `options` and `overlay`, `size` points wide
 /// and high (no selection or hover: a picture shows the scene, not the pointer).
 pub fn view_svg(scene: &Scene, options: &ViewOptions, overlay: &Overlay<'_>, size: Vec2) -> String {
-    let projection = Projection::new(&options.camera, Vec2::ZERO, size);
-    let geometry = build_geometry(scene, options, None, None, overlay);
+    let mut svg = svg_open(size);
+    svg.push_str(&svg_body(scene, options, overlay, size));
+    svg.push_str("</svg>\n");
+    svg
+}
+
+/// The picture's opening tag, `size` points wide and high, and its background.
+pub(super) fn svg_open(size: Vec2) -> String {
     let mut svg = String::new();
     let _ = writeln!(
         svg,
@@ -32,6 +38,20 @@ pub fn view_svg(scene: &Scene, options: &ViewOptions, overlay: &Overlay<'_>, siz
         r#"<rect width="100%" height="100%" fill="{}"/>"#,
         hex(BACKGROUND)
     );
+    svg
+}
+
+/// Everything the view draws of `scene` with `options` and `overlay`, as SVG elements: the
+/// faces back to front, the lines, the paths and the names.
+pub(super) fn svg_body(
+    scene: &Scene,
+    options: &ViewOptions,
+    overlay: &Overlay<'_>,
+    size: Vec2,
+) -> String {
+    let projection = Projection::new(&options.camera, Vec2::ZERO, size);
+    let geometry = build_geometry(scene, options, None, None, overlay);
+    let mut svg = String::new();
     let screen = |v: &Vertex| {
         projection
             .to_screen(Vec3::from_array(v.position))
@@ -90,7 +110,6 @@ pub fn view_svg(scene: &Scene, options: &ViewOptions, overlay: &Overlay<'_>, siz
             );
         }
     }
-    svg.push_str("</svg>\n");
     svg
 }
 
@@ -150,12 +169,12 @@ fn paint(attribute: &str, color: Rgba) -> String {
 }
 
 /// `#rrggbb`.
-fn hex(color: Color32) -> String {
+pub(super) fn hex(color: Color32) -> String {
     format!("#{:02x}{:02x}{:02x}", color.r(), color.g(), color.b())
 }
 
 /// Text with XML's special characters escaped.
-fn escape(text: &str) -> String {
+pub(super) fn escape(text: &str) -> String {
     text.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")

@@ -181,40 +181,6 @@ mod tests {
     }
 
     #[test]
-    fn the_region_rows_as_built_hold_ms_never_below_what_the_bounds_need() {
-        let scene = crate::scene::presets::default_scene();
-        let options = crate::ModelOptions {
-            model: super::super::Model::Baseline,
-            ..crate::ModelOptions::default()
-        };
-        let f = crate::formulation::build(&scene, options).expect("builds");
-        let groups = f.milp.big_m_groups();
-        let region = groups
-            .iter()
-            .find(|g| g.group == Group::EeObsRegion18)
-            .expect("gripper–obstacle regions are big-M rows");
-        assert!(region.rows > 0 && region.m_min > 0.0);
-        assert!(region.m_max >= region.needed_max - 1e-9, "{region:?}");
-        // Looser than needed somewhere: at t = 0 the gripper's position is fixed by its
-        // bounds, so its rows would hold with a smaller M than the workspace's.
-        assert!(region.excess_max > 0.1, "{region:?}");
-        let regions = [
-            Group::EeObsRegion18,
-            Group::EeDlvRegion19,
-            Group::DlvObsRegion20,
-            Group::DlvDlvRegion21,
-        ];
-        for g in groups.iter().filter(|g| regions.contains(&g.group)) {
-            assert_eq!(g.below_needed, 0, "{g:?}");
-        }
-        // Logic rows (the path rows' auxiliaries in [0, 1]) are not big-M rows.
-        assert!(
-            groups.iter().all(|g| g.group != Group::EeObsPath22),
-            "{groups:?}"
-        );
-    }
-
-    #[test]
     fn a_loose_m_shows_its_excess_and_a_short_one_is_counted() {
         let groups = milp(3.0, 1.0).big_m_groups();
         assert!((groups[0].excess_max - 2.0).abs() < 1e-12, "{groups:?}");

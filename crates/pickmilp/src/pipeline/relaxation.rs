@@ -12,9 +12,9 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 use crate::formulation::{self, ModelOptions, PairKind};
+use crate::milp::Model;
 use crate::scene::Scene;
 use crate::solver::{self, MilpSolver, SolveOptions, SolveStatus};
-use crate::Model;
 
 use super::PlanError;
 
@@ -138,7 +138,7 @@ mod tests {
 
     fn relaxed(model: Model) -> Relaxation {
         let scene = default_scene();
-        let backend = crate::SolverKind::Highs.backend().expect("HiGHS");
+        let backend = crate::solver::SolverKind::Highs.backend().expect("HiGHS");
         let options = ModelOptions {
             model,
             ..ModelOptions::default()
@@ -153,8 +153,8 @@ mod tests {
         let scene = default_scene();
         let r = relaxed(Model::Baseline);
         assert_eq!(r.states(), scene.steps() + 1);
-        let backend = crate::SolverKind::Highs.backend().expect("HiGHS");
-        let bound = super::super::root_lp_bound(
+        let backend = crate::solver::SolverKind::Highs.backend().expect("HiGHS");
+        let bound = crate::pipeline::root_lp_bound(
             &scene,
             ModelOptions {
                 model: Model::Baseline,
