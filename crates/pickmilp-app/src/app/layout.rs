@@ -19,7 +19,7 @@ use crate::ui::rejected_ui::{rejected_banner_ui, violations_ui};
 use crate::ui::relaxation_ui::relaxation_banner_ui;
 use crate::ui::solve_ui::{plan_summary_ui, search_plot_ui, solve_settings_ui, STALE_COLOR};
 use crate::ui::timeline::{self, playhead_ui, timeline_ui};
-use crate::view3d::animation::animated_svg;
+use crate::view3d::animation::{animated_svg, frame_times};
 use crate::view3d::svg::view_svg;
 use crate::view3d::{
     gripper_paths_in, plan_paths, relaxation_paths, view_toolbar_ui, view_ui, Overlay,
@@ -558,11 +558,17 @@ impl PickApp {
         let size = self.rt.view_rect.map_or(DEFAULT_PICTURE_SIZE, |r| {
             glam::Vec2::new(r.width(), r.height())
         });
+        let duration = timeline::duration_secs(&plan);
+        let frames: Vec<_> = frame_times(duration)
+            .into_iter()
+            .filter_map(|t| timeline::frame_at(&plan, t).map(|f| (t, f)))
+            .collect();
         Some(animated_svg(
             &self.scene,
             &self.view,
             &mut overlay,
-            &plan,
+            &frames,
+            duration,
             size,
         ))
     }

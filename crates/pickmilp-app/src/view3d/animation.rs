@@ -10,11 +10,10 @@
 use std::fmt::Write as _;
 
 use glam::Vec2;
-use pickmilp::{Plan, Scene};
+use pickmilp::Scene;
 
 use super::svg::{escape, hex, svg_body, svg_open};
-use super::{delivery_color, gripper_color, Overlay, ViewOptions};
-use crate::ui::timeline::{duration_secs, frame_at};
+use super::{delivery_color, gripper_color, Frame, Overlay, ViewOptions};
 
 /// Frames per second of plan time: two per step of the paper's Δt = 0.5 s.
 pub const FRAMES_PER_SECOND: f64 = 4.0;
@@ -34,27 +33,28 @@ pub fn frame_times(duration_secs: f64) -> Vec<f64> {
         .collect()
 }
 
-/// `plan` of `scene` played as an animated SVG `size` points wide and high, as the view shows
-/// it with `options` and `overlay` (whose frame is replaced at each instant), looping.
+/// A plan of `scene` `duration_secs` long, shown at each of its `frames` (the instant and the
+/// positions then, as the playhead has them at the instants of [`frame_times`]), as an
+/// animated SVG `size` points wide and high, as the view shows it with `options` and
+/// `overlay` (whose frame is replaced at each instant), looping.
 pub fn animated_svg(
     scene: &Scene,
     options: &ViewOptions,
     overlay: &mut Overlay<'_>,
-    plan: &Plan,
+    frames: &[(f64, Frame)],
+    duration_secs: f64,
     size: Vec2,
 ) -> String {
-    let duration = duration_secs(plan);
-    let times = frame_times(duration);
-    let n = times.len();
+    let n = frames.len();
     // Each frame holds for one frame's share of the loop; the last one too.
     let loop_secs = if n > 1 {
-        duration * n as f64 / (n - 1) as f64
+        duration_secs * n as f64 / (n - 1) as f64
     } else {
         1.0
     };
     let mut svg = svg_open(size);
-    for (k, &t) in times.iter().enumerate() {
-        overlay.frame = frame_at(plan, t);
+    for (k, (t, frame)) in frames.iter().enumerate() {
+        overlay.frame = Some(frame.clone());
         let (values, key_times) = visibility_keys(k, n);
         let _ = writeln!(
             svg,
@@ -153,29 +153,41 @@ mod tests {
         };
         let plan = pickmilp::solve(&scene, &settings.request(), &mut |_| {}).expect("solves");
         assert!(plan.verified);
+        // One frame per step (the app's are the playhead's, `ui::timeline::frame_at`).
+        let frames: Vec<(f64, Frame)> = plan
+            .steps
+            .iter()
+            .map(|s| {
+                let frame = Frame {
+                    end_effectors: s.end_effectors.iter().map(|e| e.position).collect(),
+                    deliveries: s.deliveries.clone(),
+                    step: s.t,
+                };
+                (s.t as f64 * plan.dt, frame)
+            })
+            .collect();
+        let duration = plan.steps.len().saturating_sub(1) as f64 * plan.dt;
         let options = ViewOptions::default();
         let mut overlay = Overlay {
-            paths: super::super::plan_paths(&plan),
+            paths: crate::view3d::plan_paths(&plan),
             ..Overlay::default()
         };
-        let svg = animated_svg(
-            &scene,
-            &options,
-            &mut overlay,
-            &plan,
-            Vec2::new(800.0, 600.0),
-        );
-        let n = frame_times(duration_secs(&plan)).len();
+        let size = Vec2::new(800.0, 600.0);
+        let svg = animated_svg(&scene, &options, &mut overlay, &frames, duration, size);
+        let n = frames.len();
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
         assert_eq!(svg.matches("<animate ").count(), n);
         assert_eq!(svg.matches("<g visibility=\"visible\">").count(), 1);
         // The frames differ where the plan moves: the first and the middle are not the same.
         let frames: Vec<&str> = svg.split("<g visibility=").skip(1).collect();
         assert_eq!(frames.len(), n);
+        // What a frame draws, without its time label (which alone differs between frames).
         let body = |f: &str| {
-            f.split_once("/>")
-                .map(|(_, b)| b.to_owned())
-                .unwrap_or_default()
+            let drawn = f.split_once("/>").map_or("", |(_, b)| b);
+            drawn
+                .rsplit_once("<text")
+                .map_or(drawn, |(b, _)| b)
+                .to_owned()
         };
         assert_ne!(body(frames[0]), body(frames[n / 2]), "the boxes move");
         assert!(
