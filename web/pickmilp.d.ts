@@ -171,6 +171,8 @@ export interface PickmilpApi {
   frameCount(): number;
   /** Solves the LP relaxation of the scene's model (`options.model`, with `options.solver`) and draws it in the view in place of the plan; never a plan. */
   relax(options?: PickmilpSolveOptions): Promise<PickmilpRelaxation>;
+  /** The app's status line and what it shows of the scene on screen (a plan, an earlier version's plan marked stale, the LP relaxation, a rejected plan). */
+  status(): { text: string | null; isError: boolean; planShown: boolean; stalePlanShown: boolean; relaxationShown: boolean; rejectedShown: boolean };
   /** The Plan panel's settings (what the user or a share link set), in `solve()`'s option names. */
   settings(): Required<PickmilpSolveOptions>;
 }

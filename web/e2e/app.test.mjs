@@ -408,6 +408,19 @@ try {
   check(stillPlan !== null && JSON.parse(stillPlan).objective === highs.plan.objective, 'the relaxation is never a plan: plan() is still the solved plan');
   await page.waitForTimeout(800);
   await page.screenshot({ path: join(out, 'relaxation.png') });
+  const relaxedStatus = await page.evaluate(() => window.pickmilp.status());
+  check(relaxedStatus.relaxationShown && relaxedStatus.planShown && !relaxedStatus.stalePlanShown,
+    `status() says the relaxation is drawn beside the scene's plan (${JSON.stringify(relaxedStatus)})`);
+  // Another scene: nothing of the old one stays on screen, and the top bar no longer says
+  // "solved".
+  await page.evaluate((json) => window.pickmilp.loadScene(json), oneDelivery);
+  check(await appTakes(JSON.parse(oneDelivery).name), 'another scene is loaded');
+  const replacedStatus = await page.evaluate(() => window.pickmilp.status());
+  check(!replacedStatus.planShown && !replacedStatus.stalePlanShown && !replacedStatus.relaxationShown && !replacedStatus.rejectedShown
+    && !(replacedStatus.text || '').includes('solved'),
+    `after loadScene no result of the scene before is shown (${JSON.stringify(replacedStatus)})`);
+  await page.evaluate((json) => window.pickmilp.loadScene(json), wall);
+  check(await appTakes(JSON.parse(wall).name), 'the default scene is back');
   const badRelax = await page.evaluate(async () => { try { await window.pickmilp.relax({ model: 'hardest' }); return null; } catch (e) { return e.message; } });
   check(badRelax !== null && badRelax.includes('relax(opts): opts.model'), `relax() refuses a bad option by name (${badRelax})`);
 

@@ -75,6 +75,8 @@ struct Shared {
     /// `rejection()`: the rejected plan of the scene on screen, as JSON (its reasons, not its
     /// steps), or none.
     rejection_json: Option<String>,
+    /// `status()`: what the app says and shows of the scene on screen, as JSON.
+    status_json: String,
     /// The promise of a running `compare()`.
     compare_waiting: Option<(js_sys::Function, js_sys::Function)>,
     /// The promises of `relax()` calls, in the order their relaxations end.
@@ -289,6 +291,7 @@ fn publish(s: &mut Shared, app: &PickApp, finished: Vec<Result<Plan, String>>) -
     s.frames = app.rt.frames;
     s.settings.clone_from(&app.settings);
     s.rejection_json = rejection_json(app);
+    s.status_json = status_json(app);
     if let Some(c) = app.rt.comparison.as_ref().filter(|c| c.is_done()) {
         if let Some((resolve, _)) = s.compare_waiting.take() {
             calls.push(Call::Settle {
@@ -591,6 +594,7 @@ fn install(ctx: &egui::Context) -> Result<(), JsValue> {
     set("frameCount", &frame_count_fn())?;
     set("settings", &settings_fn())?;
     set("relax", &relax_fn(ctx))?;
+    set("status", &status_fn())?;
     js_sys::Reflect::set(&window, &JsValue::from_str("pickmilp"), &api)?;
     #[cfg(debug_assertions)]
     js_sys::Reflect::set(
@@ -873,6 +877,32 @@ fn relax_fn(ctx: &egui::Context) -> JsValue {
                 reject,
             }
         })
+    })
+    .into_js_value()
+}
+
+/// What `status()` says of `app`: its status line, and which result of the scene on screen it
+/// shows (never one of another scene or of an earlier version of it).
+fn status_json(app: &PickApp) -> String {
+    let line = app.status_line();
+    let shown = app.shown.as_ref();
+    serde_json::json!({
+        "text": line.as_ref().map(|n| n.text.clone()),
+        "isError": line.as_ref().is_some_and(|n| n.is_error),
+        "planShown": app.current_plan().is_some(),
+        "stalePlanShown": shown.is_some_and(|s| s.scene != app.scene),
+        "relaxationShown": app.drawn_relaxation().is_some(),
+        "rejectedShown": app.inspected().is_some(),
+    })
+    .to_string()
+}
+
+/// `status()`: the app's status line and what it shows, for course pages and tests.
+fn status_fn() -> JsValue {
+    Closure::<dyn Fn() -> Result<JsValue, JsValue>>::new(|| {
+        alive()?;
+        let json = SHARED.with(|s| s.borrow().status_json.clone());
+        Ok(parsed(&json))
     })
     .into_js_value()
 }
