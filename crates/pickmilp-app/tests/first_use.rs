@@ -285,3 +285,19 @@ fn export_saves_the_plan_as_an_animation_for_slides() {
     assert_eq!(svg.matches("<animate ").count(), frames, "one per frame");
     assert!(svg.contains("delivery A"), "with a legend");
 }
+
+#[test]
+fn natively_uncollected_results_are_bounded_and_the_newest_kept() {
+    let mut h = on_one_delivery();
+    for k in 0..40 {
+        h.state_mut().rt.finished.push(Err(format!("end {k}")));
+    }
+    h.step();
+    let finished = &h.state().rt.finished;
+    assert!(finished.len() < 40, "bounded: {}", finished.len());
+    assert_eq!(
+        finished.last(),
+        Some(&Err("end 39".to_owned())),
+        "the newest kept"
+    );
+}

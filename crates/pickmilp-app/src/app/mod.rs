@@ -122,7 +122,8 @@ pub struct Runtime {
     pub wgpu: bool,
     /// Frames painted so far.
     pub frames: u64,
-    /// Results of finished solves not yet collected by their requester.
+    /// Results of finished solves not yet collected by their requester (natively at most the
+    /// last `MAX_UNCOLLECTED_RESULTS`).
     pub finished: Vec<SolveResult>,
     /// Where the 3D view was drawn last frame (points).
     pub view_rect: Option<egui::Rect>,
@@ -352,8 +353,30 @@ impl PickApp {
                 ctx.request_repaint();
             }
         }
+        self.forget_uncollected_results();
         if self.rt.solve.is_some() || self.rt.relaxing.is_some() {
             ctx.request_repaint_after(std::time::Duration::from_secs_f64(SOLVE_REPAINT_SECS));
+        }
+    }
+}
+
+/// The most ends of solves and relaxations kept for a requester that has not collected them.
+/// In the browser the JS API collects every one each frame (its promises are settled in
+/// order, so none may be dropped there); natively nothing does but the tests, and without a
+/// bound the list would grow with every solve.
+#[cfg(not(target_arch = "wasm32"))]
+const MAX_UNCOLLECTED_RESULTS: usize = 16;
+
+impl PickApp {
+    /// Natively, drops the oldest uncollected results past [`MAX_UNCOLLECTED_RESULTS`].
+    fn forget_uncollected_results(&mut self) {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let over = |n: usize| n.saturating_sub(MAX_UNCOLLECTED_RESULTS);
+            let finished = over(self.rt.finished.len());
+            self.rt.finished.drain(..finished);
+            let relaxed = over(self.rt.relaxed.len());
+            self.rt.relaxed.drain(..relaxed);
         }
     }
 }

@@ -30,19 +30,29 @@ pub fn encode(bytes: &[u8]) -> String {
     out
 }
 
-/// Decodes [`encode`]; `None` for anything that is not base64url.
+/// Decodes [`encode`]; `None` for anything that is not canonical base64url without padding:
+/// a character outside the alphabet, a length that no byte string has (one character past a
+/// multiple of four), or a last character whose unused bits are not zero (so that each byte
+/// string has exactly one text, as `encode` writes it).
 pub fn decode(text: &str) -> Option<Vec<u8>> {
+    if text.len() % 4 == 1 {
+        return None;
+    }
     let mut out = Vec::with_capacity(text.len() * 3 / 4);
     let mut acc = 0u32;
     let mut bits = 0;
     for c in text.bytes() {
         let v = ALPHABET.iter().position(|a| *a == c)? as u32;
-        acc = acc << 6 | v;
+        acc = (acc << 6 | v) & 0xffff;
         bits += 6;
         if bits >= 8 {
             bits -= 8;
             out.push((acc >> bits & 0xff) as u8);
         }
+    }
+    // The bits left over belong to no byte: `encode` writes them as zeros.
+    if acc & ((1 << bits) - 1) != 0 {
+        return None;
     }
     Some(out)
 }
@@ -138,6 +148,19 @@ mod tests {
         }
         assert_eq!(encode(b"Man"), "TWFu");
         assert_eq!(encode(b"Ma"), "TWE");
+    }
+
+    #[test]
+    fn only_the_text_encode_writes_decodes() {
+        assert_eq!(decode("TWE").as_deref(), Some(&b"Ma"[..]));
+        // "TWF" has a set bit past the last byte: not what encode writes for any bytes.
+        assert_eq!(decode("TWF"), None);
+        assert_eq!(decode("TQ").as_deref(), Some(&b"M"[..]));
+        assert_eq!(decode("TR"), None);
+        // One character past a multiple of four encodes no byte string.
+        assert_eq!(decode("TWFuT"), None);
+        assert_eq!(decode("TW=u"), None);
+        assert_eq!(decode("").as_deref(), Some(&b""[..]));
     }
 
     #[test]
