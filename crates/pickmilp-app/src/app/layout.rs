@@ -22,7 +22,8 @@ use crate::ui::timeline::{self, playhead_ui, timeline_ui};
 use crate::view3d::animation::{animated_svg, frame_times};
 use crate::view3d::svg::view_svg;
 use crate::view3d::{
-    gripper_paths_in, plan_paths, relaxation_paths, view_toolbar_ui, view_ui, Overlay,
+    gripper_paths_in, plan_paths, relaxation_paths, relaxed_regions_at, view_toolbar_ui, view_ui,
+    Overlay,
 };
 
 /// Widest a side panel gets (points): the 3D view keeps most of the window.
@@ -494,7 +495,9 @@ impl PickApp {
                 plan.map(plan_paths).unwrap_or_default(),
             ),
         };
-        let relaxed_regions = relaxed.map(|r| r.pairs.clone());
+        let relaxed_regions = relaxed
+            .zip(frame.as_ref())
+            .map(|(r, f)| relaxed_regions_at(r, f.step));
         let (highlight_items, highlight_pairs) = match self.rt.highlight {
             Some(g) => formulation_ui::highlight(g, &self.scene),
             None => (vec![], vec![]),
@@ -598,8 +601,10 @@ impl PickApp {
 
 /// A preset's line in the menu: the first sentence of its description.
 fn preset_line(json: &str) -> String {
-    let description = pickmilp::Scene::from_json(json)
-        .map(|s| s.description)
+    // Drawn every frame the menu is open: the one field is read, the scene not validated.
+    let description = serde_json::from_str::<serde_json::Value>(json)
+        .ok()
+        .and_then(|v| v.get("description")?.as_str().map(str::to_owned))
         .unwrap_or_default();
     match description.find(". ") {
         Some(end) => description[..=end].to_owned(),

@@ -12,6 +12,7 @@ use pickmilp::Scene;
 use super::PickApp;
 use crate::solve::job::{JobEvent, JobRequest, JobTask, SolveSettings};
 use crate::solve::runner::{Outcome, RunningSolve};
+use crate::ui::timeline;
 use crate::view3d::Frame;
 
 /// A relaxation and the scene it was solved for.
@@ -129,18 +130,14 @@ impl PickApp {
 }
 
 /// The relaxation's positions at `t_secs` of a horizon of steps `dt_secs` long, interpolated
-/// between the two steps around it, as the plan's frames are.
+/// between the two steps around it, as the plan's frames are ([`timeline::interpolated_frame`]).
 pub fn relaxation_frame(relaxation: &Relaxation, dt_secs: f64, t_secs: f64) -> Option<Frame> {
-    let last = relaxation.states().checked_sub(1)?;
-    let x = (t_secs / dt_secs).clamp(0.0, last as f64);
-    let k = (x.floor() as usize).min(last);
-    let next = (k + 1).min(last);
-    let f = x - k as f64;
-    let at = |path: &Vec<glam::DVec3>| path[k].lerp(path[next], f);
-    Some(Frame {
-        end_effectors: relaxation.end_effectors.iter().map(at).collect(),
-        deliveries: relaxation.deliveries.iter().map(at).collect(),
-        step: k,
+    timeline::interpolated_frame(relaxation.states(), dt_secs, t_secs, |k| {
+        let state = |paths: &[Vec<glam::DVec3>]| paths.iter().map(|p| p[k]).collect();
+        (
+            state(&relaxation.end_effectors),
+            state(&relaxation.deliveries),
+        )
     })
 }
 

@@ -5,6 +5,7 @@
 //! segments the verifier checked, so the animation never shows a motion that was not verified.
 
 use eframe::egui::{self, Color32, Rect, Sense, Stroke, StrokeKind};
+use glam::DVec3;
 use pickmilp::{Action, Plan, Scene};
 use serde::{Deserialize, Serialize};
 
@@ -63,25 +64,35 @@ pub fn duration_secs(plan: &Plan) -> f64 {
 
 /// Everything's position at `t_secs`, interpolated linearly between the two steps around it.
 pub fn frame_at(plan: &Plan, t_secs: f64) -> Option<Frame> {
-    let last = plan.steps.len().checked_sub(1)?;
-    let x = (t_secs / plan.dt).clamp(0.0, last as f64);
+    interpolated_frame(plan.steps.len(), plan.dt, t_secs, |k| {
+        let step = &plan.steps[k];
+        (
+            step.end_effectors.iter().map(|e| e.position).collect(),
+            step.deliveries.clone(),
+        )
+    })
+}
+
+/// The positions at `t_secs` of `states` states `dt_secs` apart, interpolated linearly
+/// between the two around it; `at(k)` gives state `k`'s gripper and delivery centres. A
+/// plan's frames ([`frame_at`]) and the LP relaxation's are both made here.
+pub fn interpolated_frame(
+    states: usize,
+    dt_secs: f64,
+    t_secs: f64,
+    at: impl Fn(usize) -> (Vec<DVec3>, Vec<DVec3>),
+) -> Option<Frame> {
+    let last = states.checked_sub(1)?;
+    let x = (t_secs / dt_secs).clamp(0.0, last as f64);
     let k = (x.floor() as usize).min(last);
     let next = (k + 1).min(last);
     let f = x - k as f64;
-    let (a, b) = (&plan.steps[k], &plan.steps[next]);
+    let ((ee_a, dlv_a), (ee_b, dlv_b)) = (at(k), at(next));
+    let lerp =
+        |a: Vec<DVec3>, b: Vec<DVec3>| a.iter().zip(&b).map(|(p, q)| p.lerp(*q, f)).collect();
     Some(Frame {
-        end_effectors: a
-            .end_effectors
-            .iter()
-            .zip(&b.end_effectors)
-            .map(|(p, q)| p.position.lerp(q.position, f))
-            .collect(),
-        deliveries: a
-            .deliveries
-            .iter()
-            .zip(&b.deliveries)
-            .map(|(p, q)| p.lerp(*q, f))
-            .collect(),
+        end_effectors: lerp(ee_a, ee_b),
+        deliveries: lerp(dlv_a, dlv_b),
         step: k,
     })
 }
@@ -395,7 +406,7 @@ fn draw_ticks(painter: &egui::Painter, track: &Track, plan: &Plan, text_color: C
 #[cfg(test)]
 mod tests {
     use super::*;
-    use glam::DVec3;
+
     use pickmilp::plan::{EndEffectorState, PlanStep};
 
     fn plan() -> Plan {

@@ -132,9 +132,10 @@ pub struct Overlay<'a> {
     pub highlight_items: Vec<Item>,
     /// Pair kinds whose regions the formulation panel points at.
     pub highlight_pairs: Vec<PairKind>,
-    /// The LP relaxation's region values, when the relaxation is drawn: each drawn region is
-    /// shaded by its value at the playhead's step (0: not drawn, 1: as a plan's).
-    pub relaxed_regions: Option<Vec<pickmilp::pipeline::relaxation::RelaxedPair>>,
+    /// The LP relaxation's region values at the playhead's step, when the relaxation is
+    /// drawn: each pair's (by kind and indices) values in its regions' order; each drawn region
+    /// is shaded by its value (0: not drawn, 1: as a plan's). [`relaxed_regions_at`] makes it.
+    pub relaxed_regions: Option<RelaxedRegions>,
     /// Whether wgpu drawing is available.
     pub wgpu: bool,
 }
@@ -251,6 +252,28 @@ fn gripper_points(plan: &pickmilp::Plan, i: usize) -> Vec<DVec3> {
     plan.steps
         .iter()
         .filter_map(|s| s.end_effectors.get(i).map(|e| e.position))
+        .collect()
+}
+
+/// The LP relaxation's region values at one step, by pair (kind, moving object, other).
+pub type RelaxedRegions = std::collections::HashMap<(PairKind, usize, usize), Vec<f64>>;
+
+/// `relaxation`'s region values at `step`, for [`Overlay::relaxed_regions`]: only the step
+/// drawn, so that a frame copies a value per region, not the whole horizon.
+pub fn relaxed_regions_at(
+    relaxation: &pickmilp::pipeline::relaxation::Relaxation,
+    step: usize,
+) -> RelaxedRegions {
+    relaxation
+        .pairs
+        .iter()
+        .map(|p| {
+            let values =
+                p.z.iter()
+                    .map(|per_t| per_t.get(step).copied().unwrap_or(0.0))
+                    .collect();
+            ((p.kind, p.a, p.b), values)
+        })
         .collect()
 }
 

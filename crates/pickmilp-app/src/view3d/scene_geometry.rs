@@ -276,17 +276,12 @@ fn regions(g: &mut Geometry, scene: &Scene, f: &Formulation, shown: RegionsShown
             continue;
         };
         // The relaxation's value of each region at the playhead's step, when it is drawn.
-        let relaxed = look.overlay.relaxed_regions.as_ref().map(|pairs| {
-            let step = look.frame().map_or(0, |f| f.step);
-            pairs
-                .iter()
-                .find(|p| (p.kind, p.a, p.b) == (pair.kind, pair.a, pair.b))
-                .map(|p| {
-                    p.z.iter()
-                        .map(|per_t| per_t.get(step).copied().unwrap_or(0.0))
-                        .collect::<Vec<f64>>()
-                })
-        });
+        // The relaxation's value of each region at the playhead's step, when it is drawn.
+        let relaxed = look
+            .overlay
+            .relaxed_regions
+            .as_ref()
+            .map(|values| values.get(&(pair.kind, pair.a, pair.b)));
         for (r, region) in pair.regions.regions.iter().enumerate() {
             let (lo, hi) = region.world_box(center, pair.d_range.0, pair.d_range.1);
             let (lo, hi) = (lo.max(wmin), hi.min(wmax));
@@ -294,9 +289,8 @@ fn regions(g: &mut Geometry, scene: &Scene, f: &Formulation, shown: RegionsShown
                 continue;
             }
             let mut color = palette::REGION_AXES[region.face.axis()];
-            if let Some(values) = &relaxed {
+            if let Some(values) = relaxed {
                 let z = values
-                    .as_ref()
                     .and_then(|v| v.get(r).copied())
                     .unwrap_or(0.0)
                     .clamp(0.0, 1.0);
