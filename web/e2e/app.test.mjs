@@ -128,8 +128,13 @@ try {
         const answers = {
           version: api.version, plan: api.plan(), planObject: api.planObject(), scene: api.scene(),
           sceneObject: api.sceneObject(), frames: api.frameCount(), rejection: api.rejection(),
-          inspectable: api.inspectRejected(false),
+          inspectable: api.inspectRejected(false), settings: api.settings(), status: api.status(),
         };
+        // The one call that starts work: once, from inside a listener, its promise kept.
+        if (!window.stress.relaxed) {
+          window.stress.relaxed = api.relax({ model: 'baseline', solver: 'microlp' })
+            .then((r) => r.objective, (e) => `rejected: ${e.message}`);
+        }
         api.on('plan', noop); api.off('plan', noop);
         api.on('progress', noop); api.off('progress', noop);
         return answers;
@@ -171,6 +176,8 @@ try {
       scene: JSON.parse(window.pickmilp.scene()).name, plan: JSON.parse(window.pickmilp.plan() || 'null') };
   }, 120).catch((e) => ({ error: e.message }));
   const stress = await page.evaluate(() => window.stress);
+  const relaxedInListener = await page.evaluate(async () => await window.stress.relaxed);
+  check(typeof relaxedInListener === 'number', `relax() called from inside a listener resolves (${relaxedInListener})`);
   check(stressed.error === undefined && stressed.outcomes.every(([status, verified]) => status === 'optimal' && verified === true),
     `solve() resolves while listeners call the API (${stressed.error || JSON.stringify(stressed.outcomes)})`);
   check(stress.errors.length === 0, `listeners can call every function of the API (${stress.errors.slice(0, 3).join('; ') || 'no error'})`);
