@@ -35,7 +35,7 @@ fn temp(name: &str) -> PathBuf {
 #[test]
 fn solve_writes_a_verified_plan_and_check_accepts_it() {
     let plan = temp("one.json");
-    let scene = repo("assets/scenes/one-delivery.json");
+    let scene = repo("crates/pickmilp/scenes/one-delivery.json");
     let out = pickmilp(&["solve", &scene, "--out", plan.to_str().unwrap_or_default()]);
     assert_eq!(code(&out), 0, "{}", stderr(&out));
     let err = stderr(&out);
@@ -64,7 +64,7 @@ fn solve_writes_a_verified_plan_and_check_accepts_it() {
 #[test]
 fn solve_writes_the_trajectory_as_csv_matching_the_plan() {
     let (plan, csv) = (temp("csv-plan.json"), temp("trajectory.csv"));
-    let scene = repo("assets/scenes/one-delivery.json");
+    let scene = repo("crates/pickmilp/scenes/one-delivery.json");
     let out = pickmilp(&[
         "solve",
         &scene,
@@ -159,7 +159,8 @@ fn invalid_input_exits_2_naming_the_field() {
     assert_eq!(code(&out), 2);
     assert!(stderr(&out).contains("name"), "{}", stderr(&out));
 
-    let text = std::fs::read_to_string(repo("assets/scenes/one-delivery.json")).expect("read");
+    let text =
+        std::fs::read_to_string(repo("crates/pickmilp/scenes/one-delivery.json")).expect("read");
     let negative = temp("negative.json");
     std::fs::write(
         &negative,
@@ -214,7 +215,8 @@ fn infeasible_exits_3_and_time_limit_exits_4() {
     );
     // A horizon shorter than distance over speed allows: the bound is printed; with
     // --printed-hard the checks are skipped and the solver itself proves it.
-    let text = std::fs::read_to_string(repo("assets/scenes/one-delivery.json")).expect("read");
+    let text =
+        std::fs::read_to_string(repo("crates/pickmilp/scenes/one-delivery.json")).expect("read");
     let short = temp("short.json");
     std::fs::write(&short, text.replace("\"steps\": 10", "\"steps\": 3")).expect("write");
     let out = pickmilp(&["solve", short.to_str().unwrap_or_default()]);
@@ -306,7 +308,7 @@ fn an_unverified_plan_exits_5_and_is_not_written() {
     let plan = temp("never.json");
     let out = pickmilp(&[
         "solve",
-        &repo("assets/scenes/lift-through.json"),
+        &repo("crates/pickmilp/scenes/lift-through.json"),
         "--printed-hard",
         "--out",
         plan.to_str().unwrap_or_default(),
@@ -318,7 +320,7 @@ fn an_unverified_plan_exits_5_and_is_not_written() {
 
 #[test]
 fn export_writes_lp_and_mps() {
-    let scene = repo("assets/scenes/one-delivery.json");
+    let scene = repo("crates/pickmilp/scenes/one-delivery.json");
     let out = pickmilp(&["export", &scene, "--model", "baseline", "--format", "lp"]);
     assert_eq!(code(&out), 0, "{}", stderr(&out));
     let lp = String::from_utf8_lossy(&out.stdout);
@@ -346,7 +348,8 @@ fn counts_and_presets_list() {
 fn plain_is_the_model_as_built_and_why_runs_the_checks_alone() {
     // A horizon shorter than distance over speed allows: the default mode's check says so at
     // once; --plain runs no check, and the solver itself proves it.
-    let text = std::fs::read_to_string(repo("assets/scenes/one-delivery.json")).expect("read");
+    let text =
+        std::fs::read_to_string(repo("crates/pickmilp/scenes/one-delivery.json")).expect("read");
     let short = temp("plain-short.json");
     std::fs::write(&short, text.replace("\"steps\": 10", "\"steps\": 3")).expect("write");
     let short = short.to_str().unwrap_or_default();

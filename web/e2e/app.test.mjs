@@ -31,7 +31,7 @@ if (!dist || !out) {
 const here = new URL('.', import.meta.url).pathname;
 const root = resolve(here, '..', '..');
 if (corpus.length === 0) {
-  for (const dir of ['assets/scenes', 'tests/scenes']) {
+  for (const dir of ['crates/pickmilp/scenes', 'tests/scenes']) {
     const names = await readdir(join(root, dir)).catch(() => []);
     corpus.push(...names.filter((n) => n.endsWith('.json')).sort().map((n) => join(root, dir, n)));
   }
@@ -88,7 +88,7 @@ try {
       return true;
     } catch { return false; }
   };
-  const oneDelivery = await readFile(join(root, 'assets/scenes/one-delivery.json'), 'utf8');
+  const oneDelivery = await readFile(join(root, 'crates/pickmilp/scenes/one-delivery.json'), 'utf8');
   const defaultName = await sceneName();
   check(defaultName !== JSON.parse(oneDelivery).name, `the page starts with another scene (${defaultName})`);
   await page.evaluate((json) => window.pickmilp.loadScene(json), oneDelivery);
@@ -204,7 +204,7 @@ try {
   // The page stays live while a solve runs in the worker: three deliveries as built, which
   // microlp cannot prove in 3 s, so the solve lasts until its limit whatever the machine; the
   // page's animation frames and the app's frames must go on meanwhile.
-  const three = await readFile(join(root, 'assets/scenes/three-deliveries.json'), 'utf8');
+  const three = await readFile(join(root, 'crates/pickmilp/scenes/three-deliveries.json'), 'utf8');
   await page.evaluate((json) => window.pickmilp.loadScene(json), three);
   check(await appTakes(JSON.parse(three).name), 'the three-delivery scene is loaded');
   // At a small viewport: software WebGL's fill rate must not be what is measured.
@@ -263,7 +263,7 @@ try {
 
   // A swap through a buffer zone: infeasible without the zone, planned, verified and played
   // with it (the second pick and the set-down are in the plan the page hands out).
-  const swap = await readFile(join(root, 'assets/scenes/swap.json'), 'utf8');
+  const swap = await readFile(join(root, 'crates/pickmilp/scenes/swap.json'), 'utf8');
   await page.evaluate((json) => window.pickmilp.loadScene(json), swap);
   check(await appTakes(JSON.parse(swap).name), 'loadScene takes a scene with a buffer zone');
   const swapped = await page.evaluate(async () => JSON.parse(await window.pickmilp.solve({ solver: 'highs-wasm', timeLimitSecs: 120 })));
@@ -288,7 +288,7 @@ try {
   // The printed Hard model on the lift-through preset: its optimum lifts A through B. The
   // refused plan is inspectable (banner, violations) but never a plan: solve() gives it without
   // steps, plan() and planObject() stay null, the plan event stays silent.
-  const lift = await readFile(join(root, 'assets/scenes/lift-through.json'), 'utf8');
+  const lift = await readFile(join(root, 'crates/pickmilp/scenes/lift-through.json'), 'utf8');
   await page.evaluate((json) => window.pickmilp.loadScene(json), lift);
   await appTakes(JSON.parse(lift).name);
   const printed = await page.evaluate(async () => {
@@ -321,7 +321,7 @@ try {
   check(Array.isArray(rows) && rows.map((r) => r.label).join(',') === 'Baseline,Hard,Hard+Soft,Hard (as printed),Hard+Soft (as printed)',
     `compare() solves the five models in turn (${(rows || []).map((r) => r.label).join(', ')})`);
   const cli = process.env.PICKMILP_CLI || join(root, 'target/debug/pickmilp');
-  const liftFile = join(root, 'assets/scenes/lift-through.json');
+  const liftFile = join(root, 'crates/pickmilp/scenes/lift-through.json');
   const mismatches = [];
   for (const row of rows || []) {
     const planFile = join(out, `compare-${row.model}${row.printedHard ? '-printed' : ''}.json`);
@@ -354,13 +354,13 @@ try {
   await page.screenshot({ path: join(out, 'compare.png') });
 
   // HiGHS in WebAssembly, the browser's default solver, on the default two-delivery scene.
-  const wallFile = join(root, 'assets/scenes/two-deliveries-wall.json');
+  const wallFile = join(root, 'crates/pickmilp/scenes/two-deliveries-wall.json');
   const wall = await readFile(wallFile, 'utf8');
   // cancel() after the fast mode's first plan: on the ring of three microlp shows the
   // constructive plan at once and goes on for far longer than the test waits; the promise
   // resolves with that verified plan, the one on screen, as docs/js-api.md says (status
   // feasible: not proven optimal).
-  const ring = await readFile(join(root, 'assets/scenes/ring.json'), 'utf8');
+  const ring = await readFile(join(root, 'crates/pickmilp/scenes/ring.json'), 'utf8');
   await page.evaluate((json) => window.pickmilp.loadScene(json), ring);
   check(await appTakes(JSON.parse(ring).name), 'the ring is loaded');
   const early = await page.evaluate(async () => {

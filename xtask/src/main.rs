@@ -1,5 +1,5 @@
 //! `cargo xtask`: the developer and CI entry points (`serve`, `dist`, `solve`, `test`, `e2e`,
-//! `differential`, `fuzz`, `setup`).
+//! `python`, `differential`, `fuzz`, `setup`).
 //!
 //! `cargo xtask test` runs every check CI runs, in order, and stops at the first failure:
 //! it installs what a fresh machine lacks (the wasm32 target, rustfmt and clippy, and as
@@ -10,6 +10,7 @@ use std::process::{Command, ExitCode};
 
 mod bundle;
 mod layering;
+mod python;
 mod serve;
 mod web;
 
@@ -56,7 +57,7 @@ const WEB_PACKAGES: &[Package] = &[Package {
 
 /// What the tests need besides: Mesa's lavapipe renders the app's wgpu tests without a GPU,
 /// Chromium runs the browser test, GNU parallel runs the bench's shards in the test of its
-/// recipe.
+/// recipe, Python's venv holds the Python package's tools.
 const TEST_PACKAGES: &[Package] = &[
     Package {
         name: "mesa-vulkan-drivers",
@@ -69,6 +70,11 @@ const TEST_PACKAGES: &[Package] = &[
     Package {
         name: "parallel",
         program: Some("parallel"),
+    },
+    // `python3 -m venv` for the Python package's tests (`python.rs`).
+    Package {
+        name: "python3-venv",
+        program: None,
     },
 ];
 
@@ -85,6 +91,7 @@ fn main() -> ExitCode {
             .and_then(|()| web::setup())
             .and_then(|()| bundle::build(true, "dist")),
         Some("layering") => check_layering(),
+        Some("python") => setup(&[BUILD_PACKAGES, TEST_PACKAGES]).and_then(|()| python::test()),
         Some("fuzz") => fuzz(&args[1..]),
         Some("differential") => differential(&args[1..]),
         Some("e2e") => setup(&[BUILD_PACKAGES, CLI_PACKAGES, WEB_PACKAGES, TEST_PACKAGES])
@@ -92,7 +99,8 @@ fn main() -> ExitCode {
             .and_then(|()| bundle::build(false, web::E2E_DIST))
             .and_then(|()| web::e2e(web::E2E_DIST, &args[1..])),
         _ => {
-            eprintln!("usage: cargo xtask <serve|dist|solve|test|e2e|differential|layering|fuzz|setup>\n  serve         build the web app and serve it on http://127.0.0.1:8080\n  dist          write the release web build to dist/\n  solve [ARGS]  install what is missing, then `pickmilp solve ARGS` (release build)\n  test          every check CI runs (fmt, clippy native and wasm32, layering, tests, browser test)\n  e2e [FILES]   the browser test alone (FILES: extra scenes to load through the JS API)\n  differential [CASES [SEED [FAMILY]]]\n                the default mode against the model as built on CASES generated scenes\n                (default 1000, seed 1, family mixed; grasp, handover or all; release build);\n                results and disagreements in target/differential/\n  fuzz [SECS]   run each fuzz target for SECS seconds (default 60; nightly + cargo-fuzz)\n  layering      the core knows no UI crate, and each crate's modules keep their layers
+            eprintln!("usage: cargo xtask <serve|dist|solve|test|e2e|differential|layering|fuzz|setup>\n  serve         build the web app and serve it on http://127.0.0.1:8080\n  dist          write the release web build to dist/\n  solve [ARGS]  install what is missing, then `pickmilp solve ARGS` (release build)\n  test          every check CI runs (fmt, clippy native and wasm32, layering, tests, browser test)\n  python        build the Python package's wheel, install it in target/python/venv, run its tests
+  e2e [FILES]   the browser test alone (FILES: extra scenes to load through the JS API)\n  differential [CASES [SEED [FAMILY]]]\n                the default mode against the model as built on CASES generated scenes\n                (default 1000, seed 1, family mixed; grasp, handover or all; release build);\n                results and disagreements in target/differential/\n  fuzz [SECS]   run each fuzz target for SECS seconds (default 60; nightly + cargo-fuzz)\n  layering      the core knows no UI crate, and each crate's modules keep their layers
   setup         install what a fresh machine lacks");
             Err("unknown command".into())
         }
@@ -348,7 +356,7 @@ fn fuzz(args: &[String]) -> Result {
     for target in FUZZ_TARGETS {
         let corpus = format!("fuzz/corpus/{target}");
         std::fs::create_dir_all(&corpus).map_err(|e| format!("cannot create {corpus}: {e}"))?;
-        for dir in ["assets/scenes", "tests/scenes"] {
+        for dir in ["crates/pickmilp/scenes", "tests/scenes"] {
             let entries = std::fs::read_dir(dir).map_err(|e| format!("cannot list {dir}: {e}"))?;
             for entry in entries.filter_map(std::result::Result::ok) {
                 let path = entry.path();
@@ -426,6 +434,20 @@ fn test() -> Result {
         "cargo",
         &["test", "-p", "pickmilp", "--no-default-features"],
     )?;
+    // The core as crates.io would get it: packaged from its own folder and built from the
+    // package (without HiGHS, whose cmake build the tests above have already checked).
+    run(
+        "cargo",
+        &[
+            "publish",
+            "--dry-run",
+            "-p",
+            "pickmilp",
+            "--no-default-features",
+            "--allow-dirty",
+        ],
+    )?;
+    python::test()?;
     web::setup()?;
     bundle::build(false, web::E2E_DIST)?;
     web::e2e(web::E2E_DIST, &[])?;

@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 use crate::geometry::Aabb;
 
 pub mod adversarial;
+mod builder;
 pub mod families;
 pub mod instances;
 pub mod presets;
@@ -18,6 +19,7 @@ pub mod rearrangement;
 pub mod tables;
 mod validate;
 
+pub use builder::{SceneBuilder, DEFAULT_DT_SECS, DEFAULT_STEPS_PER_DELIVERY};
 pub use validate::{SceneError, SceneErrorKind};
 
 /// The format tag every scene file carries.

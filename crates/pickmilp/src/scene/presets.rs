@@ -1,4 +1,4 @@
-//! The bundled scenes of `assets/scenes/`, embedded so that the CLI and the app work without
+//! The bundled scenes of `crates/pickmilp/scenes/`, embedded so that the CLI and the app work without
 //! any file next to them. The first is the default.
 
 use crate::scene::{Scene, SceneError};
@@ -7,33 +7,27 @@ use crate::scene::{Scene, SceneError};
 pub const PRESETS: &[(&str, &str)] = &[
     (
         "two-deliveries-wall",
-        include_str!("../../../../assets/scenes/two-deliveries-wall.json"),
+        include_str!("../../scenes/two-deliveries-wall.json"),
     ),
     (
         "one-delivery",
-        include_str!("../../../../assets/scenes/one-delivery.json"),
+        include_str!("../../scenes/one-delivery.json"),
     ),
     (
         "three-deliveries",
-        include_str!("../../../../assets/scenes/three-deliveries.json"),
+        include_str!("../../scenes/three-deliveries.json"),
     ),
     (
         "two-grippers",
-        include_str!("../../../../assets/scenes/two-grippers.json"),
+        include_str!("../../scenes/two-grippers.json"),
     ),
-    (
-        "tall-wall",
-        include_str!("../../../../assets/scenes/tall-wall.json"),
-    ),
-    (
-        "low-shelf",
-        include_str!("../../../../assets/scenes/low-shelf.json"),
-    ),
-    ("swap", include_str!("../../../../assets/scenes/swap.json")),
-    ("ring", include_str!("../../../../assets/scenes/ring.json")),
+    ("tall-wall", include_str!("../../scenes/tall-wall.json")),
+    ("low-shelf", include_str!("../../scenes/low-shelf.json")),
+    ("swap", include_str!("../../scenes/swap.json")),
+    ("ring", include_str!("../../scenes/ring.json")),
     (
         "lift-through",
-        include_str!("../../../../assets/scenes/lift-through.json"),
+        include_str!("../../scenes/lift-through.json"),
     ),
 ];
 
