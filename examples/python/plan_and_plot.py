@@ -1,10 +1,10 @@
-"""Plans a bundled scene with PickMILP and plots the trajectory seen from above.
+"""Plans a scene with PickMILP and plots the trajectory seen from above and from the side.
 
     python examples/python/plan_and_plot.py [SCENE.json] [--out plan.png]
 
-Without a scene file it plans the bundled default (two boxes past a wall). Each gripper's path
-is drawn in its own colour, each box's path dashed, the obstacles and the targets as outlines;
-the picks and places are marked and listed.
+Without a scene file it plans the bundled default (two boxes over a wall). Each gripper's
+path is drawn in its own colour, each box's path dashed, the obstacles filled and the targets
+dotted; the picks (v) and places (^) are marked and listed.
 """
 
 from __future__ import annotations
@@ -21,10 +21,11 @@ from matplotlib.patches import Rectangle
 import pickmilp
 
 
-def footprint(ax, center, size, **style) -> None:
-    """The box's outline on the table (x, y)."""
-    x, y = center[0] - size[0] / 2, center[1] - size[1] / 2
-    ax.add_patch(Rectangle((x, y), size[0], size[1], **style))
+def outline(ax, center, size, axes, **style) -> None:
+    """The box's outline on the plane of ``axes`` (0 = x, 1 = y, 2 = z)."""
+    a, b = axes
+    corner = (center[a] - size[a] / 2, center[b] - size[b] / 2)
+    ax.add_patch(Rectangle(corner, size[a], size[b], **style))
 
 
 def main() -> None:
@@ -41,33 +42,43 @@ def main() -> None:
         raise SystemExit(f"no verified plan: {plan['status']} {plan.get('reasons', '')}")
     print(f"{scene['name']}: {plan['status']}, done after {plan['completion_step'] * plan['dt']:.1f} s")
 
-    fig, ax = plt.subplots(figsize=(7, 5))
+    fig, (top, side) = plt.subplots(2, 1, figsize=(7, 8), sharex=True)
     lo, hi = scene["workspace"]["min"], scene["workspace"]["max"]
-    ax.set_xlim(lo[0], hi[0])
-    ax.set_ylim(lo[1], hi[1])
-    ax.set_aspect("equal")
-    for obstacle in scene["obstacles"]:
-        footprint(ax, obstacle["center"], obstacle["size"], color="0.6")
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for j, box in enumerate(scene["deliveries"]):
-        colour = colours[(j + len(scene["end_effectors"])) % len(colours)]
-        footprint(ax, box["target"], box["size"], fill=False, edgecolor=colour, linestyle=":")
-        path = [step["deliveries"][j] for step in plan["steps"]]
-        ax.plot([p[0] for p in path], [p[1] for p in path], "--", color=colour, label=box["name"])
+    # Seen from above (x, y) and from the side (x, z): a path that crosses a wall from above
+    # goes over it from the side.
+    for ax, (a, b) in ((top, (0, 1)), (side, (0, 2))):
+        ax.set_xlim(lo[a], hi[a])
+        ax.set_ylim(lo[b], hi[b])
+        ax.set_aspect("equal")
+        for obstacle in scene["obstacles"]:
+            outline(ax, obstacle["center"], obstacle["size"], (a, b), color="0.6")
+        for j, box in enumerate(scene["deliveries"]):
+            colour = colours[(j + len(scene["end_effectors"])) % len(colours)]
+            outline(ax, box["target"], box["size"], (a, b), fill=False, edgecolor=colour,
+                    linestyle=":")
+            path = [step["deliveries"][j] for step in plan["steps"]]
+            ax.plot([p[a] for p in path], [p[b] for p in path], "--", color=colour,
+                    label=box["name"])
+        for i, gripper in enumerate(scene["end_effectors"]):
+            states = [step["end_effectors"][i] for step in plan["steps"]]
+            ax.plot([s["position"][a] for s in states], [s["position"][b] for s in states],
+                    "-", color=colours[i % len(colours)], label=gripper["name"])
+            for s in states:
+                if s["action"] in ("pick", "place", "set_down"):
+                    marker = "v" if s["action"] == "pick" else "^"
+                    ax.plot(s["position"][a], s["position"][b], marker, color="k")
     for i, gripper in enumerate(scene["end_effectors"]):
-        states = [step["end_effectors"][i] for step in plan["steps"]]
-        ax.plot([s["position"][0] for s in states], [s["position"][1] for s in states],
-                "-", color=colours[i % len(colours)], label=gripper["name"])
-        for step, s in zip(plan["steps"], states):
+        for step in plan["steps"]:
+            s = step["end_effectors"][i]
             if s["action"] in ("pick", "place", "set_down"):
-                marker = "v" if s["action"] == "pick" else "^"
-                ax.plot(s["position"][0], s["position"][1], marker, color="k")
                 seconds = step["t"] * plan["dt"]
                 print(f"  t={seconds:.1f} s  {gripper['name']} {s['action']} {s['delivery']}")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_title(f"{scene['name']} — {plan['model']}, {plan['status']}")
-    ax.legend(loc="upper right", fontsize="small")
+    top.set_ylabel("y (m)")
+    side.set_ylabel("z (m)")
+    side.set_xlabel("x (m)")
+    top.set_title(f"{scene['name']} — {plan['model']}, {plan['status']} (above, then side)")
+    top.legend(loc="upper right", fontsize="small")
     fig.savefig(args.out, dpi=120, bbox_inches="tight")
     print(f"wrote {args.out}")
 
