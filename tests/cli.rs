@@ -382,3 +382,19 @@ fn plain_is_the_model_as_built_and_why_runs_the_checks_alone() {
         assert_eq!(code(&out), 0, "{mode:?}: {}", stderr(&out));
     }
 }
+
+#[test]
+fn the_published_schemas_are_the_ones_the_types_generate() {
+    for (format, file) in [
+        ("scene", "docs/schemas/pickmilp-scene-1.schema.json"),
+        ("plan", "docs/schemas/pickmilp-plan-1.schema.json"),
+    ] {
+        let out = pickmilp(&["schema", format]);
+        assert_eq!(code(&out), 0, "{}", stderr(&out));
+        let published = std::fs::read_to_string(repo(file)).expect("published schema");
+        assert!(
+            String::from_utf8_lossy(&out.stdout) == published,
+            "{file} is stale; regenerate it with `pickmilp schema {format} > {file}`"
+        );
+    }
+}

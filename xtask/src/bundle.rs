@@ -43,6 +43,15 @@ const FILES: &[(&str, &str)] = &[
     ("web/node_modules/highs/build/highs.wasm", "highs.wasm"),
     // The JS API's types, for pages that embed the app (docs/js-api.md).
     ("web/pickmilp.d.ts", "pickmilp.d.ts"),
+    // The formats' JSON Schemas (generated from the core's types: `pickmilp schema`).
+    (
+        "docs/schemas/pickmilp-scene-1.schema.json",
+        "pickmilp-scene-1.schema.json",
+    ),
+    (
+        "docs/schemas/pickmilp-plan-1.schema.json",
+        "pickmilp-plan-1.schema.json",
+    ),
 ];
 
 /// Folders copied into the build with everything in them: (source, name in the build).

@@ -19,6 +19,7 @@ mod differential;
 mod export;
 mod io;
 mod presets;
+mod schema;
 mod solve;
 mod why;
 
@@ -50,6 +51,8 @@ enum Command {
     Counts(counts::CountsArgs),
     /// List the bundled scenes.
     Presets,
+    /// Print the JSON Schema of the scene or the plan format.
+    Schema(schema::SchemaArgs),
     /// Reproduce the paper's evaluation: random instances, every model, figures and a summary.
     Bench(bench::BenchCli),
     /// Compare the default mode with the model as built on generated adversarial scenes; exit 1
@@ -66,6 +69,10 @@ fn run(cli: Cli) -> Result<(), Failure> {
         Command::Counts(args) => counts::run(args),
         Command::Presets => {
             presets::run();
+            Ok(())
+        }
+        Command::Schema(args) => {
+            schema::run(args);
             Ok(())
         }
         Command::Bench(args) => {

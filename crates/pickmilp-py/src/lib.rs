@@ -263,6 +263,18 @@ fn presets() -> Vec<(&'static str, &'static str)> {
     PRESETS.to_vec()
 }
 
+/// The JSON Schema of the `"scene"` or `"plan"` format, as JSON text.
+#[pyfunction]
+fn schema(format: &str) -> PyResult<String> {
+    match format {
+        "scene" => Ok(pickmilp::plan::schema::scene_schema()),
+        "plan" => Ok(pickmilp::plan::schema::plan_schema()),
+        other => Err(PyValueError::new_err(format!(
+            "format: {other:?} is not a format; use \"scene\" or \"plan\""
+        ))),
+    }
+}
+
 /// The core's version, which is the package's.
 #[pyfunction]
 fn version() -> &'static str {
@@ -278,6 +290,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(counts, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(presets, m)?)?;
+    m.add_function(wrap_pyfunction!(schema, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
     Ok(())
 }

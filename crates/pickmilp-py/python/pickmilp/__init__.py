@@ -37,6 +37,7 @@ __all__ = [
     "validate",
     "presets",
     "preset",
+    "schema",
     "__version__",
 ]
 
@@ -186,3 +187,10 @@ def preset(name: str) -> Dict[str, Any]:
             scene: Dict[str, Any] = json.loads(text)
             return scene
     raise KeyError(f"no bundled scene {name!r}; the bundled scenes are {presets()}")
+
+
+def schema(format: str) -> Dict[str, Any]:
+    """The JSON Schema (draft 2020-12) of the ``"scene"`` or ``"plan"`` format, generated from
+    the types that read them: the structure only; :func:`validate` also checks the geometry."""
+    result: Dict[str, Any] = json.loads(_native.schema(format))
+    return result

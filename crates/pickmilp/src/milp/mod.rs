@@ -14,6 +14,7 @@ pub mod export;
 
 /// Which of the paper's models to build.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum Model {
     /// Eqs. (4)–(30): every collision pair has its own region binaries.

@@ -6,6 +6,8 @@ use serde::{Deserialize, Serialize};
 
 mod csv;
 mod reason;
+#[cfg(feature = "schema")]
+pub mod schema;
 
 pub use csv::TRAJECTORY_CSV_HEADER;
 pub use reason::{ObjectRef, Reason, ReasonKind};
@@ -19,6 +21,7 @@ pub const PLAN_FORMAT: &str = "pickmilp-plan/1";
 
 /// What a gripper does at a step.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "lowercase")]
 pub enum Action {
     /// Moving without a delivery.
@@ -62,8 +65,10 @@ impl Action {
 
 /// A gripper's state at one step.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct EndEffectorState {
     /// Centre (m).
+    #[cfg_attr(feature = "schema", schemars(with = "[f64; 3]"))]
     pub position: DVec3,
     /// What it does.
     pub action: Action,
@@ -73,12 +78,14 @@ pub struct EndEffectorState {
 
 /// The world at one step.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PlanStep {
     /// Step index, 0..=N.
     pub t: usize,
     /// One entry per gripper, in scene order.
     pub end_effectors: Vec<EndEffectorState>,
     /// Centre of each delivery, in scene order (m).
+    #[cfg_attr(feature = "schema", schemars(with = "Vec<[f64; 3]>"))]
     pub deliveries: Vec<DVec3>,
 }
 
@@ -103,6 +110,7 @@ impl PlanStep {
 
 /// A plan, as written by `pickmilp solve`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Plan {
     /// Always [`PLAN_FORMAT`].
     pub format: String,

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 /// An object of the scene a reason is about, for highlighting.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case", tag = "kind", content = "index")]
 pub enum ObjectRef {
     /// A gripper, by index.
@@ -18,6 +19,7 @@ pub enum ObjectRef {
 
 /// Which check found the reason.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case", tag = "kind")]
 pub enum ReasonKind {
     /// `planning.steps` is below the number of steps the moves need.
@@ -51,6 +53,7 @@ pub enum ReasonKind {
 
 /// One reason why a scene has no plan.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Reason {
     /// The check.
     #[serde(flatten)]

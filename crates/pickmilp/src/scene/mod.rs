@@ -56,6 +56,7 @@ pub const SCENE_TOLERANCE_M: f64 = 1e-9;
 /// A pick-and-place scene. Units: metres and seconds; every box is axis-aligned and given by
 /// its centre and its full size; z = 0 is the table.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
     /// Always [`SCENE_FORMAT`].
@@ -85,54 +86,69 @@ pub struct Scene {
 
 /// The workspace, as its two corners.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct Workspace {
     /// Smallest corner (m).
+    #[cfg_attr(feature = "schema", schemars(with = "[f64; 3]"))]
     pub min: DVec3,
     /// Largest corner (m).
+    #[cfg_attr(feature = "schema", schemars(with = "[f64; 3]"))]
     pub max: DVec3,
 }
 
 /// A gripper: the paper's end-effector i.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct EndEffector {
     /// Name used in plans and messages.
     pub name: String,
     /// Full size s^ee (m).
+    #[cfg_attr(feature = "schema", schemars(with = "[f64; 3]"))]
     pub size: DVec3,
     /// Centre at t = 0 (m).
+    #[cfg_attr(feature = "schema", schemars(with = "[f64; 3]"))]
     pub start: DVec3,
     /// Speed bound per axis, the paper's upper bound of |v^ee| (m/s).
+    #[cfg_attr(feature = "schema", schemars(with = "[f64; 3]"))]
     pub max_speed: DVec3,
 }
 
 /// A delivery: an object to move from `start` to `target`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct Delivery {
     /// Name used in plans and messages.
     pub name: String,
     /// Full size s^dlv (m).
+    #[cfg_attr(feature = "schema", schemars(with = "[f64; 3]"))]
     pub size: DVec3,
     /// Centre at t = 0 (m).
+    #[cfg_attr(feature = "schema", schemars(with = "[f64; 3]"))]
     pub start: DVec3,
     /// Centre where it must rest at the end (m).
+    #[cfg_attr(feature = "schema", schemars(with = "[f64; 3]"))]
     pub target: DVec3,
     /// b^mgn of the paper: extra gap between gripper and delivery at the pick and place steps (m).
     #[serde(default)]
+    #[cfg_attr(feature = "schema", schemars(with = "[f64; 3]"))]
     pub margin: DVec3,
 }
 
 /// A fixed obstacle.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct Obstacle {
     /// Name used in messages.
     pub name: String,
     /// Centre (m).
+    #[cfg_attr(feature = "schema", schemars(with = "[f64; 3]"))]
     pub center: DVec3,
     /// Full size (m).
+    #[cfg_attr(feature = "schema", schemars(with = "[f64; 3]"))]
     pub size: DVec3,
 }
 
@@ -141,18 +157,22 @@ pub struct Obstacle {
 /// bottom face), and grasped again later; it is done only on its target. The zone's height is
 /// the room it claims above its floor; it does not limit what rests there.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct Buffer {
     /// Name used in plans and messages.
     pub name: String,
     /// Centre (m).
+    #[cfg_attr(feature = "schema", schemars(with = "[f64; 3]"))]
     pub center: DVec3,
     /// Full size (m).
+    #[cfg_attr(feature = "schema", schemars(with = "[f64; 3]"))]
     pub size: DVec3,
 }
 
 /// Time discretisation and objective settings.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct Planning {
     /// Time step Δt (s).

@@ -29,6 +29,7 @@ pub const DEFAULT_MIP_REL_GAP: f64 = 1e-4;
 
 /// The backends this build has.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "lowercase")]
 pub enum SolverKind {
     /// HiGHS (native builds with the `highs` feature).
@@ -107,6 +108,7 @@ impl SolverKind {
 
 /// How a solve ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum SolveStatus {
     /// Proven optimal within the relative MIP gap.
@@ -306,6 +308,7 @@ pub struct Progress {
 
 /// What a solve measured. `None` where the backend cannot say.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SolveStats {
     /// Binary columns of the model as built.
     pub binaries: usize,
