@@ -75,6 +75,8 @@ struct Progressed {
     message: Option<String>,
     /// Some group was handed to a solver (split or whole).
     solved: bool,
+    /// How the best plan was mended, when it is a split's joined plan.
+    joined_by: Option<Vec<split::Mend>>,
 }
 
 /// What the answer says when every group's bound met the start and no solver ran.
@@ -128,6 +130,7 @@ fn solve_groups(
         first_plan_seconds: start.map(|_| 0.0),
         message: None,
         solved: false,
+        joined_by: None,
     };
     // First every group's split (cheap), then the whole solves of the groups whose split left
     // them open: a plan joined in a later group may prune an earlier one.
@@ -264,12 +267,12 @@ fn solve_group(
                 state.gap = state
                     .gap
                     .max(((objective - lower) / objective.abs()).max(0.0));
-                take_better(state, objective, values, offset);
+                take_better(state, objective, values, offset, Some(&split.mends));
                 return Ok(None);
             }
             if incumbent.is_none_or(|b| objective < b) {
                 // A plan of the schedule: the incumbent of the groups after it.
-                take_better(state, objective, values.clone(), offset);
+                take_better(state, objective, values.clone(), offset, Some(&split.mends));
                 mip_start = Some(values);
             }
         }
@@ -324,16 +327,43 @@ fn solve_group(
         return Ok(None);
     }
     if let (Some(objective), Some(values)) = (solution.objective, solution.values) {
-        take_better(state, objective, values, offset + solution.stats.seconds);
+        take_better(
+            state,
+            objective,
+            values,
+            offset + solution.stats.seconds,
+            None,
+        );
     }
     Ok(None)
 }
 
 /// Makes a plan the incumbent when it is better.
-fn take_better(state: &mut Progressed, objective: f64, values: Vec<f64>, seconds: f64) {
+fn take_better(
+    state: &mut Progressed,
+    objective: f64,
+    values: Vec<f64>,
+    seconds: f64,
+    joined_by: Option<&[split::Mend]>,
+) {
     if state.best.as_ref().is_none_or(|(b, _)| objective < *b) {
         state.first_plan_seconds = state.first_plan_seconds.or(Some(seconds));
         state.best = Some((objective, values));
+        state.joined_by = joined_by.map(<[split::Mend]>::to_vec);
+    }
+}
+
+/// How the best plan was reached when it is a split's joined plan, in words for the answer's
+/// message.
+fn joined_note(mends: &[split::Mend]) -> String {
+    let how: Vec<&str> = mends.iter().map(|m| m.words()).collect();
+    if how.is_empty() {
+        "the grippers were planned one at a time and their plans joined".to_owned()
+    } else {
+        format!(
+            "the grippers were planned one at a time and their plans joined: {}",
+            how.join(", then ")
+        )
     }
 }
 
@@ -362,12 +392,18 @@ fn split_group(
         time_limit_secs: remaining,
         ..options.clone()
     };
-    split::solve(
-        (scene, f, milp, schedule),
-        (completion, &distance_lower, incumbent),
-        backend,
-        &part_options,
-    )
+    let model = split::ScheduleModel {
+        scene,
+        f,
+        milp,
+        schedule,
+    };
+    let known = split::ScheduleBounds {
+        completion,
+        distance_lower: &distance_lower,
+        incumbent,
+    };
+    split::solve(&model, &known, backend, &part_options)
 }
 
 /// The solution the decomposition found, with its totals.
@@ -400,7 +436,8 @@ fn finish(
         stats,
         message: state
             .message
-            .or_else(|| proven_by_bounds.then(|| PROVEN_BY_BOUNDS.to_owned())),
+            .or_else(|| proven_by_bounds.then(|| PROVEN_BY_BOUNDS.to_owned()))
+            .or_else(|| state.joined_by.as_deref().map(joined_note)),
     }
 }
 
@@ -740,6 +777,8 @@ mod tests {
         };
         let parts = solve(&problem, &HighsSolver, &exact, &mut |_| {}).expect("solves");
         assert_eq!(parts.status, SolveStatus::Optimal);
+        // The best plan is the whole solve's, not a joined one: no note of a join.
+        assert!(parts.message.is_none(), "{:?}", parts.message);
         let objective = parts.objective.expect("a plan");
         assert!(
             (objective - optimum).abs() <= EXACT_AGREE * optimum.abs(),
@@ -785,6 +824,12 @@ mod tests {
             "slack {slack} at horizon {horizon}"
         );
         let schedules = worth_it(&bounds, &cut).expect("decomposes with two grippers");
-        parts_match_whole(&scene, &bounds, &cut, &schedules);
+        let parts = parts_match_whole(&scene, &bounds, &cut, &schedules);
+        // The answer says how it was reached: a split's joined plan, and how it was mended.
+        let message = parts.message.expect("a note on the answer");
+        assert!(
+            message.starts_with("the grippers were planned one at a time"),
+            "{message}"
+        );
     }
 }

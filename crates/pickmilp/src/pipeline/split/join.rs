@@ -15,7 +15,8 @@
 //! proves a schedule's optimum.
 
 use super::bound::PartAnswer;
-use super::{wait, Clock, Part, Tally};
+use super::part::Clock;
+use super::{wait, Part, Tally};
 use crate::analysis::schedule::Schedule;
 use crate::formulation::Formulation;
 use crate::milp::{Column, ColumnKind, Milp};
@@ -45,14 +46,15 @@ pub(super) struct Limits<'a> {
 
 /// The parts' plans joined into a plan of `milp` (the model restricted to `schedule`), mended in
 /// the order of the module doc until one is within the gap of the bound; the best plan found
-/// below the incumbent, or `None`.
+/// below the incumbent, or `None`, and what gave the plan that ended the join (empty when none
+/// came within the gap).
 pub(super) fn join(
     (scene, f, schedule): (&Scene, &Formulation, &Schedule),
     (milp, parts, answers): (&Milp, &[Part], &[PartAnswer]),
     again: Again<'_>,
     limits: &Limits<'_>,
     tally: &mut Tally,
-) -> Result<Option<Joined>, SolverError> {
+) -> Result<(Option<Joined>, Vec<Mend>), SolverError> {
     let gap = limits.clock.options.mip_rel_gap;
     let within = |o: f64| o - limits.lower <= gap * o.abs();
     let mut best: Option<Joined> = None;
@@ -69,8 +71,7 @@ pub(super) fn join(
     let joined = together((scene, f, schedule), (milp, parts, &values), limits, tally)?;
     if let Some(mend) = joined.as_ref().map(|(m, _)| *m) {
         if keep(joined.map(|(_, p)| p), &mut best) {
-            record(&[mend]);
-            return Ok(best);
+            return Ok((best, vec![mend]));
         }
     }
     // The gripper whose part closed soonest first (pinned, it is planned again in a few
@@ -85,8 +86,7 @@ pub(super) fn join(
                 let joined = together((scene, f, schedule), (milp, parts, &values), limits, tally)?;
                 if let Some(mend) = joined.as_ref().map(|(m, _)| *m) {
                     if keep(joined.map(|(_, p)| p), &mut best) {
-                        record(&[Mend::Again, mend]);
-                        return Ok(best);
+                        return Ok((best, vec![Mend::Again, mend]));
                     }
                 }
             }
@@ -111,12 +111,11 @@ pub(super) fn join(
         tally.add(&s);
         if let (SolveStatus::Optimal | SolveStatus::Feasible, Some(x)) = (s.status, s.values) {
             if keep(Some((milp.objective_value(&x), x)), &mut best) {
-                record(&[Mend::Replanned]);
-                break;
+                return Ok((best, vec![Mend::Replanned]));
             }
         }
     }
-    Ok(best)
+    Ok((best, Vec::new()))
 }
 
 /// The least of the incumbent's and the best plan's objectives.
@@ -177,7 +176,7 @@ fn together(
 
 /// What gave a joined plan.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Mend {
+pub(crate) enum Mend {
     /// The coupling columns solved for, the parts' plans kept.
     Coupling,
     /// One gripper waiting.
@@ -188,19 +187,16 @@ pub(super) enum Mend {
     Replanned,
 }
 
-#[cfg(test)]
-thread_local! {
-    /// The mends that gave each join's plan on this thread, for the tests.
-    pub(super) static MENDED: std::cell::RefCell<Vec<Vec<Mend>>> =
-        const { std::cell::RefCell::new(Vec::new()) };
-}
-
-/// Notes, for the tests, what gave a joined plan.
-fn record(mends: &[Mend]) {
-    #[cfg(test)]
-    MENDED.with(|m| m.borrow_mut().push(mends.to_vec()));
-    #[cfg(not(test))]
-    let _ = mends;
+impl Mend {
+    /// The mend in words, for a plan's message.
+    pub(crate) fn words(self) -> &'static str {
+        match self {
+            Mend::Coupling => "the columns that couple them solved for",
+            Mend::Waited => "one gripper waiting a few steps",
+            Mend::Again => "a gripper's part solved again with the resting deliveries",
+            Mend::Replanned => "a gripper planned again among the others' plans",
+        }
+    }
 }
 
 /// How far two parts' values of a shared column may differ and still be one value.
@@ -250,21 +246,25 @@ mod tests {
             restarts: false,
             ..SolveOptions::default()
         };
-        MENDED.with(|m| m.borrow_mut().clear());
-        let split = super::super::solve(
-            (&scene, &cut, &milp, &schedule),
-            (sb.completion, &sb.distance, None),
-            &HighsSolver,
-            &options,
-        )
-        .expect("solves")
-        .expect("splits");
+        let model = crate::pipeline::split::ScheduleModel {
+            scene: &scene,
+            f: &cut,
+            milp: &milp,
+            schedule: &schedule,
+        };
+        let known = crate::pipeline::split::ScheduleBounds {
+            completion: sb.completion,
+            distance_lower: &sb.distance,
+            incumbent: None,
+        };
+        let split = crate::pipeline::split::solve(&model, &known, &HighsSolver, &options)
+            .expect("solves")
+            .expect("splits");
         let (objective, values) = split.plan.expect("a joined plan");
         assert!(milp
             .check(&values, crate::start::MILP_CHECK_TOLERANCE)
             .is_empty());
         assert!(objective - split.lower <= options.mip_rel_gap * objective);
-        let mended = MENDED.with(|m| m.borrow().clone());
-        assert_eq!(mended, [[Mend::Again, Mend::Waited]]);
+        assert_eq!(split.mends, [Mend::Again, Mend::Waited]);
     }
 }

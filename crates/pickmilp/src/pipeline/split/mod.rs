@@ -27,13 +27,17 @@ use crate::analysis::schedule::Schedule;
 use crate::formulation::{Formulation, PairKind};
 use crate::milp::{Group, Milp};
 use crate::scene::Scene;
-use crate::solver::{MilpSolver, SolveOptions, SolveStatus, SolverError};
+use crate::solver::{MilpSolver, SolveOptions, SolverError};
 
 mod bound;
 mod join;
+mod part;
 mod wait;
 
-use bound::{lower_bound, part_answer, prune_target, time_term, PartAnswer};
+use bound::{lower_bound, prune_target, time_term, PartAnswer};
+use part::{Clock, Ended, PartAsk, PartSolver};
+
+pub(crate) use join::Mend;
 
 /// Which part of a split model a column belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -66,6 +70,9 @@ pub(crate) struct Split {
     pub lower: f64,
     /// The joined plan (objective and column values), where one was found ([`join`]).
     pub plan: Option<(f64, Vec<f64>)>,
+    /// What gave the joined plan that ended the join, in order (empty when none came within
+    /// the gap of the bound): the record of how the grippers' plans were mended.
+    pub mends: Vec<Mend>,
     /// The nodes and LP iterations of every solve.
     pub counts: Tally,
 }
@@ -193,139 +200,63 @@ fn propagate(milp: &Milp, part: &mut [Part]) {
     }
 }
 
-/// Gripper `i`'s part of `milp`: the rows whose unfixed columns are its own or shared, the
-/// cost of its own and the shared columns only, and C_t = 0 for t < `not_before`.
-fn part_model(f: &Formulation, milp: &Milp, parts: &[Part], i: usize, not_before: usize) -> Milp {
-    let own = |c: usize| matches!(parts[c], Part::Shared) || parts[c] == Part::Gripper(i);
-    let fixed = |c: usize| milp.columns[c].lower == milp.columns[c].upper;
-    let mut out = milp.clone();
-    out.rows
-        .retain(|r| r.terms.iter().all(|&(c, _)| own(c) || fixed(c)));
-    // Each cost in the one part it belongs to (a fixed column's too), so that the parts'
-    // objectives add up to the whole's with J_time counted once per part.
-    for (c, cost) in out.objective.iter_mut().enumerate() {
-        if !own(c) {
-            *cost = 0.0;
-        }
-    }
-    for &c in &f.vars.complete[..not_before.min(f.vars.complete.len())] {
-        out.columns[c].upper = out.columns[c].upper.min(0.0);
-        out.columns[c].lower = out.columns[c].lower.min(0.0);
-    }
-    out
-}
-
-/// How a part's solve ended.
-enum Ended {
-    /// Proven optimal within its gap.
-    Optimal(PartAnswer),
-    /// No plan: neither has the schedule.
-    Infeasible,
-    /// No plan below the cutoff it was given: its bound is at least that.
-    CutOff,
-    /// Stopped first (the time limit, a cancel) or not proven.
-    Unproven,
-}
-
-/// The least share of the gap a part is asked to close, as a fraction of the whole's gap per
-/// gripper: a quarter of an even share.
-const LEAST_SHARE: f64 = 4.0;
-
 impl Split {
     /// What a split that ended unproven tells: nothing but its counts.
     fn unproven(tally: Tally) -> Split {
+        Split::ended(f64::NEG_INFINITY, tally)
+    }
+
+    /// A split that ended without a plan, every plan of the schedule costing at least
+    /// `lower` (+∞: the schedule has none).
+    fn ended(lower: f64, tally: Tally) -> Split {
         Split {
-            lower: f64::NEG_INFINITY,
+            lower,
             plan: None,
+            mends: Vec::new(),
             counts: tally,
         }
     }
-
-    /// A schedule without a plan.
-    fn infeasible(tally: Tally) -> Split {
-        Split {
-            lower: f64::INFINITY,
-            plan: None,
-            counts: tally,
-        }
-    }
 }
 
-/// What solving one part needs beside the part: the model, the backend, the clock and the
-/// schedule's J_time and distance bounds (for the share of the gap each part is asked to close).
-struct PartSolver<'a> {
-    f: &'a Formulation,
-    backend: &'a dyn MilpSolver,
-    options: &'a SolveOptions,
-    clock: Clock<'a>,
-    /// J_time at the schedule's earliest completion.
-    time: f64,
-    distance_lower: &'a [f64],
+/// A schedule's model, what [`solve`] splits: the scene, its model, that model restricted to
+/// the schedule (`milp`) and the schedule.
+pub(crate) struct ScheduleModel<'a> {
+    /// The scene.
+    pub scene: &'a Scene,
+    /// Its model.
+    pub f: &'a Formulation,
+    /// The model restricted to `schedule`.
+    pub milp: &'a Milp,
+    /// Who carries what, in order.
+    pub schedule: &'a Schedule,
 }
 
-impl PartSolver<'_> {
-    /// Gripper `i`'s part of `milp` (labelled by `parts`) with C_t = 0 before `not_before`,
-    /// solved to close `share` of the objective (at least a [`LEAST_SHARE`] of an even share of
-    /// the gap), below `cutoff` if given.
-    fn solve(
-        &self,
-        (milp, parts): (&Milp, &[Part]),
-        (i, not_before): (usize, usize),
-        (share, cutoff): (f64, Option<f64>),
-        tally: &mut Tally,
-    ) -> Result<Ended, SolverError> {
-        let Some(left) = self.clock.left() else {
-            return Ok(Ended::Unproven);
-        };
-        let model = part_model(self.f, milp, parts, i, not_before);
-        let estimate = self.time + self.distance_lower.get(i).copied().unwrap_or(0.0);
-        // Never nothing: a part asked to close exactly may search long; where the parts leave
-        // more than the whole's gap, the caller solves the schedule whole.
-        let gap = self.options.mip_rel_gap;
-        let least = gap / (LEAST_SHARE * self.f.vars.p_ee.len() as f64);
-        let part_options = SolveOptions {
-            mip_rel_gap: (share / estimate).clamp(least, gap),
-            objective_cutoff: cutoff,
-            ..left
-        };
-        let s = self.backend.solve(&model, &part_options, &mut |_| {})?;
-        tally.add(&s);
-        Ok(match s.status {
-            SolveStatus::Infeasible if cutoff.is_some() => Ended::CutOff,
-            SolveStatus::Infeasible => Ended::Infeasible,
-            _ => part_answer(self.f, &model, s, part_options.mip_rel_gap)
-                .map(|mut a| {
-                    // At or above its cutoff a plan says only that none lies below it: HiGHS
-                    // keeps such a plan but prunes by the cutoff, so its gap says nothing of
-                    // the part's optimum there (microlp ignores the cutoff: its bound stands).
-                    if let Some(c) = cutoff.filter(|&c| a.objective >= c) {
-                        a.bound = a.bound.min(c);
-                    }
-                    a
-                })
-                .map_or(Ended::Unproven, Ended::Optimal),
-        })
-    }
+/// What is known of a schedule's plans before [`solve`]: none completes before `completion`,
+/// gripper i's J_dist is at least `distance_lower[i]`, and only plans below `incumbent` count.
+pub(crate) struct ScheduleBounds<'a> {
+    /// A step no plan of the schedule completes before.
+    pub completion: usize,
+    /// Each gripper's least J_dist in the schedule.
+    pub distance_lower: &'a [f64],
+    /// The best plan's objective so far, if any.
+    pub incumbent: Option<f64>,
 }
 
-/// Solves `milp` (the model of `f` restricted to `schedule`) one gripper at a time; `None` when
-/// it cannot be split, a bound of −∞ when a part did not end proven (the caller then solves it
-/// whole).
-/// `completion` is a step no plan of the schedule completes before, `distance_lower` each
-/// gripper's least J_dist in them.
+/// Solves `model.milp` one gripper at a time; `None` when it cannot be split, a bound of −∞
+/// when a part did not end proven (the caller then solves it whole).
 pub(crate) fn solve(
-    (scene, f, milp, schedule): (&Scene, &Formulation, &Milp, &Schedule),
-    (completion, distance_lower, incumbent): (usize, &[f64], Option<f64>),
+    model: &ScheduleModel<'_>,
+    known: &ScheduleBounds<'_>,
     backend: &dyn MilpSolver,
     options: &SolveOptions,
 ) -> Result<Option<Split>, SolverError> {
-    let Some(parts) = column_parts(f, milp, schedule) else {
+    let ScheduleModel { f, milp, .. } = *model;
+    let Some(parts) = column_parts(f, milp, model.schedule) else {
         return Ok(None);
     };
-    let Some(time) = time_term(f, completion) else {
+    let Some(time) = time_term(f, known.completion) else {
         return Ok(None);
     };
-    let grippers = f.vars.p_ee.len();
     let solver = PartSolver {
         f,
         backend,
@@ -335,90 +266,187 @@ pub(crate) fn solve(
             started: web_time::Instant::now(),
         },
         time,
-        distance_lower,
+        distance_lower: known.distance_lower,
     };
-    let mut tally = Tally::new();
-    // The gap the joined plan may leave, shared out as the parts are solved: the busiest
-    // gripper first (its part is pinned and closes at its root, leaving nearly all of it to
-    // the ones with slack). Where the parts use more, the caller's check says so.
-    let mut budget = options.mip_rel_gap * (time + distance_lower.iter().sum::<f64>());
-    let mut order: Vec<usize> = (0..grippers).collect();
-    order.sort_by_key(|&i| std::cmp::Reverse(schedule.get(i).map_or(0, Vec::len)));
-    let mut answers: Vec<Option<PartAnswer>> = (0..grippers).map(|_| None).collect();
-    for (k, &i) in order.iter().enumerate() {
-        // The last part need only show that the schedule cannot beat the incumbent.
-        let prune = (k + 1 == grippers)
-            .then(|| prune_target(f, &answers, completion, incumbent, options.mip_rel_gap))
-            .flatten();
-        let share = budget / (grippers - k) as f64;
-        let ended = solver.solve(
-            (milp, &parts),
-            (i, completion),
-            (share, prune.map(|p| p.cutoff)),
-            &mut tally,
-        )?;
-        let a = match ended {
-            Ended::Optimal(a) => a,
-            // A relaxation without a plan: the schedule has none.
-            Ended::Infeasible => return Ok(Some(Split::infeasible(tally))),
-            Ended::CutOff => {
-                let later = time_term(f, completion + 1).map_or(f64::INFINITY, |time| {
-                    time + distance_lower.iter().sum::<f64>()
-                });
-                let lower = prune.map_or(f64::NEG_INFINITY, |p| p.lower).min(later);
-                return Ok(Some(Split {
-                    lower,
-                    plan: None,
-                    counts: tally,
-                }));
-            }
-            Ended::Unproven => return Ok(Some(Split::unproven(tally))),
-        };
-        budget -= a.objective - a.bound;
-        answers[i] = Some(a);
-    }
-    let mut answers: Vec<PartAnswer> = answers.into_iter().flatten().collect();
-    let last = answers
-        .iter()
-        .map(|a| a.completion)
-        .max()
-        .unwrap_or(completion);
-    if last >= f.vars.complete.len() {
-        // A part that never counts itself complete (its flags need not be 1): nothing to bound.
-        return Ok(Some(Split::unproven(tally)));
-    }
-    // The part that ends last: no plan of it completes earlier where its bound says so.
-    let latest = answers
-        .iter()
-        .position(|a| a.completion == last)
-        .unwrap_or(0);
-    let latest_bound = answers[latest].bound;
-    for i in 0..grippers {
-        if answers[i].completion < last {
-            budget += answers[i].objective - answers[i].bound;
-            let ended = solver.solve((milp, &parts), (i, last), (budget, None), &mut tally)?;
-            let Ended::Optimal(a) = ended else {
-                // From `last` on the part has no plan, or none proven: that bounds nothing.
-                return Ok(Some(Split::unproven(tally)));
-            };
-            budget -= a.objective - a.bound;
-            answers[i] = a;
-        }
-    }
+    let mut run = Run {
+        solver: &solver,
+        model,
+        parts: &parts,
+        tally: Tally::new(),
+        // The gap the joined plan may leave, shared out as the parts are solved; where the
+        // parts use more, the caller's check says so.
+        budget: options.mip_rel_gap * (time + known.distance_lower.iter().sum::<f64>()),
+    };
+    let answers = match run.each_part(known)? {
+        Parts::Solved(answers) => answers,
+        Parts::Ended(lower) => return Ok(Some(Split::ended(lower, run.tally))),
+    };
+    let Some(aligned) = run.solve_to_last_completion(answers)? else {
+        return Ok(Some(Split::unproven(run.tally)));
+    };
     let lower = lower_bound(
         f,
-        &answers,
-        (completion, last),
-        (latest, latest_bound),
-        distance_lower,
+        &aligned.answers,
+        (known.completion, aligned.last),
+        (aligned.latest, aligned.latest_bound),
+        known.distance_lower,
     );
     // No need to join plans that cannot beat the incumbent.
-    let beaten = incumbent.is_some_and(|b| lower >= b - options.mip_rel_gap * b.abs());
-    let plan = if beaten {
-        None
+    let beaten = known
+        .incumbent
+        .is_some_and(|b| lower >= b - options.mip_rel_gap * b.abs());
+    let (plan, mends) = if beaten {
+        (None, Vec::new())
     } else {
-        // Where the plans meet, a gripper's part solved again with the deliveries of the others
-        // that rest where they start (its plan then keeps clear of them); built when needed.
+        run.join(&aligned, lower, known.incumbent)?
+    };
+    Ok(Some(Split {
+        lower,
+        plan,
+        mends,
+        counts: run.tally,
+    }))
+}
+
+/// A join's answer: the plan (objective and column values), if any, and how it was mended.
+type Joined = (Option<(f64, Vec<f64>)>, Vec<Mend>);
+
+/// One split as it runs: the part solver, the schedule's model and its columns' parts, the
+/// counts so far and what is left of the gap.
+struct Run<'a> {
+    solver: &'a PartSolver<'a>,
+    model: &'a ScheduleModel<'a>,
+    parts: &'a [Part],
+    tally: Tally,
+    budget: f64,
+}
+
+/// How the first pass over the parts ended.
+enum Parts {
+    /// Every part proven, each gripper's answer at its index.
+    Solved(Vec<PartAnswer>),
+    /// The schedule settled without a plan: every plan of it costs at least this (+∞: it has
+    /// none; −∞: a part did not end proven, nothing is known).
+    Ended(f64),
+}
+
+/// The parts' answers once every part is solved to the step the last one completes.
+struct Aligned {
+    answers: Vec<PartAnswer>,
+    /// The step the last part completes.
+    last: usize,
+    /// Which part that is, and its bound from the first pass.
+    latest: usize,
+    latest_bound: f64,
+}
+
+impl Run<'_> {
+    /// Each gripper's part from the schedule's earliest completion on: the busiest gripper
+    /// first (its part is pinned and closes at its root, leaving nearly all of the gap to the
+    /// ones with slack); the last part, with an incumbent, need only show that the schedule
+    /// cannot beat it.
+    fn each_part(&mut self, known: &ScheduleBounds<'_>) -> Result<Parts, SolverError> {
+        let f = self.solver.f;
+        let gap = self.solver.options.mip_rel_gap;
+        let grippers = f.vars.p_ee.len();
+        let schedule = self.model.schedule;
+        let mut order: Vec<usize> = (0..grippers).collect();
+        order.sort_by_key(|&i| std::cmp::Reverse(schedule.get(i).map_or(0, Vec::len)));
+        let mut answers: Vec<Option<PartAnswer>> = (0..grippers).map(|_| None).collect();
+        for (k, &i) in order.iter().enumerate() {
+            let prune = (k + 1 == grippers)
+                .then(|| prune_target(f, &answers, known.completion, known.incumbent, gap))
+                .flatten();
+            let ask = PartAsk {
+                milp: self.model.milp,
+                parts: self.parts,
+                gripper: i,
+                not_before: known.completion,
+                share: self.budget / (grippers - k) as f64,
+                cutoff: prune.map(|p| p.cutoff),
+            };
+            let a = match self.solver.solve(&ask, &mut self.tally)? {
+                Ended::Optimal(a) => a,
+                // A relaxation without a plan: the schedule has none.
+                Ended::Infeasible => return Ok(Parts::Ended(f64::INFINITY)),
+                Ended::CutOff => {
+                    let later = time_term(f, known.completion + 1).map_or(f64::INFINITY, |time| {
+                        time + known.distance_lower.iter().sum::<f64>()
+                    });
+                    let lower = prune.map_or(f64::NEG_INFINITY, |p| p.lower).min(later);
+                    return Ok(Parts::Ended(lower));
+                }
+                Ended::Unproven => return Ok(Parts::Ended(f64::NEG_INFINITY)),
+            };
+            self.budget -= a.objective - a.bound;
+            answers[i] = Some(a);
+        }
+        Ok(Parts::Solved(answers.into_iter().flatten().collect()))
+    }
+
+    /// The parts that complete before the last one solved again from its step; `None` when
+    /// that bounds nothing (a part that never counts itself complete, or one not proven from
+    /// there).
+    fn solve_to_last_completion(
+        &mut self,
+        mut answers: Vec<PartAnswer>,
+    ) -> Result<Option<Aligned>, SolverError> {
+        let f = self.solver.f;
+        let Some(last) = answers.iter().map(|a| a.completion).max() else {
+            return Ok(None);
+        };
+        if last >= f.vars.complete.len() {
+            return Ok(None);
+        }
+        // The part that ends last: no plan of it completes earlier where its bound says so.
+        let latest = answers
+            .iter()
+            .position(|a| a.completion == last)
+            .unwrap_or(0);
+        let latest_bound = answers[latest].bound;
+        for i in 0..answers.len() {
+            if answers[i].completion < last {
+                self.budget += answers[i].objective - answers[i].bound;
+                let ask = PartAsk {
+                    milp: self.model.milp,
+                    parts: self.parts,
+                    gripper: i,
+                    not_before: last,
+                    share: self.budget,
+                    cutoff: None,
+                };
+                let Ended::Optimal(a) = self.solver.solve(&ask, &mut self.tally)? else {
+                    return Ok(None);
+                };
+                self.budget -= a.objective - a.bound;
+                answers[i] = a;
+            }
+        }
+        Ok(Some(Aligned {
+            answers,
+            last,
+            latest,
+            latest_bound,
+        }))
+    }
+
+    /// The parts' plans joined ([`join`]); where they meet, a gripper's part solved again with
+    /// the deliveries of the others that rest where they start (its plan then keeps clear of
+    /// them), built when needed.
+    fn join(
+        &mut self,
+        aligned: &Aligned,
+        lower: f64,
+        incumbent: Option<f64>,
+    ) -> Result<Joined, SolverError> {
+        let ScheduleModel {
+            scene,
+            f,
+            milp,
+            schedule,
+        } = *self.model;
+        let solver = self.solver;
+        let (last, budget) = (aligned.last, self.budget);
         let mut rested: Option<(Milp, Option<Vec<Part>>)> = None;
         let mut again = |i: usize, tally: &mut Tally| {
             let (model, labels) = rested.get_or_insert_with(|| {
@@ -429,54 +457,32 @@ pub(crate) fn solve(
             let Some(labels) = labels.as_deref() else {
                 return Ok(None);
             };
-            let ended = solver.solve((model, labels), (i, last), (budget, None), tally)?;
-            Ok(match ended {
+            let ask = PartAsk {
+                milp: model,
+                parts: labels,
+                gripper: i,
+                not_before: last,
+                share: budget,
+                cutoff: None,
+            };
+            Ok(match solver.solve(&ask, tally)? {
                 Ended::Optimal(a) => Some(a),
                 _ => None,
             })
         };
         let limits = join::Limits {
             clock: &solver.clock,
-            backend,
+            backend: solver.backend,
             incumbent,
             lower,
         };
         join::join(
             (scene, f, schedule),
-            (milp, &parts, &answers),
+            (milp, self.parts, &aligned.answers),
             &mut again,
             &limits,
-            &mut tally,
-        )?
-    };
-    Ok(Some(Split {
-        lower,
-        plan,
-        counts: tally,
-    }))
-}
-
-/// The time a split may take: each solve gets what is left of the caller's limit, without
-/// cutoff or start (the parts are other models than the caller's).
-struct Clock<'a> {
-    options: &'a SolveOptions,
-    started: web_time::Instant,
-}
-
-impl Clock<'_> {
-    /// The options of the next solve; `None` when no time is left or the solve was cancelled.
-    fn left(&self) -> Option<SolveOptions> {
-        let elapsed = self.started.elapsed().as_secs_f64();
-        let time_limit_secs = self.options.time_limit_secs.map(|l| l - elapsed);
-        if self.options.is_cancelled() || time_limit_secs.is_some_and(|t| t <= 0.0) {
-            return None;
-        }
-        Some(SolveOptions {
-            time_limit_secs,
-            objective_cutoff: None,
-            mip_start: None,
-            ..self.options.clone()
-        })
+            &mut self.tally,
+        )
     }
 }
 
@@ -517,7 +523,7 @@ impl Tally {
 #[cfg(all(test, feature = "highs"))]
 mod tests {
     use super::*;
-    use crate::solver::HighsSolver;
+    use crate::solver::{HighsSolver, SolveStatus};
 
     #[test]
     fn each_schedules_split_bound_holds_and_its_joined_plan_is_the_schedules() {
@@ -548,14 +554,20 @@ mod tests {
             let whole = crate::solver::solve_checked(&HighsSolver, &milp, &options, &mut |_| {})
                 .expect("solves");
             let split_with = |incumbent: Option<f64>| {
-                solve(
-                    (&scene, &cut, &milp, schedule),
-                    (sb.completion, &sb.distance, incumbent),
-                    &HighsSolver,
-                    &options,
-                )
-                .expect("solves")
-                .expect("splits")
+                let model = ScheduleModel {
+                    scene: &scene,
+                    f: &cut,
+                    milp: &milp,
+                    schedule,
+                };
+                let known = ScheduleBounds {
+                    completion: sb.completion,
+                    distance_lower: &sb.distance,
+                    incumbent,
+                };
+                solve(&model, &known, &HighsSolver, &options)
+                    .expect("solves")
+                    .expect("splits")
             };
             let Some(optimum) = whole
                 .objective
