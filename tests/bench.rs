@@ -83,6 +83,38 @@ fn tiny_run_writes_the_whole_report_and_resumes() {
         &out,
         &["--steps-per-delivery", "8", "--variants", "fixed,printed"],
     );
+    results_have_every_column_and_metric(&out);
+    let summary = summary_and_figures_are_whole(&out);
+    bench_report_writes_it_again(&out, &summary);
+
+    // Rerunning the same command solves nothing again.
+    let again = bench(
+        &out,
+        &["--steps-per-delivery", "8", "--variants", "fixed,printed"],
+    );
+    assert!(String::from_utf8_lossy(&again.stderr).contains("resuming: 10 solves"));
+    assert_eq!(csv(&out.join("results.csv")).1.len(), 10);
+    // Drop the last row, as if interrupted: only that solve runs again.
+    let text = std::fs::read_to_string(out.join("results.csv")).expect("read");
+    let kept: Vec<&str> = text.lines().collect();
+    std::fs::write(
+        out.join("results.csv"),
+        kept[..kept.len() - 1].join("\n") + "\n",
+    )
+    .expect("write");
+    let again = bench(
+        &out,
+        &["--steps-per-delivery", "8", "--variants", "fixed,printed"],
+    );
+    assert!(String::from_utf8_lossy(&again.stderr).contains("resuming: 9 solves"));
+    let (_, rows_after) = csv(&out.join("results.csv"));
+    assert_eq!(rows_after.len(), 10);
+    std::fs::remove_dir_all(&out).ok();
+}
+
+/// The tiny run's `results.csv` and `progress.csv`: every column, a row per instance and model,
+/// the paper's metrics consistent with each other.
+fn results_have_every_column_and_metric(out: &Path) {
     let (header, rows) = csv(&out.join("results.csv"));
     for column in [
         "instance",
@@ -155,7 +187,11 @@ fn tiny_run_writes_the_whole_report_and_resumes() {
             assert!(last <= num(r, "seconds").expect("seconds") + 1e-9);
         }
     }
+}
 
+/// The tiny run's `summary.md` and figures: every model, whole tables, titled figures with
+/// every series, the paired statistics; the summary's text.
+fn summary_and_figures_are_whole(out: &Path) -> String {
     let summary = std::fs::read_to_string(out.join("summary.md")).expect("summary");
     for model in [
         "baseline",
@@ -226,6 +262,12 @@ fn tiny_run_writes_the_whole_report_and_resumes() {
     // The command names the program by its path in the repository.
     assert!(summary.contains("Command: `target/"), "{summary}");
 
+    summary
+}
+
+/// `bench report` writes the tiny run's report again, an older run's without the quantities it
+/// did not measure, and refuses a directory that is no run.
+fn bench_report_writes_it_again(out: &Path, summary: &str) {
     // `bench report` writes the same report again from the rows.
     let figures_before = files_in(&out.join("figures"));
     std::fs::remove_file(out.join("summary.md")).expect("remove");
@@ -239,7 +281,7 @@ fn tiny_run_writes_the_whole_report_and_resumes() {
     // An older run's rows, without the columns added since, are reported too, without the
     // quantities it did not measure.
     let older = out_dir("tiny-older");
-    copy_dir(&out, &older);
+    copy_dir(out, &older);
     let (header, rows) = csv(&older.join("results.csv"));
     let keep: Vec<usize> = (0..header.len())
         .filter(|&i| {
@@ -275,30 +317,6 @@ fn tiny_run_writes_the_whole_report_and_resumes() {
     let refused = pickmilp(&["bench", "report", empty.to_str().expect("utf-8")]);
     assert_eq!(refused.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&refused.stderr).contains("no settings.json"));
-
-    // Rerunning the same command solves nothing again.
-    let again = bench(
-        &out,
-        &["--steps-per-delivery", "8", "--variants", "fixed,printed"],
-    );
-    assert!(String::from_utf8_lossy(&again.stderr).contains("resuming: 10 solves"));
-    assert_eq!(csv(&out.join("results.csv")).1.len(), 10);
-    // Drop the last row, as if interrupted: only that solve runs again.
-    let text = std::fs::read_to_string(out.join("results.csv")).expect("read");
-    let kept: Vec<&str> = text.lines().collect();
-    std::fs::write(
-        out.join("results.csv"),
-        kept[..kept.len() - 1].join("\n") + "\n",
-    )
-    .expect("write");
-    let again = bench(
-        &out,
-        &["--steps-per-delivery", "8", "--variants", "fixed,printed"],
-    );
-    assert!(String::from_utf8_lossy(&again.stderr).contains("resuming: 9 solves"));
-    let (_, rows_after) = csv(&out.join("results.csv"));
-    assert_eq!(rows_after.len(), 10);
-    std::fs::remove_dir_all(&out).ok();
 }
 
 #[cfg(feature = "cbc")]
@@ -614,6 +632,14 @@ fn the_gnu_parallel_recipe_merged_equals_a_single_run_and_the_slurm_script_runs_
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("outside an array of 2"));
 
+    merge_refuses_what_is_not_one_whole_run(&out, &single);
+    std::fs::remove_dir_all(&out).ok();
+}
+
+/// What `bench merge` refuses of the recipe's shards in `out`, each with its reason: a shard
+/// missing or given twice, a single run's directory, a solve lost or copied into the wrong
+/// shard, shards of other settings; and a shard directory is not resumed as another shard.
+fn merge_refuses_what_is_not_one_whole_run(out: &Path, single: &Path) {
     // What the merge refuses, each with its reason.
     let shard = |k: usize| out.join(format!("shard-{k}"));
     let merge = |to: &str, dirs: &[PathBuf]| -> String {
@@ -632,7 +658,7 @@ fn the_gnu_parallel_recipe_merged_equals_a_single_run_and_the_slurm_script_runs_
     };
     assert!(merge("m1", &[shard(0)]).contains("shard 1/2 is missing"));
     assert!(merge("m2", &[shard(0), shard(0)]).contains("given twice"));
-    assert!(merge("m3", &[shard(0), single.clone()]).contains("not a shard"));
+    assert!(merge("m3", &[shard(0), single.to_path_buf()]).contains("not a shard"));
     // A shard with one solve lost, and one with a solve copied from the other shard.
     let lost = out.join("lost");
     copy_dir(&shard(1), &lost);
@@ -677,7 +703,6 @@ fn the_gnu_parallel_recipe_merged_equals_a_single_run_and_the_slurm_script_runs_
     let o = pickmilp(&[&["bench"], args.as_slice()].concat());
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("was run with --shard 1/2"));
-    std::fs::remove_dir_all(&out).ok();
 }
 
 fn copy_dir(from: &Path, to: &Path) {

@@ -74,6 +74,49 @@ fn check(shards: &[ShardDir]) -> anyhow::Result<(&RunRecord, Vec<ResultRow>, Vec
     let Some(first) = shards.first() else {
         bail!("no shard directories given");
     };
+    let (count, by_index) = check_one_run(first, shards)?;
+    let slots = first.record.spec.slots()?;
+    let shard_of = spec::slots_by_shard(&slots, count);
+    let found = rows_by_solve(shards, &shard_of, count)?;
+    let missing: Vec<&spec::Slot> = slots
+        .iter()
+        .filter(|s| !found.contains_key(&s.key))
+        .collect();
+    if let Some(example) = missing.first() {
+        let owner = shard_of.get(&example.key).copied().unwrap_or(0);
+        bail!(
+            "{} of {} solves are missing, e.g. {} of shard {owner}/{count} ({}): run that shard again, it resumes",
+            missing.len(),
+            slots.len(),
+            describe(&example.key),
+            by_index.get(&owner).map_or_else(String::new, |d| d.display().to_string())
+        );
+    }
+    let rows: Vec<ResultRow> = slots
+        .iter()
+        .filter_map(|s| found.get(&s.key).map(|(r, _)| (*r).clone()))
+        .collect();
+    let mut progress_of: HashMap<&Key, Vec<&ProgressRow>> = HashMap::new();
+    for s in shards {
+        for p in &s.progress {
+            progress_of.entry(&p.key).or_default().push(p);
+        }
+    }
+    let progress: Vec<ProgressRow> = slots
+        .iter()
+        .flat_map(|s| progress_of.get(&s.key).into_iter().flatten())
+        .map(|p| (*p).clone())
+        .collect();
+    Ok((&first.record, rows, progress))
+}
+
+/// Checks that the shards are the shards of one split of one run (same settings, program and
+/// backend), each index once and none missing; the number of shards, and each shard's
+/// directory by its index.
+fn check_one_run<'a>(
+    first: &ShardDir,
+    shards: &'a [ShardDir],
+) -> anyhow::Result<(usize, BTreeMap<usize, &'a Path>)> {
     let Some(count) = first.record.shard.map(|s| s.count) else {
         bail!(
             "{} is not a shard (it was run without --shard)",
@@ -132,8 +175,16 @@ fn check(shards: &[ShardDir]) -> anyhow::Result<(&RunRecord, Vec<ResultRow>, Vec
     if let Some(k) = (0..count).find(|k| !by_index.contains_key(k)) {
         bail!("shard {k}/{count} is missing: give all {count} shard directories");
     }
-    let slots = first.record.spec.slots()?;
-    let shard_of = spec::slots_by_shard(&slots, count);
+    Ok((count, by_index))
+}
+
+/// Every shard's rows by their solve, each checked to be a solve of the run's settings, of the
+/// shard that wrote it, and given once.
+fn rows_by_solve<'a>(
+    shards: &'a [ShardDir],
+    shard_of: &HashMap<Key, usize>,
+    count: usize,
+) -> anyhow::Result<HashMap<Key, (&'a ResultRow, &'a Path)>> {
     let mut found: HashMap<Key, (&ResultRow, &Path)> = HashMap::new();
     for s in shards {
         let index = s.record.shard.map_or(0, |sh| sh.index);
@@ -166,36 +217,7 @@ fn check(shards: &[ShardDir]) -> anyhow::Result<(&RunRecord, Vec<ResultRow>, Vec
             }
         }
     }
-    let missing: Vec<&spec::Slot> = slots
-        .iter()
-        .filter(|s| !found.contains_key(&s.key))
-        .collect();
-    if let Some(example) = missing.first() {
-        let owner = shard_of.get(&example.key).copied().unwrap_or(0);
-        bail!(
-            "{} of {} solves are missing, e.g. {} of shard {owner}/{count} ({}): run that shard again, it resumes",
-            missing.len(),
-            slots.len(),
-            describe(&example.key),
-            by_index.get(&owner).map_or_else(String::new, |d| d.display().to_string())
-        );
-    }
-    let rows: Vec<ResultRow> = slots
-        .iter()
-        .filter_map(|s| found.get(&s.key).map(|(r, _)| (*r).clone()))
-        .collect();
-    let mut progress_of: HashMap<&Key, Vec<&ProgressRow>> = HashMap::new();
-    for s in shards {
-        for p in &s.progress {
-            progress_of.entry(&p.key).or_default().push(p);
-        }
-    }
-    let progress: Vec<ProgressRow> = slots
-        .iter()
-        .flat_map(|s| progress_of.get(&s.key).into_iter().flatten())
-        .map(|p| (*p).clone())
-        .collect();
-    Ok((&first.record, rows, progress))
+    Ok(found)
 }
 
 fn describe(key: &Key) -> String {

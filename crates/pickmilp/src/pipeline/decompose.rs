@@ -293,8 +293,44 @@ fn solve_group(
         mip_start,
         ..options.clone()
     };
-    let solution = solver::solve_checked(backend, &milp, &sub_options, &mut |p| {
-        progress(&Progress {
+    let mut report = Report {
+        progress,
+        offset,
+        incumbent,
+    };
+    solve_whole(
+        backend,
+        &milp,
+        &sub_options,
+        options.mip_rel_gap,
+        &mut report,
+        state,
+    )?;
+    Ok(None)
+}
+
+/// Where a group's solves report: the caller's progress, their times after what ran before
+/// (`offset`), their plans against the incumbent.
+struct Report<'a> {
+    progress: &'a mut dyn FnMut(&Progress),
+    offset: f64,
+    incumbent: Option<f64>,
+}
+
+/// A group's restricted model solved whole with `sub_options` (its cutoff, its start), and what
+/// it finds taken: a better plan, the gap it closed within (`gap` when the backend cannot say),
+/// or that the search did not end.
+fn solve_whole(
+    backend: &dyn MilpSolver,
+    milp: &crate::milp::Milp,
+    sub_options: &SolveOptions,
+    gap: f64,
+    report: &mut Report<'_>,
+    state: &mut Progressed,
+) -> Result<(), solver::SolverError> {
+    let (offset, incumbent) = (report.offset, report.incumbent);
+    let solution = solver::solve_checked(backend, milp, sub_options, &mut |p| {
+        (report.progress)(&Progress {
             seconds: offset + p.seconds,
             primal_bound: match (p.primal_bound, incumbent) {
                 (Some(a), Some(b)) => Some(a.min(b)),
@@ -313,18 +349,16 @@ fn solve_group(
         .zip(solution.objective)
         .is_some_and(|(cutoff, objective)| objective >= cutoff);
     match solution.status {
-        SolveStatus::Optimal if cut_off => return Ok(None),
+        SolveStatus::Optimal if cut_off => return Ok(()),
         SolveStatus::Optimal => {
-            state.gap = state
-                .gap
-                .max(solution.stats.mip_gap.unwrap_or(options.mip_rel_gap));
+            state.gap = state.gap.max(solution.stats.mip_gap.unwrap_or(gap));
         }
         // No plan in these schedules, or none better than the cutoff.
-        SolveStatus::Infeasible => return Ok(None),
+        SolveStatus::Infeasible => return Ok(()),
         _ => state.complete = false,
     }
     if cut_off {
-        return Ok(None);
+        return Ok(());
     }
     if let (Some(objective), Some(values)) = (solution.objective, solution.values) {
         take_better(
@@ -335,7 +369,7 @@ fn solve_group(
             None,
         );
     }
-    Ok(None)
+    Ok(())
 }
 
 /// Makes a plan the incumbent when it is better.
