@@ -398,3 +398,16 @@ fn the_published_schemas_are_the_ones_the_types_generate() {
         );
     }
 }
+
+#[test]
+fn the_readmes_rust_example_is_the_one_the_crate_tests() {
+    // The crate README's example is a doctest of the core (`lib.rs`, `ReadmeExample`); the
+    // repository's README must show the same lines, so that what a newcomer copies is tested.
+    let block = |path: &str| -> String {
+        let text = std::fs::read_to_string(repo(path)).expect("readme");
+        let start = text.find("```rust\n").expect("a rust example") + "```rust\n".len();
+        let end = start + text[start..].find("```").expect("its end");
+        text[start..end].to_string()
+    };
+    assert_eq!(block("README.md"), block("crates/pickmilp/README.md"));
+}

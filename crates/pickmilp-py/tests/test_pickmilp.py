@@ -203,3 +203,13 @@ def test_the_example_plans_and_plots(tmp_path: pathlib.Path) -> None:
     assert "optimal" in done.stdout and " pick " in done.stdout
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert out.stat().st_size > 10_000
+
+
+@pytest.mark.parametrize("readme", ["README.md", "crates/pickmilp-py/README.md"])
+def test_the_readmes_python_examples_run(readme: str, capsys: pytest.CaptureFixture[str]) -> None:
+    text = (REPO / readme).read_text()
+    blocks = [b.split("```", 1)[0] for b in text.split("```python\n")[1:]]
+    assert blocks, f"{readme} has no Python example"
+    for block in blocks:
+        exec(compile(block, readme, "exec"), {})
+    assert "optimal True" in capsys.readouterr().out

@@ -91,6 +91,12 @@ pub mod why;
 #[cfg(test)]
 mod test_support;
 
+/// The crate README's example, compiled and run as a doctest (the repository's README shows the
+/// same lines; `tests/cli.rs` checks they stay the same).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeExample;
+
 pub use formulation::{Model, ModelOptions};
 pub use milp::Milp;
 pub use pipeline::{solve, solve_observed, solve_with, PlanError, SolveRequest};
