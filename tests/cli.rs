@@ -411,3 +411,33 @@ fn the_readmes_rust_example_is_the_one_the_crate_tests() {
     };
     assert_eq!(block("README.md"), block("crates/pickmilp/README.md"));
 }
+
+#[test]
+fn an_option_the_backend_would_not_honour_is_refused() {
+    // microlp solves on one thread (its capabilities say so): --threads 2 is refused, not run
+    // on one thread while the plan's report says two.
+    let scene = repo("crates/pickmilp/scenes/one-delivery.json");
+    let out = pickmilp(&["solve", &scene, "--solver", "microlp", "--threads", "2"]);
+    assert_eq!(code(&out), 2, "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("--threads 2: microlp solves on one thread"),
+        "{}",
+        stderr(&out)
+    );
+    let dir = temp("threads-bench");
+    let out = pickmilp(&[
+        "bench",
+        "--deliveries",
+        "1",
+        "--instances",
+        "1",
+        "--solver",
+        "microlp",
+        "--threads",
+        "2",
+        "--out",
+        dir.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(code(&out), 2, "{}", stderr(&out));
+    assert!(stderr(&out).contains("--threads 2"), "{}", stderr(&out));
+}

@@ -8,7 +8,7 @@ use pickmilp::plan::Plan;
 use pickmilp::scene::Scene;
 use pickmilp::solver::{SolveOptions, SolveStatus, SolverProfile, DEFAULT_MIP_REL_GAP};
 
-use crate::args::{check_printed, solver_of, ModelArgs, ProfileArg, SolverArg};
+use crate::args::{check_printed, check_threads, solver_of, ModelArgs, ProfileArg, SolverArg};
 use crate::io::{
     scene_or_default, write_output, Failure, EXIT_FAILURE, EXIT_INFEASIBLE, EXIT_NO_PLAN,
     EXIT_UNVERIFIED,
@@ -83,6 +83,7 @@ pub(crate) fn run(args: SolveArgs) -> Result<(), Failure> {
     SolveOptions::check_mip_gap(mip_gap)
         .map_err(|why| Failure::invalid(format!("--mip-gap {why}")))?;
     let solver = solver_of(solver)?;
+    check_threads(solver, threads).map_err(Failure::invalid)?;
     let profile = settings.into();
     if profile != SolverProfile::Default {
         let backend = solver.backend().map_err(Failure::invalid)?;

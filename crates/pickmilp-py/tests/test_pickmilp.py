@@ -145,6 +145,7 @@ def test_a_bad_scene_names_the_field_and_the_reason(one: dict) -> None:
         ({"time_limit": -1}, "time_limit"),
         ({"time_limit": float("nan")}, "time_limit"),
         ({"threads": 0}, "threads"),
+        ({"threads": 2, "solver": "microlp"}, "threads: microlp solves on one thread"),
     ],
 )
 def test_a_bad_argument_is_named(one: dict, kwargs: dict, named: str) -> None:

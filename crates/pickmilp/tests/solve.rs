@@ -303,6 +303,10 @@ impl pickmilp::solver::MilpSolver for NoPlanBackend<'_> {
     fn kind(&self) -> SolverKind {
         self.0.kind()
     }
+    fn capabilities(&self) -> pickmilp::solver::Capabilities {
+        pickmilp::solver::Capabilities::ALL
+    }
+
     fn version(&self) -> String {
         self.0.version()
     }

@@ -14,9 +14,9 @@ use std::rc::Rc;
 use js_sys::{Float64Array, Function, Int32Array, Object, Reflect};
 use pickmilp::milp::{ColumnKind, Milp};
 use pickmilp::solver::{
-    from_highs_status, highs_paper_settings, validate_options, MilpSolution, MilpSolver, Progress,
-    SolveOptions, SolveStats, SolveStatus, SolverError, SolverKind, SolverProfile,
-    HIGHS_PAPER_HEURISTIC_EFFORT, HIGHS_PAPER_OFF,
+    from_highs_status, highs_paper_settings, validate_options, Capabilities, MilpSolution,
+    MilpSolver, Progress, SolveOptions, SolveStats, SolveStatus, SolverError, SolverKind,
+    SolverProfile, HIGHS_PAPER_HEURISTIC_EFFORT, HIGHS_PAPER_OFF,
 };
 use wasm_bindgen::prelude::*;
 use web_time::Instant;
@@ -399,6 +399,15 @@ fn read_answer(
 impl MilpSolver for HighsJs {
     fn kind(&self) -> SolverKind {
         SolverKind::HighsWasm
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        Capabilities {
+            // HiGHS in WebAssembly runs on the worker's one thread and reports no presolved size.
+            threads: false,
+            presolved_size: false,
+            ..Capabilities::ALL
+        }
     }
 
     fn version(&self) -> String {

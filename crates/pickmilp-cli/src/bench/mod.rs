@@ -451,6 +451,9 @@ fn prepare(args: &BenchArgs) -> anyhow::Result<Prepared> {
     if let Err(why) = SolveOptions::check_time_limit(args.time_limit) {
         bail!("--time-limit {why}");
     }
+    if let Err(why) = crate::args::check_threads(solver, args.threads) {
+        bail!("{why}");
+    }
     let sweep = args.sweep_steps.as_deref().map(parse_sweep).transpose()?;
     let family = args.family.family();
     let spec = RunSpec {

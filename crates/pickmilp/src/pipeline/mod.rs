@@ -458,6 +458,10 @@ mod tests {
         fn kind(&self) -> SolverKind {
             SolverKind::Microlp
         }
+        fn capabilities(&self) -> crate::solver::Capabilities {
+            crate::solver::Capabilities::ALL
+        }
+
         fn version(&self) -> String {
             "liar".into()
         }

@@ -24,8 +24,8 @@ use std::time::Instant;
 use coin_cbc_sys as ffi;
 
 use super::{
-    validate_options, MilpSolution, MilpSolver, Progress, SolveOptions, SolveStats, SolveStatus,
-    SolverError, SolverKind, SolverProfile,
+    validate_options, Capabilities, MilpSolution, MilpSolver, Progress, SolveOptions, SolveStats,
+    SolveStatus, SolverError, SolverKind, SolverProfile,
 };
 use crate::milp::{ColumnKind, Milp};
 
@@ -333,6 +333,15 @@ impl Drop for StdoutSilenced {
 impl MilpSolver for CbcSolver {
     fn kind(&self) -> SolverKind {
         SolverKind::Cbc
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        Capabilities {
+            // CBC has no switch for restarts and reports no presolved size.
+            restarts: false,
+            presolved_size: false,
+            ..Capabilities::ALL
+        }
     }
 
     fn version(&self) -> String {

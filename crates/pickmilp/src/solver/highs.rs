@@ -12,9 +12,9 @@ use std::time::Instant;
 use highs_sys as ffi;
 
 use super::{
-    from_highs_status, highs_paper_settings, validate_options, MilpSolution, MilpSolver, Progress,
-    SolveOptions, SolveStats, SolveStatus, SolverError, SolverKind, SolverProfile,
-    HIGHS_PAPER_HEURISTIC_EFFORT, HIGHS_PAPER_OFF,
+    from_highs_status, highs_paper_settings, validate_options, Capabilities, MilpSolution,
+    MilpSolver, Progress, SolveOptions, SolveStats, SolveStatus, SolverError, SolverKind,
+    SolverProfile, HIGHS_PAPER_HEURISTIC_EFFORT, HIGHS_PAPER_OFF,
 };
 use crate::milp::{ColumnKind, Milp};
 
@@ -197,6 +197,10 @@ unsafe extern "C" fn callback(
 impl MilpSolver for HighsSolver {
     fn kind(&self) -> SolverKind {
         SolverKind::Highs
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        Capabilities::ALL
     }
 
     fn version(&self) -> String {

@@ -18,8 +18,8 @@ use microlp::{
 use web_time::Instant;
 
 use super::{
-    validate_options, MilpSolution, MilpSolver, Progress, SolveOptions, SolveStats, SolveStatus,
-    SolverError, SolverKind,
+    validate_options, Capabilities, MilpSolution, MilpSolver, Progress, SolveOptions, SolveStats,
+    SolveStatus, SolverError, SolverKind,
 };
 use crate::milp::{ColumnKind, Milp, Sense};
 
@@ -38,6 +38,22 @@ pub struct MicrolpSolver;
 impl MilpSolver for MicrolpSolver {
     fn kind(&self) -> SolverKind {
         SolverKind::Microlp
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        // One thread, no randomness, no cutoff, no heuristics to switch: branch and bound over a
+        // warm-started simplex, reporting between its slices of nodes.
+        Capabilities {
+            threads: false,
+            mip_start: true,
+            objective_cutoff: false,
+            random_seed: false,
+            sub_mip_heuristics: false,
+            restarts: false,
+            presolved_size: false,
+            paper_settings: false,
+            progress: true,
+        }
     }
 
     fn version(&self) -> String {

@@ -4,6 +4,7 @@
 //! solve concluded) separate from a [`SolverError`] (the backend itself failed), and stats
 //! in which a figure a backend cannot report is `None`, never a made-up 0.
 
+mod capabilities;
 #[cfg(feature = "cbc")]
 mod cbc;
 #[cfg(feature = "highs")]
@@ -17,6 +18,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::milp::Milp;
 
+pub use self::capabilities::Capabilities;
 #[cfg(feature = "cbc")]
 pub use self::cbc::CbcSolver;
 #[cfg(feature = "highs")]
@@ -439,6 +441,10 @@ pub trait MilpSolver {
     /// Version of the underlying solver, for reports.
     fn version(&self) -> String;
 
+    /// Which of [`SolveOptions`] this backend honours beyond the time limit, the gap,
+    /// cancelling and the node limit (which every backend must).
+    fn capabilities(&self) -> Capabilities;
+
     /// Solves `milp`, calling `progress` now and then with the bounds so far.
     fn solve(
         &self,
@@ -653,6 +659,10 @@ mod tests {
         fn kind(&self) -> SolverKind {
             SolverKind::Microlp
         }
+        fn capabilities(&self) -> Capabilities {
+            Capabilities::ALL
+        }
+
         fn version(&self) -> String {
             "misvaluing".into()
         }
