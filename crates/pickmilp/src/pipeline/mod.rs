@@ -4,6 +4,7 @@
 //! rows and by the verifier, and why there is no plan.
 
 pub mod decompose;
+#[cfg(any(test, feature = "harness"))]
 pub mod differential;
 pub mod lexicographic;
 pub mod relaxation;
