@@ -1,7 +1,8 @@
 // TypeScript declarations of PickMILP's JS API, `window.pickmilp` (see docs/js-api.md).
 // Shipped with the web build next to index.html.
 
-/** A scene, `pickmilp-scene/1` (see ARCHITECTURE.md, "Formats"). */
+/** A scene, `pickmilp-scene/1` (see ARCHITECTURE.md, "Formats"; its JSON Schema,
+ * `pickmilp-scene-1.schema.json`, ships beside this file and a test keeps the two in step). */
 export interface PickmilpScene {
   format: 'pickmilp-scene/1';
   name: string;
@@ -9,8 +10,9 @@ export interface PickmilpScene {
   workspace: { min: [number, number, number]; max: [number, number, number] };
   end_effectors: { name: string; size: [number, number, number]; start: [number, number, number]; max_speed: [number, number, number] }[];
   deliveries: { name: string; size: [number, number, number]; start: [number, number, number]; target: [number, number, number]; margin?: [number, number, number] }[];
-  obstacles: { name: string; center: [number, number, number]; size: [number, number, number] }[];
-  planning: { dt: number; steps: number; alpha?: number };
+  obstacles?: { name: string; center: [number, number, number]; size: [number, number, number] }[];
+  buffers?: { name: string; center: [number, number, number]; size: [number, number, number] }[];
+  planning: { dt: number; steps: number; alpha?: number; max_grasps?: number };
 }
 
 /** How a solve ended. */
@@ -23,13 +25,14 @@ export interface PickmilpStep {
   deliveries: [number, number, number][];
 }
 
-/** A plan, `pickmilp-plan/1`. Only plans with `verified: true` have steps. */
+/** A plan, `pickmilp-plan/1` (its JSON Schema: `pickmilp-plan-1.schema.json`). Only plans with
+ * `verified: true` have steps. */
 export interface PickmilpPlan {
   format: 'pickmilp-plan/1';
   status: PickmilpStatus;
   model: 'baseline' | 'hard' | 'hard-soft';
   printed_hard: boolean;
-  solver: 'highs' | 'microlp' | 'highs-wasm';
+  solver: 'highs' | 'microlp' | 'highs-wasm' | 'cbc';
   dt: number;
   objective: number | null;
   j_time: number | null;

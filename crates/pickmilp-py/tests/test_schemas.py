@@ -7,6 +7,7 @@ from __future__ import annotations
 import copy
 import json
 import pathlib
+import re
 
 import jsonschema
 import pytest
@@ -105,3 +106,61 @@ def test_geometry_is_the_validators_not_the_schemas(scene_validator) -> None:
     with pytest.raises(pickmilp.SceneError) as caught:
         pickmilp.validate(scene)
     assert caught.value.field.startswith("deliveries[0]")
+
+
+def _declared(interface: str) -> dict:
+    """The top-level fields of a TypeScript interface of `web/pickmilp.d.ts`: name → (optional,
+    the field names of its inline object type, if it has one)."""
+    text = (REPO / "web" / "pickmilp.d.ts").read_text()
+    body = text.split(f"export interface {interface} {{", 1)[1].split("\n}", 1)[0]
+    body = re.sub(r"/\*.*?\*/", "", body, flags=re.S)
+    # The members, split at the semicolons outside any brackets.
+    members, depth, current = [], 0, ""
+    for ch in body:
+        depth += ch in "{[(" and 1 or 0
+        depth -= ch in "}])" and 1 or 0
+        if ch == ";" and depth == 0:
+            members.append(" ".join(current.split()))
+            current = ""
+        else:
+            current += ch
+    fields = {}
+    for member in members:
+        match = re.match(r"^(\w+)(\??): (.*)$", member)
+        if not match:
+            continue
+        name, optional, kind = match.groups()
+        inner = None
+        if kind.startswith("{"):
+            object_type = kind[1 : kind.index("}")]
+            inner = {m.group(1): bool(m.group(2)) for m in re.finditer(r"(\w+)(\??):", object_type)}
+        fields[name] = (bool(optional), inner)
+    return fields
+
+
+def _properties(schema: dict, node: dict) -> dict:
+    """A schema node's properties: name → (optional, the properties of its object type)."""
+    while "$ref" in node or node.get("type") == "array":
+        if "$ref" in node:
+            node = schema["$defs"][node["$ref"].rsplit("/", 1)[1]]
+        else:
+            node = node["items"]
+    required = set(node.get("required", []))
+    return {
+        name: (name not in required, sub)
+        for name, sub in node.get("properties", {}).items()
+    }
+
+
+@pytest.mark.parametrize(("interface", "fmt"), [("PickmilpScene", "scene"), ("PickmilpPlan", "plan")])
+def test_the_typescript_declarations_are_the_schemas_fields(interface: str, fmt: str) -> None:
+    schema = pickmilp.schema(fmt)
+    declared = _declared(interface)
+    expected = _properties(schema, schema)
+    assert sorted(declared) == sorted(expected), f"{interface} against the {fmt} schema"
+    for name, (optional, inner) in declared.items():
+        schema_optional, sub = expected[name]
+        assert optional == schema_optional, f"{interface}.{name}: optional {optional}"
+        if inner is not None and fmt == "scene":
+            want = {k: o for k, (o, _) in _properties(schema, sub).items()}
+            assert inner == want, f"{interface}.{name}'s fields"

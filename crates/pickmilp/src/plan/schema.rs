@@ -12,9 +12,24 @@ use schemars::JsonSchema;
 use crate::plan::{Plan, PLAN_FORMAT};
 use crate::scene::{Scene, SCENE_FORMAT};
 
-/// The JSON Schema (draft 2020-12) of `T`, titled after its format, as pretty JSON text.
-fn schema_of<T: JsonSchema>(format: &str, id: &str) -> String {
-    let generator = SchemaSettings::draft2020_12().into_generator();
+/// Which side of a format a schema describes.
+#[derive(Clone, Copy)]
+enum Side {
+    /// What the parser accepts (a scene: the defaults it fills in are optional).
+    Read,
+    /// What the program writes (a plan: every field it always writes is required).
+    Written,
+}
+
+/// The JSON Schema (draft 2020-12) of `T` as `side` sees it, titled after its format, as
+/// pretty JSON text.
+fn schema_of<T: JsonSchema>(format: &str, id: &str, side: Side) -> String {
+    let settings = SchemaSettings::draft2020_12();
+    let settings = match side {
+        Side::Read => settings.for_deserialize(),
+        Side::Written => settings.for_serialize(),
+    };
+    let generator = settings.into_generator();
     let mut schema = generator.into_root_schema_for::<T>().to_value();
     schema["$id"] = id.into();
     schema["title"] = format.into();
@@ -29,14 +44,16 @@ pub const SCENE_SCHEMA_FILE: &str = "pickmilp-scene-1.schema.json";
 /// The file name the plan format's schema is published under.
 pub const PLAN_SCHEMA_FILE: &str = "pickmilp-plan-1.schema.json";
 
-/// The JSON Schema of [`SCENE_FORMAT`] files.
+/// The JSON Schema of [`SCENE_FORMAT`] files, as the parser reads them (what may be left out
+/// is optional).
 pub fn scene_schema() -> String {
-    schema_of::<Scene>(SCENE_FORMAT, SCENE_SCHEMA_FILE)
+    schema_of::<Scene>(SCENE_FORMAT, SCENE_SCHEMA_FILE, Side::Read)
 }
 
-/// The JSON Schema of [`PLAN_FORMAT`] files.
+/// The JSON Schema of [`PLAN_FORMAT`] files, as `pickmilp solve` writes them (every field it
+/// always writes is required, `null` where there is no value).
 pub fn plan_schema() -> String {
-    schema_of::<Plan>(PLAN_FORMAT, PLAN_SCHEMA_FILE)
+    schema_of::<Plan>(PLAN_FORMAT, PLAN_SCHEMA_FILE, Side::Written)
 }
 
 #[cfg(test)]
