@@ -2,13 +2,13 @@
 //! reachable sets through them, the lower bounds on when things can happen and the schedules
 //! they allow, how far a path must go round the obstacles, and whether any passage exists at all. Nothing here builds or reads a model.
 
-pub mod assignment;
+pub(crate) mod assignment;
 pub mod bounds;
-pub mod detour;
-pub mod lower;
-pub mod passage;
-pub mod reach;
+pub(crate) mod detour;
+pub(crate) mod lower;
+pub(crate) mod passage;
+pub(crate) mod reach;
 pub mod regions;
-pub mod regrasp;
+pub(crate) mod regrasp;
 pub mod schedule;
-pub mod steps;
+pub(crate) mod steps;

@@ -46,7 +46,9 @@ pub struct Blocked {
 }
 
 /// Whether a body made of `parts` can move from reference point `from` to `to` without
-/// entering an obstacle and without leaving the workspace. `Err` proves it cannot.
+/// entering an obstacle and without leaving the workspace. `Err` proves it cannot. The checks
+/// build the grid once per body and ask it many times; this one-off question is the tests'.
+#[cfg(test)]
 pub fn passage(scene: &Scene, parts: &[BodyPart], from: DVec3, to: DVec3) -> Result<(), Blocked> {
     passage_between(scene, parts, (from, from), (to, to))
 }

@@ -3,13 +3,13 @@
 //! (whole, one schedule at a time, or lexicographically), the answer checked against our own
 //! rows and by the verifier, and why there is no plan.
 
-pub mod decompose;
+pub(crate) mod decompose;
 #[cfg(any(test, feature = "harness"))]
 pub mod differential;
-pub mod lexicographic;
+pub(crate) mod lexicographic;
 pub mod relaxation;
 pub mod rolling;
-pub mod schedule_rows;
+pub(crate) mod schedule_rows;
 mod split;
 
 use crate::analysis::bounds::{self, StepBounds};

@@ -7,8 +7,8 @@
 
 pub mod fastest;
 pub mod lift;
-pub mod shared;
-pub mod transfers;
+pub(crate) mod shared;
+pub(crate) mod transfers;
 
 use crate::analysis::bounds::StepBounds;
 use crate::formulation::{self, Formulation, ModelOptions};

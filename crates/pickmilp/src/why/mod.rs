@@ -3,5 +3,5 @@
 //! proves infeasibility ([`diagnose`]).
 
 pub mod buffer_spot;
-pub mod diagnose;
+pub(crate) mod diagnose;
 pub mod explain;
