@@ -4,6 +4,9 @@
 //! (`&model=hard&solver=highs-wasm&fast=1…`), so that a class opens the scene solved the way
 //! its teacher solved it; what they mean is the solve layer's (`SolveSettings::link_params`).
 
+use base64::engine::general_purpose::URL_SAFE_NO_PAD;
+use base64::Engine as _;
+
 /// Where the native app's share links point: the address `cargo xtask serve` serves.
 pub const LOCAL_SERVE_URL: &str = "http://127.0.0.1:8080/";
 
@@ -13,48 +16,17 @@ pub const FRAGMENT_KEY: &str = "scene=";
 /// Longest fragment accepted (characters): a link cannot make the app allocate without bound.
 pub const MAX_FRAGMENT_CHARS: usize = 256 * 1024;
 
-const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_";
-
-/// Base64url without padding.
+/// Base64url without padding (RFC 4648 §5), the `base64` crate's engine.
 pub fn encode(bytes: &[u8]) -> String {
-    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
-    for chunk in bytes.chunks(3) {
-        let n = chunk
-            .iter()
-            .enumerate()
-            .fold(0u32, |acc, (i, b)| acc | u32::from(*b) << (16 - 8 * i));
-        for i in 0..=chunk.len() {
-            out.push(ALPHABET[(n >> (18 - 6 * i) & 63) as usize] as char);
-        }
-    }
-    out
+    URL_SAFE_NO_PAD.encode(bytes)
 }
 
 /// Decodes [`encode`]; `None` for anything that is not canonical base64url without padding:
-/// a character outside the alphabet, a length that no byte string has (one character past a
-/// multiple of four), or a last character whose unused bits are not zero (so that each byte
-/// string has exactly one text, as `encode` writes it).
+/// a character outside the alphabet or padding, a length that no byte string has (one
+/// character past a multiple of four), or a last character whose unused bits are not zero (so
+/// that each byte string has exactly one text, as `encode` writes it).
 pub fn decode(text: &str) -> Option<Vec<u8>> {
-    if text.len() % 4 == 1 {
-        return None;
-    }
-    let mut out = Vec::with_capacity(text.len() * 3 / 4);
-    let mut acc = 0u32;
-    let mut bits = 0;
-    for c in text.bytes() {
-        let v = ALPHABET.iter().position(|a| *a == c)? as u32;
-        acc = (acc << 6 | v) & 0xffff;
-        bits += 6;
-        if bits >= 8 {
-            bits -= 8;
-            out.push((acc >> bits & 0xff) as u8);
-        }
-    }
-    // The bits left over belong to no byte: `encode` writes them as zeros.
-    if acc & ((1 << bits) - 1) != 0 {
-        return None;
-    }
-    Some(out)
+    URL_SAFE_NO_PAD.decode(text).ok()
 }
 
 /// The fragment (without `#`) that carries `scene_json`, then each `(key, value)` of
