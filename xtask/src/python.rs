@@ -53,18 +53,7 @@ pub fn test() -> Result {
         .find(|p| p.extension().is_some_and(|x| x == "whl"))
         .ok_or_else(|| format!("maturin wrote no wheel into {WHEELS}"))?;
     let wheel = wheel.to_string_lossy().into_owned();
-    run(
-        &python,
-        &[
-            "-m",
-            "pip",
-            "install",
-            "--quiet",
-            "--force-reinstall",
-            "--no-deps",
-            &wheel,
-        ],
-    )?;
+    pip_install(&python, &["--force-reinstall", "--no-deps", &wheel])?;
     // The tests import the installed wheel: the source folder is not on their path.
     run(&python, &["-m", "pytest", "--quiet", TESTS])?;
     run(
@@ -98,17 +87,19 @@ fn setup() -> Result<String> {
         })?;
     }
     // pip compares the pins with what is installed and downloads only what changed.
-    run(
-        &python,
-        &[
-            "-m",
-            "pip",
-            "install",
-            "--quiet",
-            "--disable-pip-version-check",
-            "--requirement",
-            REQUIREMENTS,
-        ],
-    )?;
+    pip_install(&python, &["--requirement", REQUIREMENTS])?;
     Ok(python)
+}
+
+/// `pip install ARGS` with the environment's interpreter, quietly.
+fn pip_install(python: &str, args: &[&str]) -> Result {
+    let mut all = vec![
+        "-m",
+        "pip",
+        "install",
+        "--quiet",
+        "--disable-pip-version-check",
+    ];
+    all.extend(args);
+    run(python, &all)
 }

@@ -206,9 +206,9 @@ mod tests {
         assert_eq!(built, bundled);
     }
 
-    #[test]
-    fn the_default_horizon_grows_with_the_deliveries() {
-        let built = Scene::builder("two")
+    /// A unit workspace with one gripper above it and box A to carry along x.
+    fn one_box(name: &str) -> SceneBuilder {
+        Scene::builder(name)
             .gripper(
                 "g",
                 DVec3::splat(0.04),
@@ -221,6 +221,11 @@ mod tests {
                 DVec3::new(0.2, 0.2, 0.025),
                 DVec3::new(0.8, 0.2, 0.025),
             )
+    }
+
+    #[test]
+    fn the_default_horizon_grows_with_the_deliveries() {
+        let built = one_box("two")
             .delivery(
                 "B",
                 DVec3::splat(0.05),
@@ -234,19 +239,7 @@ mod tests {
 
     #[test]
     fn a_built_scene_is_validated() {
-        let err = Scene::builder("overlap")
-            .gripper(
-                "g",
-                DVec3::splat(0.04),
-                DVec3::new(0.5, 0.5, 0.8),
-                DVec3::splat(0.2),
-            )
-            .delivery(
-                "A",
-                DVec3::splat(0.05),
-                DVec3::new(0.2, 0.2, 0.025),
-                DVec3::new(0.8, 0.2, 0.025),
-            )
+        let err = one_box("overlap")
             .obstacle("wall", DVec3::new(0.2, 0.2, 0.05), DVec3::splat(0.1))
             .build()
             .expect_err("the obstacle covers the delivery's start");
