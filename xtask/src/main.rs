@@ -99,7 +99,7 @@ fn main() -> ExitCode {
             .and_then(|()| bundle::build(false, web::E2E_DIST))
             .and_then(|()| web::e2e(web::E2E_DIST, &args[1..])),
         _ => {
-            eprintln!("usage: cargo xtask <serve|dist|solve|test|e2e|differential|layering|fuzz|setup>\n  serve         build the web app and serve it on http://127.0.0.1:8080\n  dist          write the release web build to dist/\n  solve [ARGS]  install what is missing, then `pickmilp solve ARGS` (release build)\n  test          every check CI runs (fmt, clippy native and wasm32, layering, tests, browser test)\n  python        build the Python package's wheel, install it in target/python/venv, run its tests
+            eprintln!("usage: cargo xtask <serve|dist|solve|test|python|e2e|differential|layering|fuzz|setup>\n  serve         build the web app and serve it on http://127.0.0.1:8080\n  dist          write the release web build to dist/\n  solve [ARGS]  install what is missing, then `pickmilp solve ARGS` (release build)\n  test          every check CI runs (fmt, clippy native and wasm32, layering, tests, the packaged core, the Python package, browser test)\n  python        build the Python package's wheel, install it in target/python/venv, run its tests
   e2e [FILES]   the browser test alone (FILES: extra scenes to load through the JS API)\n  differential [CASES [SEED [FAMILY]]]\n                the default mode against the model as built on CASES generated scenes\n                (default 1000, seed 1, family mixed; grasp, handover or all; release build);\n                results and disagreements in target/differential/\n  fuzz [SECS]   run each fuzz target for SECS seconds (default 60; nightly + cargo-fuzz)\n  layering      the core knows no UI crate, and each crate's modules keep their layers
   setup         install what a fresh machine lacks");
             Err("unknown command".into())
@@ -414,7 +414,8 @@ fn test() -> Result {
     ])?;
     check_layering()?;
     // The fuzz targets (their own workspace: cargo-fuzz builds them with nightly's
-    // sanitizers) compile on stable, so that `cargo xtask fuzz` never meets a stale target.
+    // sanitizers) compile on stable, so that `cargo xtask fuzz` never meets a stale target;
+    // without linking libFuzzer, whose C++ a check does not need.
     run(
         "cargo",
         &[
@@ -422,6 +423,7 @@ fn test() -> Result {
             "--manifest-path",
             "fuzz/Cargo.toml",
             "--bins",
+            "--no-default-features",
             "--target-dir",
             "target/fuzz",
         ],
