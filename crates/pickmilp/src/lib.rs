@@ -2,8 +2,8 @@
 //! Kogo, Takaya and Oyama, "Fast MILP-based Task and Motion Planning for Pick-and-Place with
 //! Hard/Soft Constraints of Collision-Free Route".
 //!
-//! The modules are the stages, in the order data flows through them; each uses only the ones
-//! above it (checked by `cargo xtask layering`):
+//! The modules are the stages, in dependency order: each uses only the ones before it (checked
+//! by `cargo xtask layering`), which is mostly the order data flows through them:
 //! [`geometry`] → [`scene`] (validated) → [`milp`] (solver-neutral) → [`solver`] (backends) →
 //! [`plan`] (the plan as data) → [`verify`] (an independent geometric check; never the MILP) →
 //! [`analysis`] (regions, reachable sets, bounds, schedules) → [`formulation`] (the models'
