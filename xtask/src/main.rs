@@ -117,9 +117,16 @@ fn main() -> ExitCode {
 pub(crate) type Result<T = ()> = std::result::Result<T, String>;
 
 pub(crate) fn run(program: &str, args: &[&str]) -> Result {
-    eprintln!("+ {program} {}", args.join(" "));
+    run_with_env(program, args, &[])
+}
+
+/// [`run`] with environment variables `env` set for the command.
+fn run_with_env(program: &str, args: &[&str], env: &[(&str, &str)]) -> Result {
+    let shown: Vec<String> = env.iter().map(|(k, v)| format!("{k}={v:?} ")).collect();
+    eprintln!("+ {}{program} {}", shown.concat(), args.join(" "));
     let status = Command::new(program)
         .args(args)
+        .envs(env.iter().copied())
         .status()
         .map_err(|e| format!("cannot run {program}: {e}"))?;
     if status.success() {
@@ -413,6 +420,12 @@ fn test() -> Result {
         "wasm32-unknown-unknown",
     ])?;
     check_layering()?;
+    // The core's documentation as docs.rs would build it: no broken or private link.
+    run_with_env(
+        "cargo",
+        &["doc", "-p", "pickmilp", "--no-deps"],
+        &[("RUSTDOCFLAGS", "-D warnings")],
+    )?;
     // The fuzz targets (their own workspace: cargo-fuzz builds them with nightly's
     // sanitizers) compile on stable, so that `cargo xtask fuzz` never meets a stale target;
     // without linking libFuzzer, whose C++ a check does not need.

@@ -18,7 +18,7 @@ pub const PROOF_SLACK_M: f64 = 1e-5;
 
 /// An axis-aligned box by its two corners (metres), possibly flat or a point: the one box type,
 /// for scene objects (built from centre and size) and for the reachable sets of
-/// [`crate::analysis::reach`] (intersected, dilated, merged).
+/// `crate::analysis::reach` (intersected, dilated, merged).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Aabb {
     /// Smallest corner.

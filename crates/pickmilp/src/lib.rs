@@ -5,7 +5,7 @@
 //! The modules are the stages, in dependency order: each uses only the ones before it (checked
 //! by `cargo xtask layering`), which is mostly the order data flows through them:
 //! [`geometry`] → [`scene`] (validated) → [`milp`] (solver-neutral) → [`solver`] (backends) →
-//! [`plan`] (the plan as data) → [`verify`] (an independent geometric check; never the MILP) →
+//! [`plan`] (the plan as data) → [`verify`](mod@verify) (an independent geometric check; never the MILP) →
 //! [`analysis`] (regions, reachable sets, bounds, schedules) → [`formulation`] (the models'
 //! equations) → [`start`] (constructive plans) → [`why`] (why there is no plan) →
 //! [`pipeline`] (the one place that runs them in order).

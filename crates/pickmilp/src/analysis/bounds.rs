@@ -2,7 +2,7 @@
 //!
 //! A gripper moves at most `v̄ Δt` per step along each axis, so going from `a` to `b` takes at
 //! least `max_axis ceil(|b − a| / (v̄ Δt))` steps (a Chebyshev step count); going around the
-//! obstacles takes at least the steps of [`crate::analysis::reach`]'s chains through their regions (a
+//! obstacles takes at least the steps of `crate::analysis::reach`'s chains through their regions (a
 //! wall to lift over adds the climb and the descent). From that: the earliest step a gripper
 //! can pick a delivery, the earliest step a delivery can rest on its target, and (one gripper)
 //! the earliest completion over every order of the deliveries. The bounds never exclude a
@@ -80,7 +80,7 @@ fn carry_steps(scene: &Scene, held: &[usize], i: usize, j: usize) -> usize {
 /// The bounds of `scene` (valid scene). `held_chains`: whether the model keeps a held
 /// delivery's consecutive positions in a common region of every obstacle pair at every held
 /// step (every model but the printed Hard ones, whose links hold at carry steps only; see
-/// [`super::reach::held_steps_lower_bound`]); without it, a carry is bounded by distance alone.
+/// `super::reach::held_steps_lower_bound`); without it, a carry is bounded by distance alone.
 pub fn step_bounds(scene: &Scene, held_chains: bool) -> StepBounds {
     let dt = scene.planning.dt;
     // Only deliveries that every plan must move count (`Delivery::must_move`).

@@ -230,7 +230,7 @@ impl StepBounds {
     /// less the bounds after it, and a plan completes no earlier than its last place. At its
     /// pick and place steps a gripper is exactly over the delivery's start and target (Eqs.
     /// 11–12), at t = 0 at its start. Between two such waypoints it travels along each axis at
-    /// least the distance of one of the leg's alternatives ([`super::detour`]): its own box
+    /// least the distance of one of the leg's alternatives (`super::detour`): its own box
     /// around the obstacles (its path rows (22) hold in every model), and while it carries,
     /// also the delivery's (with `held_chains`: the delivery's positions at its held steps
     /// share regions), less the grasp margin at both ends (Eqs. 10–12: the gripper is the
@@ -428,7 +428,7 @@ fn closed_windows(
 const MAX_REGRASP_SEQUENCES: usize = 20_000;
 
 /// With buffer zones and one gripper, its grasp windows (`[0][delivery]`) in plans that
-/// complete by `horizon`: over every sequence of grasps of [`super::regrasp`] whose legs, at
+/// complete by `horizon`: over every sequence of grasps of `super::regrasp` whose legs, at
 /// their bounds, end by the horizon, each grasp's pick, hold and release steps between the
 /// earliest schedule (from the start) and the latest (back from the horizon). Exact for the
 /// reasons of the regrasp bound. `None` where that does not apply, or the sequences are too
@@ -537,7 +537,7 @@ pub fn best_assignments(bounds: &StepBounds, limit: usize) -> Vec<(usize, Vec<Ve
 }
 
 /// Up to `limit` orders of `deliveries` for one gripper, the least sequence end (by `legs`)
-/// first: every order when there are at most [`MAX_WINDOW_ORDER_DELIVERIES`], else the best
+/// first: every order when there are at most `MAX_WINDOW_ORDER_DELIVERIES`, else the best
 /// one of the subset bound and the given order. For constructive plans, which try them.
 pub fn ranked_orders(legs: &Legs, deliveries: &[usize], limit: usize) -> Vec<Vec<usize>> {
     if deliveries.len() <= MAX_WINDOW_ORDER_DELIVERIES {

@@ -78,7 +78,7 @@ impl ModelOptions {
     /// Whether a held delivery's regions are tied to its gripper's at every held step (pick,
     /// carry and place), or have their own path rows: every model but the printed Hard ones,
     /// whose links (31)–(32) hold at carry steps only. The bounds around the obstacles for a
-    /// carried delivery ([`crate::analysis::reach::held_steps_lower_bound`]) hold only then.
+    /// carried delivery (`crate::analysis::reach::held_steps_lower_bound`) hold only then.
     pub fn ties_held_deliveries(&self) -> bool {
         !self.is_printed_hard()
     }

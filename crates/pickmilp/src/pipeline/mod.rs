@@ -46,7 +46,7 @@ pub struct SolveRequest {
     /// completion step becomes the horizon and the plan the MIP start. Exact: the optimum is
     /// the one of the full horizon.
     pub constructive_start: bool,
-    /// Solve in two phases ([`lexicographic`]): the earliest completion step first, then the
+    /// Solve in two phases (`lexicographic`): the earliest completion step first, then the
     /// distance with the horizon fixed there. Exact.
     pub lexicographic: bool,
     /// Run the cheap checks of [`explain`] before the solve: when one proves the scene
@@ -54,7 +54,7 @@ pub struct SolveRequest {
     /// the differential harness's reference side); never for the printed Hard models (the
     /// checks are proofs about the corrected ones).
     pub checks_before: bool,
-    /// Say why there is no plan after a solver's proof of infeasibility ([`diagnose`]: the
+    /// Say why there is no plan after a solver's proof of infeasibility (`diagnose`: the
     /// model relaxed, group by group). Not a claim of its own: only words for one.
     pub diagnose: bool,
     /// A plan of the scene to start from (its states t = 0..=N), tried with the constructive

@@ -139,7 +139,7 @@ pub struct Plan {
     pub completion_step: Option<usize>,
     /// What the solve measured.
     pub stats: SolveStats,
-    /// Whether [`crate::verify`] accepted the plan.
+    /// Whether [`crate::verify()`] accepted the plan.
     pub verified: bool,
     /// What the verifier rejected, when it did.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]

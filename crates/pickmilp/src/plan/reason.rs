@@ -37,14 +37,14 @@ pub enum ReasonKind {
     /// A grasp position no gripper can take.
     Unreachable,
     /// No collision-free motion at all joins two places: a gap too narrow (or too low) for
-    /// the gripper, alone or with its load (see [`crate::analysis::passage`]).
+    /// the gripper, alone or with its load (see `crate::analysis::passage`).
     NoPassage {
         /// The delivery that cannot be carried, or `None` when the gripper cannot even get
         /// to it.
         delivery: Option<usize>,
     },
     /// The solver proved the model infeasible; these groups' rows rule every plan out
-    /// (empty: no single family does, see [`crate::why::diagnose`]).
+    /// (empty: no single family does, see `crate::why::diagnose`).
     SolverProved {
         /// Equation labels of the relaxed family that made the model feasible.
         groups: Vec<String>,

@@ -26,7 +26,7 @@ pub enum SceneErrorKind {
     /// A size, speed or time step that must be positive is not.
     NonPositive,
     /// A gripper so slow, or a time step so short, that crossing the workspace takes more than
-    /// [`MAX_CROSSING_STEPS`] steps.
+    /// `MAX_CROSSING_STEPS` steps.
     TooSlow,
     /// A margin or weight that must not be negative is.
     Negative,

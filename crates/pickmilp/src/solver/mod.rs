@@ -342,7 +342,7 @@ pub struct SolveStats {
     /// Final relative MIP gap.
     pub mip_gap: Option<f64>,
     /// A proven lower bound on the objective of every plan, where the pipeline has one of its
-    /// own (the large-table planner's, [`crate::analysis::lower`]); `mip_gap` is then the plan's
+    /// own (the large-table planner's, `crate::analysis::lower`); `mip_gap` is then the plan's
     /// distance from it, relative to the plan's objective.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub objective_bound: Option<f64>,

@@ -1,6 +1,6 @@
 //! The fastest plan in the model's own regions: a gripper takes its deliveries one by one, and
 //! each leg (to a pick, or carrying to a place) takes the fewest steps the model allows,
-//! searched with the reachable sets of [`crate::analysis::reach`] over the formulation's own
+//! searched with the reachable sets of `crate::analysis::reach` over the formulation's own
 //! collision pairs (so the plan is one the model can represent; it is still checked row by row
 //! and by the verifier before it is used).
 //!

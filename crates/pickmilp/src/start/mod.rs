@@ -2,7 +2,7 @@
 //! and to cut the horizon to its completion step (where that is exact).
 //!
 //! Three builders, tried earliest-completing first: with several grippers the shared work of
-//! [`shared`], the fastest legs of the first gripper in the model's own regions ([`fastest`]),
+//! `shared`, the fastest legs of the first gripper in the model's own regions ([`fastest`]),
 //! and the lift-travel-descend plan ([`lift`]), which covers scenes the others cannot.
 
 pub mod fastest;

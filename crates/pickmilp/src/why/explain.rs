@@ -9,7 +9,7 @@
 //!   at its target, with the gripper at b^off (Eqs. 11–12, 14–17, zones included), inside the
 //!   workspace (its column bounds) and outside every obstacle (its own region rows, every
 //!   model). Tolerance: the proof slack, towards "reachable".
-//! - **Passages** ([`crate::analysis::passage`], free space over-approximated on a grid, never
+//! - **Passages** (`crate::analysis::passage`, free space over-approximated on a grid, never
 //!   the body): the delivery on its own must get from start to target (its pairs with the
 //!   obstacles hold at every step, and at every held step it moves along segments in one region
 //!   per pair: Eqs. 20/24 in the Baseline, the held links of 31 in Hard); with its gripper

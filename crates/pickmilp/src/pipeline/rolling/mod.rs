@@ -2,18 +2,18 @@
 //! ([`crate::formulation::MAX_MILP_COLUMNS`]) are planned window by window, never refused.
 //!
 //! 1. **A first plan at once**, in time polynomial in the deliveries: a tour through them by
-//!    their leg bounds ([`order`]), cut into windows of one delivery per gripper; each window's
-//!    scene ([`window::window_scene`]: the others at rest as obstacles) gets the constructive
+//!    their leg bounds (`order`), cut into windows of one delivery per gripper; each window's
+//!    scene (`window::window_scene`: the others at rest as obstacles) gets the constructive
 //!    start of [`crate::start`] (the paper's MILP only where that has none), and the windows'
 //!    plans are joined end to end. The joined plan is verified before anyone sees it.
 //! 2. **Better plans while the user watches** (a large-neighbourhood search with the paper's
 //!    MILP as the repair): a window of a few consecutive deliveries of the plan is freed, the
 //!    rest kept as it is; the window's scene is solved by the fast exact mode within a few
 //!    seconds, over a horizon as long as the window takes now (so its old steps are a plan of
-//!    it); its plan is spliced in ([`window::splice`]), and the whole plan is kept when it
+//!    it); its plan is spliced in (`window::splice`), and the whole plan is kept when it
 //!    passes the verifier with a smaller objective. Windows sweep the plan, and grow when a
 //!    sweep finds nothing.
-//! 3. **An honest bound** ([`crate::analysis::lower`]): the plan's status says how far from the
+//! 3. **An honest bound** (`crate::analysis::lower`): the plan's status says how far from the
 //!    best it can be; `optimal` only when the plan meets the bound.
 //!
 //! Every plan handed out (to `incumbent`) has passed the verifier; each is better than the one
@@ -74,7 +74,7 @@ pub fn needed(scene: &Scene, horizon: Option<usize>) -> bool {
 }
 
 /// The largest whole model (estimated columns over the plan's completion) that the planner
-/// solves once its first plan cuts the horizon ([`Planner::whole_model`]): three grippers with
+/// solves once its first plan cuts the horizon (`Planner::whole_model`): three grippers with
 /// six deliveries over their 20 steps are about 40 000 columns (one of three such tables
 /// gained 20.0 % → 15.9 % from the bound within 30 s, `docs/speed.md`). One gripper with eight
 /// deliveries over its 60 steps is about 85 000, half the 168 000-column model whose presolve
