@@ -79,14 +79,9 @@ pub(crate) fn solver_of(arg: Option<SolverArg>) -> Result<SolverKind, Failure> {
 /// Refuses `--threads N` (N > 1) for a backend that solves on one thread (its capabilities say
 /// so), rather than running it on one thread while the report says N; `Err` says why.
 pub(crate) fn check_threads(kind: SolverKind, threads: usize) -> Result<(), String> {
-    let honoured = kind.backend().is_ok_and(|b| b.capabilities().threads);
-    if threads > 1 && !honoured {
-        return Err(format!(
-            "--threads {threads}: {} solves on one thread; leave --threads out or use --solver highs",
-            kind.name()
-        ));
-    }
-    Ok(())
+    kind.check_threads(threads).map_err(|why| {
+        format!("--threads {threads}: {why}; leave --threads out or use --solver highs")
+    })
 }
 
 /// How `solve` builds and solves the model.

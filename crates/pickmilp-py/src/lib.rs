@@ -124,16 +124,11 @@ impl SolveArgs {
             SolveRequest::plain(model)
         };
         request.solver = solver_of(&self.solver)?;
-        let one_thread = request
-            .solver
-            .backend()
-            .is_ok_and(|b| !b.capabilities().threads);
-        if self.threads > 1 && one_thread {
-            return Err(PyValueError::new_err(format!(
-                "threads: {} solves on one thread; leave threads at 1 or use solver=\"highs\"",
-                self.solver
-            )));
-        }
+        request.solver.check_threads(self.threads).map_err(|why| {
+            PyValueError::new_err(format!(
+                "threads: {why}; leave threads at 1 or use solver=\"highs\""
+            ))
+        })?;
         request.options.time_limit_secs = self.time_limit;
         request.options.threads = self.threads;
         Ok(request)

@@ -6,7 +6,7 @@
 //! The time limit, the MIP gap, cancelling and the node limit are every backend's: they are
 //! what makes a solve end, and [`super::MilpSolver::solve`] must honour them.
 
-use super::{SolveOptions, SolverProfile};
+use super::{SolveOptions, SolverKind, SolverProfile};
 
 /// The options a backend honours besides the time limit, the gap, cancelling and the node
 /// limit.
@@ -78,6 +78,19 @@ impl Capabilities {
         .into_iter()
         .filter_map(|(unhonoured, name)| unhonoured.then_some(name))
         .collect()
+    }
+}
+
+impl SolverKind {
+    /// Whether this backend can use `threads` threads: `Err` says why not (a one-thread
+    /// backend asked for more), for a front end to prefix with its own name of the option, so
+    /// that no report says N threads of a solve that ran on one.
+    pub fn check_threads(self, threads: usize) -> Result<(), String> {
+        let honoured = self.backend().is_ok_and(|b| b.capabilities().threads);
+        if threads > 1 && !honoured {
+            return Err(format!("{} solves on one thread", self.name()));
+        }
+        Ok(())
     }
 }
 
