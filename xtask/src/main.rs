@@ -7,6 +7,7 @@
 //! wasm32), the layering check and the tests.
 
 use std::process::{Command, ExitCode};
+use std::time::Instant;
 
 mod bundle;
 mod layering;
@@ -81,7 +82,15 @@ const TEST_PACKAGES: &[Package] = &[
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
-        Some("test") => test(),
+        Some("test") => {
+            let started = Instant::now();
+            let result = test();
+            eprintln!(
+                "xtask test: {:.1} min in all",
+                started.elapsed().as_secs_f64() / 60.0
+            );
+            result
+        }
         Some("setup") => setup(&[BUILD_PACKAGES, CLI_PACKAGES, WEB_PACKAGES, TEST_PACKAGES]),
         Some("solve") => solve(&args[1..]),
         Some("serve") => setup(&[BUILD_PACKAGES, WEB_PACKAGES])
@@ -124,11 +133,18 @@ pub(crate) fn run(program: &str, args: &[&str]) -> Result {
 fn run_with_env(program: &str, args: &[&str], env: &[(&str, &str)]) -> Result {
     let shown: Vec<String> = env.iter().map(|(k, v)| format!("{k}={v:?} ")).collect();
     eprintln!("+ {}{program} {}", shown.concat(), args.join(" "));
+    let started = Instant::now();
     let status = Command::new(program)
         .args(args)
         .envs(env.iter().copied())
         .status()
         .map_err(|e| format!("cannot run {program}: {e}"))?;
+    // Where a clean run's minutes go: each step's wall time, in CI's log beside the step.
+    eprintln!(
+        "+ took {:.0} s: {program} {}",
+        started.elapsed().as_secs_f64(),
+        args.first().copied().unwrap_or_default()
+    );
     if status.success() {
         Ok(())
     } else {
