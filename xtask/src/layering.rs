@@ -62,6 +62,17 @@ const SPECS: &[Spec] = &[
         exempt: &[],
     },
     Spec {
+        src: "crates/pickmilp-harness/src",
+        layers: &[
+            &["adversarial"],
+            &["families"],
+            &["rearrangement"],
+            &["differential"],
+        ],
+        only: &[],
+        exempt: &[],
+    },
+    Spec {
         src: "crates/pickmilp-cli/src",
         layers: &[
             &["io"],
@@ -208,7 +219,7 @@ fn judge(spec: &Spec, from: &str, path: &[String]) -> Result<(), String> {
 }
 
 /// Every `.rs` file under `dir`, sorted.
-fn collect_rs(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
+pub(crate) fn collect_rs(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
     let mut entries: Vec<_> = std::fs::read_dir(dir)?.collect::<Result<_, _>>()?;
     entries.sort_by_key(std::fs::DirEntry::path);
     for entry in entries {

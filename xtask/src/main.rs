@@ -11,6 +11,7 @@ use std::time::Instant;
 
 mod bundle;
 mod layering;
+mod params;
 mod python;
 mod serve;
 mod web;
@@ -109,7 +110,7 @@ fn main() -> ExitCode {
             .and_then(|()| web::e2e(web::E2E_DIST, &args[1..])),
         _ => {
             eprintln!("usage: cargo xtask <serve|dist|solve|test|python|e2e|differential|layering|fuzz|setup>\n  serve         build the web app and serve it on http://127.0.0.1:8080\n  dist          write the release web build to dist/\n  solve [ARGS]  install what is missing, then `pickmilp solve ARGS` (release build)\n  test          every check CI runs (fmt, clippy native and wasm32, layering, tests, the packaged core, the Python package, browser test)\n  python        build the Python package's wheel, install it in target/python/venv, run its tests
-  e2e [FILES]   the browser test alone (FILES: extra scenes to load through the JS API)\n  differential [CASES [SEED [FAMILY]]]\n                the default mode against the model as built on CASES generated scenes\n                (default 1000, seed 1, family mixed; grasp, handover or all; release build);\n                results and disagreements in target/differential/\n  fuzz [SECS]   run each fuzz target for SECS seconds (default 60; nightly + cargo-fuzz)\n  layering      the core knows no UI crate, and each crate's modules keep their layers
+  e2e [FILES]   the browser test alone (FILES: extra scenes to load through the JS API)\n  differential [CASES [SEED [FAMILY]]]\n                the default mode against the model as built on CASES generated scenes\n                (default 1000, seed 1, family mixed; grasp, handover or all; release build);\n                results and disagreements in target/differential/\n  fuzz [SECS]   run each fuzz target for SECS seconds (default 60; nightly + cargo-fuzz)\n  layering      the core knows no UI crate, each crate's modules keep their layers, no\n                tuple parameter bundles values of different types
   setup         install what a fresh machine lacks");
             Err("unknown command".into())
         }
@@ -231,13 +232,15 @@ fn setup(groups: &[&[Package]]) -> Result {
 }
 
 /// The core crate's dependency tree holds no UI crate, and every crate's modules keep their
-/// layers (see `layering.rs`).
+/// layers (see `layering.rs`), and no tuple parameter bundles values of different types
+/// (`params.rs`).
 fn check_layering() -> Result {
     check_no_ui_in_core()?;
     let workspace = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .parent()
         .ok_or("xtask: no workspace folder above xtask/")?;
-    layering::check(workspace)
+    layering::check(workspace)?;
+    params::check(workspace)
 }
 
 /// The core crate's dependency tree must hold no UI crate.
@@ -436,12 +439,6 @@ fn test() -> Result {
         "wasm32-unknown-unknown",
     ])?;
     check_layering()?;
-    // The core's documentation as docs.rs would build it: no broken or private link.
-    run_with_env(
-        "cargo",
-        &["doc", "-p", "pickmilp", "--no-deps"],
-        &[("RUSTDOCFLAGS", "-D warnings")],
-    )?;
     // The fuzz targets (their own workspace: cargo-fuzz builds them with nightly's
     // sanitizers) compile on stable, so that `cargo xtask fuzz` never meets a stale target;
     // without linking libFuzzer, whose C++ a check does not need.
@@ -464,6 +461,24 @@ fn test() -> Result {
     run(
         "cargo",
         &["test", "-p", "pickmilp", "--no-default-features"],
+    )?;
+    // The core's documentation as docs.rs builds it (`[package.metadata.docs.rs]`: without
+    // HiGHS, whose C++ docs.rs would compile from source): no broken or private link. After
+    // the microlp-only tests, whose dependencies it shares; with HiGHS, `-p pickmilp` resolves
+    // the build dependencies apart from the workspace's and compiled HiGHS once more (179 s of
+    // a clean run here).
+    run_with_env(
+        "cargo",
+        &[
+            "doc",
+            "-p",
+            "pickmilp",
+            "--no-deps",
+            "--no-default-features",
+            "--features",
+            "schema",
+        ],
+        &[("RUSTDOCFLAGS", "-D warnings")],
     )?;
     // The core as crates.io would get it: packaged from its own folder and built from the
     // package (without HiGHS, whose cmake build the tests above have already checked).

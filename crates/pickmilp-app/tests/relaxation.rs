@@ -22,7 +22,7 @@ fn harness() -> Harness<'static, pickmilp_app::PickApp> {
 /// Steps the app until its relaxation has been solved, failing after `secs` seconds.
 fn wait_for_relaxation(h: &mut Harness<'_, pickmilp_app::PickApp>, secs: u64) {
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(secs);
-    while h.state().rt.relaxing.is_some() {
+    while h.state().rt.relaxation.running.is_some() {
         assert!(std::time::Instant::now() < deadline, "the relaxation ends");
         std::thread::sleep(std::time::Duration::from_millis(20));
         h.step();

@@ -1,16 +1,16 @@
 //! `pickmilp differential`: the default mode against the model as built, on generated
-//! adversarial scenes ([`pickmilp::pipeline::differential`]). Writes one CSV row per case and, for every
+//! adversarial scenes ([`pickmilp_harness::differential`]). Writes one CSV row per case and, for every
 //! disagreement, the shrunk scene with its story in its `description`; resumable.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context};
-use pickmilp::pipeline::differential::{
+use pickmilp::solver::SolveOptions;
+use pickmilp_harness::differential::{
     compare, family_case, shrink, Case, HarnessOptions, Report, Verdict, SHRINK_BUDGET,
 };
-use pickmilp::scene::families::Family;
-use pickmilp::solver::SolveOptions;
+use pickmilp_harness::families::Family;
 
 /// Arguments of `pickmilp differential`.
 #[derive(clap::Args)]
@@ -251,7 +251,7 @@ fn case_keys(args: &DifferentialArgs) -> Vec<(String, String)> {
 fn load_case(
     args: &DifferentialArgs,
     key: &str,
-) -> anyhow::Result<Option<pickmilp::pipeline::differential::Case>> {
+) -> anyhow::Result<Option<pickmilp_harness::differential::Case>> {
     if args.replay.is_empty() {
         let parts: Vec<&str> = key.split('/').collect();
         let (family, index) = match parts.as_slice() {
@@ -266,7 +266,7 @@ fn load_case(
     }
     let text = std::fs::read_to_string(key).with_context(|| format!("cannot read {key}"))?;
     let scene = pickmilp::Scene::from_json(&text).with_context(|| key.to_string())?;
-    Ok(Some(pickmilp::pipeline::differential::Case {
+    Ok(Some(pickmilp_harness::differential::Case {
         scene,
         model: args.model.into(),
         lexicographic: args.lexicographic,
@@ -292,7 +292,7 @@ fn done_cases(path: &Path) -> anyhow::Result<Vec<String>> {
 /// how to replay it.
 fn keep(
     path: &Path,
-    case: &pickmilp::pipeline::differential::Case,
+    case: &pickmilp_harness::differential::Case,
     key: &str,
     why: &str,
     options: &HarnessOptions,

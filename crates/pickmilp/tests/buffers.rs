@@ -39,7 +39,7 @@ fn same_optimum_as_built(scene: &Scene, fast: &Plan) {
         plain.objective.expect("plain"),
     );
     assert!((f - p).abs() <= 1e-4 * p.abs(), "fast {f} vs plain {p}");
-    let broken = pickmilp::pipeline::differential::bound_violations(scene, &plain, true);
+    let broken = pickmilp::analysis::proofs::bound_violations(scene, &plain, true);
     assert!(broken.is_empty(), "{broken:?}");
 }
 
@@ -99,16 +99,7 @@ fn without_a_zone_the_swap_is_infeasible_and_told_where_one_would_fit() {
     let message = cycle_message(&plan);
     assert!(message.contains("add a buffer zone"), "{message}");
     assert!(message.contains("would hold"), "{message}");
-    // The suggested zone is a valid one, and with it the swap plans.
-    let hint = pickmilp::why::buffer_spot::free_spot(&scene, 0, scene.deliveries[0].start)
-        .expect("the table has room");
-    scene.buffers.push(pickmilp::scene::Buffer {
-        name: "suggested".into(),
-        center: hint.0,
-        size: hint.1,
-    });
-    scene.validate().expect("the suggested zone is valid");
-    assert!(scene.may_regrasp(0) && scene.may_regrasp(1));
+    // The suggested zone itself is checked where it is made (`why::buffer_spot`'s tests).
 }
 
 #[test]

@@ -382,74 +382,6 @@ fn tightened_models_keep_the_optimum() {
 }
 
 #[test]
-fn the_constructive_plan_is_verified_and_a_valid_mip_start() {
-    // Where nothing can be lifted over everything, the heuristic gives up, as documented.
-    for name in ["low-shelf", "tall-wall"] {
-        let scene = load(name);
-        assert!(
-            pickmilp::start::lift::constructive_plan(&scene, scene.steps()).is_none(),
-            "{name}"
-        );
-    }
-    for name in [
-        "two-deliveries-wall",
-        "three-deliveries",
-        "one-delivery",
-        "lift-through",
-        "swap",
-        "ring",
-    ] {
-        let scene = load(name);
-        let (steps, completion) = pickmilp::start::lift::constructive_plan(&scene, scene.steps())
-            .unwrap_or_else(|| panic!("{name}: no constructive plan"));
-        assert!(
-            completion >= pickmilp::analysis::bounds::step_bounds(&scene, true).completion,
-            "{name}"
-        );
-        // As a plan of the scene, it passes the verifier.
-        let plan = Plan {
-            format: pickmilp::plan::PLAN_FORMAT.into(),
-            status: SolveStatus::Feasible,
-            model: Model::Hard,
-            printed_hard: false,
-            solver: SolverKind::Highs,
-            dt: scene.planning.dt,
-            objective: None,
-            j_time: Some(completion as f64 / (scene.steps() + 1) as f64),
-            j_dist: None,
-            j_route: None,
-            completion_step: Some(completion),
-            stats: Default::default(),
-            verified: false,
-            violations: Vec::new(),
-            reasons: Vec::new(),
-            message: None,
-            steps: steps.clone(),
-        };
-        let verdict = pickmilp::verify(&scene, &plan);
-        assert!(verdict.is_valid(), "{name}: {:?}", verdict.violations);
-        // As a MIP start, it satisfies every row of every model with the horizon cut to it.
-        for model in [Model::Baseline, Model::Hard, Model::HardSoft] {
-            let f = formulation::build(
-                &scene,
-                ModelOptions {
-                    model,
-                    printed_hard: false,
-                    tightened: true,
-                    horizon: Some(completion),
-                },
-            )
-            .expect("builds");
-            let x = formulation::assignment(&scene, &f, &steps[..=completion]);
-            assert!(
-                x.is_some(),
-                "{name} {model:?}: the constructive plan is not a MIP start"
-            );
-        }
-    }
-}
-
-#[test]
 fn lexicographic_hard_soft_keeps_the_full_horizons_objective() {
     // Phase 2 used to cut the horizon at the earliest completion, which drops J_route's cost
     // after it: another objective than the model's.
@@ -545,7 +477,7 @@ fn the_plain_optimum_keeps_every_step_bound_and_grasp_window() {
         let scene = load(name);
         let plan = run(&scene, Model::Hard, false, SolverKind::Highs, 1e-6);
         verified(&plan);
-        let broken = pickmilp::pipeline::differential::bound_violations(&scene, &plan, true);
+        let broken = pickmilp::analysis::proofs::bound_violations(&scene, &plan, true);
         assert!(broken.is_empty(), "{name}: {broken:?}");
         let picks = plan
             .steps

@@ -138,7 +138,7 @@ impl PickApp {
             scene: c.scene.clone(),
             search: Vec::new(),
         });
-        self.rt.inspecting = false;
+        self.rt.rejected.inspecting = false;
         self.playback.t_secs = 0.0;
         self.playback.playing = true;
         true

@@ -191,14 +191,15 @@ impl PickApp {
             c.cancelled = true;
         }
         self.shown = None;
-        self.rt.relaxation = None;
-        if self.rt.relaxing.take().is_some() {
+        self.rt.relaxation.shown = None;
+        if self.rt.relaxation.running.take().is_some() {
             self.rt
-                .relaxed
+                .relaxation
+                .uncollected
                 .push(Err(super::solve_flow::REPLACED.into()));
         }
-        self.rt.rejected = None;
-        self.rt.inspecting = false;
+        self.rt.rejected.plan = None;
+        self.rt.rejected.inspecting = false;
         self.rt.last_progress = None;
         self.playback.t_secs = 0.0;
         self.playback.playing = false;

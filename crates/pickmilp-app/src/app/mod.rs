@@ -32,8 +32,8 @@ mod shortcuts;
 mod solve_flow;
 
 pub use import::{default_scene, new_scene};
-pub use rejected::RejectedPlan;
-pub use relaxation::{relaxation_frame, RelaxationResult, ShownRelaxation};
+pub use rejected::{RejectedPlan, RejectedState};
+pub use relaxation::{relaxation_frame, RelaxationResult, RelaxationState, ShownRelaxation};
 pub use shortcuts::KEYS;
 
 use crate::document::files::Files;
@@ -127,11 +127,9 @@ pub struct Runtime {
     pub finished: Vec<SolveResult>,
     /// Where the 3D view was drawn last frame (points).
     pub view_rect: Option<egui::Rect>,
-    /// The last solve's plan if the verifier refused it, kept for the rejected-plan mode
-    /// (`rejected`); never a plan on screen.
-    pub rejected: Option<RejectedPlan>,
-    /// Whether the rejected plan is being inspected.
-    pub inspecting: bool,
+    /// The rejected-plan mode: the last solve's plan if the verifier refused it, and whether it
+    /// is being inspected (`rejected`); never a plan on screen.
+    pub rejected: RejectedState,
     /// The last comparison of the models (`compare`).
     pub comparison: Option<Comparison>,
     /// How many times the scene was replaced (a preset, Open, a link, the JS API's
@@ -142,13 +140,9 @@ pub struct Runtime {
     pub solve_loads: u64,
     /// Whether the list of keys is open (F1, or Help → Keys).
     pub show_keys: bool,
-    /// The LP relaxation being solved and the scene it relaxes (`relaxation`).
-    pub relaxing: Option<(RunningSolve, Scene)>,
-    /// The last LP relaxation solved, with its scene: drawn only while that is the scene on
-    /// screen.
-    pub relaxation: Option<ShownRelaxation>,
-    /// Ends of relaxations not yet collected by their requester (the JS API).
-    pub relaxed: Vec<RelaxationResult>,
+    /// The LP relaxation: the one being solved, the last one solved, and the ends not yet
+    /// collected (`relaxation`).
+    pub relaxation: RelaxationState,
 }
 
 /// The PickMILP app.
@@ -354,7 +348,7 @@ impl PickApp {
             }
         }
         self.forget_uncollected_results();
-        if self.rt.solve.is_some() || self.rt.relaxing.is_some() {
+        if self.rt.solve.is_some() || self.rt.relaxation.running.is_some() {
             ctx.request_repaint_after(std::time::Duration::from_secs_f64(SOLVE_REPAINT_SECS));
         }
     }
@@ -375,8 +369,8 @@ impl PickApp {
             let over = |n: usize| n.saturating_sub(MAX_UNCOLLECTED_RESULTS);
             let finished = over(self.rt.finished.len());
             self.rt.finished.drain(..finished);
-            let relaxed = over(self.rt.relaxed.len());
-            self.rt.relaxed.drain(..relaxed);
+            let relaxed = over(self.rt.relaxation.uncollected.len());
+            self.rt.relaxation.uncollected.drain(..relaxed);
         }
     }
 }

@@ -25,12 +25,22 @@ pub struct RejectedPlan {
     pub violations: Vec<PlanViolation>,
 }
 
+/// The rejected-plan mode's state, runtime only: the refused plan of the last solve, if it had
+/// a trajectory, and whether the user is inspecting it.
+#[derive(Default)]
+pub struct RejectedState {
+    /// The last solve's plan if the verifier refused it.
+    pub plan: Option<RejectedPlan>,
+    /// Whether it is being inspected.
+    pub inspecting: bool,
+}
+
 impl PickApp {
     /// Keeps `plan` (refused by the verifier, still with its steps) for inspection, or forgets
     /// the last one when `plan` has no trajectory to show.
     pub(super) fn keep_rejected(&mut self, plan: &Plan, scene: &Scene) {
-        self.rt.inspecting = false;
-        self.rt.rejected = (!plan.verified && !plan.steps.is_empty()).then(|| RejectedPlan {
+        self.rt.rejected.inspecting = false;
+        self.rt.rejected.plan = (!plan.verified && !plan.steps.is_empty()).then(|| RejectedPlan {
             violations: verify(scene, plan).violations,
             plan: plan.clone(),
             scene: scene.clone(),
@@ -39,28 +49,32 @@ impl PickApp {
 
     /// The rejected plan of the scene on screen, if the last solve of it produced one.
     pub fn rejected_plan(&self) -> Option<&RejectedPlan> {
-        self.rt.rejected.as_ref().filter(|r| r.scene == self.scene)
+        self.rt
+            .rejected
+            .plan
+            .as_ref()
+            .filter(|r| r.scene == self.scene)
     }
 
     /// The rejected plan while it is being inspected (and still belongs to the scene on
     /// screen): what the 3D view and the timeline draw instead of a plan.
     pub fn inspected(&self) -> Option<&RejectedPlan> {
-        self.rejected_plan().filter(|_| self.rt.inspecting)
+        self.rejected_plan().filter(|_| self.rt.rejected.inspecting)
     }
 
     /// Starts (`on`) or ends the inspection; starting puts the playhead on the first step
     /// with a violation, paused. Returns whether there is a rejected plan to inspect.
     pub fn set_inspecting(&mut self, on: bool) -> bool {
         let Some(rejected) = self.rejected_plan() else {
-            self.rt.inspecting = false;
+            self.rt.rejected.inspecting = false;
             return false;
         };
-        if on && !self.rt.inspecting {
+        if on && !self.rt.rejected.inspecting {
             let first = rejected.violations.iter().filter_map(|v| v.t).min();
             self.playback.t_secs = first.unwrap_or(0) as f64 * rejected.plan.dt;
             self.playback.playing = false;
         }
-        self.rt.inspecting = on;
+        self.rt.rejected.inspecting = on;
         true
     }
 }

@@ -27,6 +27,18 @@ pub struct ShownRelaxation {
 /// What a finished relaxation reports to whoever asked for it (the button or the JS API).
 pub type RelaxationResult = Result<Relaxation, String>;
 
+/// The LP relaxation's state, runtime only.
+#[derive(Default)]
+pub struct RelaxationState {
+    /// The relaxation being solved, and the scene it relaxes.
+    pub running: Option<(RunningSolve, Scene)>,
+    /// The last relaxation solved, with its scene: drawn only while that is the scene on
+    /// screen.
+    pub shown: Option<ShownRelaxation>,
+    /// Ends of relaxations not yet collected by their requester (the JS API).
+    pub uncollected: Vec<RelaxationResult>,
+}
+
 impl PickApp {
     /// Starts solving the LP relaxation of the working scene's model (`settings`' model and
     /// solver; the relaxation is of the model as built, whatever the fast mode).
@@ -35,7 +47,7 @@ impl PickApp {
         ctx: &egui::Context,
         settings: SolveSettings,
     ) -> Result<(), String> {
-        if self.rt.relaxing.is_some() {
+        if self.rt.relaxation.running.is_some() {
             return Err("the relaxation is already being solved".into());
         }
         self.revalidate();
@@ -55,26 +67,26 @@ impl PickApp {
             task: JobTask::Relaxation,
         };
         let run = RunningSolve::start(ctx, request, &mut self.rt.workers)?;
-        self.rt.relaxing = Some((run, scene));
+        self.rt.relaxation.running = Some((run, scene));
         Ok(())
     }
 
     /// Takes the running relaxation's end: kept for the scene it relaxes, shown at once.
     pub(super) fn poll_relaxation(&mut self) {
-        let Some((run, _)) = &mut self.rt.relaxing else {
+        let Some((run, _)) = &mut self.rt.relaxation.running else {
             return;
         };
         let Some(outcome) = run.poll(&mut self.rt.workers) else {
             return;
         };
-        let Some((_, scene)) = self.rt.relaxing.take() else {
+        let Some((_, scene)) = self.rt.relaxation.running.take() else {
             return;
         };
         let result = match outcome {
             Outcome::Finished(JobEvent::Relaxed { relaxation }) => match relaxation {
                 Some(relaxation) => {
                     let fresh = scene == self.scene;
-                    self.rt.relaxation = Some(ShownRelaxation {
+                    self.rt.relaxation.shown = Some(ShownRelaxation {
                         relaxation: (*relaxation).clone(),
                         scene,
                     });
@@ -104,13 +116,14 @@ impl PickApp {
             }
             Outcome::Finished(_) | Outcome::Cancelled => Err("the relaxation was stopped".into()),
         };
-        self.rt.relaxed.push(result);
+        self.rt.relaxation.uncollected.push(result);
     }
 
     /// The relaxation of the scene on screen, if one was solved for this version of it.
     pub fn current_relaxation(&self) -> Option<&Relaxation> {
         self.rt
             .relaxation
+            .shown
             .as_ref()
             .filter(|r| r.scene == self.scene)
             .map(|r| &r.relaxation)
@@ -149,7 +162,7 @@ impl PickApp {
         ui.strong("LP relaxation").on_hover_text(
             "The model as built with every binary in [0, 1]: the root bound branch and bound starts from. Its solution shows why the bound is weak: fractional region values switch the big-M rows off and fractional grasps move the boxes, so a box can pass through an obstacle.",
         );
-        let running = self.rt.relaxing.is_some();
+        let running = self.rt.relaxation.running.is_some();
         let valid = self.rt.error.is_none();
         let button = ui
             .add_enabled(

@@ -35,8 +35,8 @@ impl PickApp {
         let run = RunningSolve::start(ctx, request, &mut self.rt.workers)?;
         self.rt.solve = Some((run, scene));
         self.rt.solve_loads = self.rt.loads;
-        self.rt.rejected = None;
-        self.rt.inspecting = false;
+        self.rt.rejected.plan = None;
+        self.rt.rejected.inspecting = false;
         Ok(())
     }
 

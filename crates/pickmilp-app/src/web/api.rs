@@ -258,7 +258,7 @@ pub(super) fn after_frame(app: &mut PickApp) {
         return;
     }
     let finished: Vec<Result<Plan, String>> = std::mem::take(&mut app.rt.finished);
-    let relaxed = std::mem::take(&mut app.rt.relaxed);
+    let relaxed = std::mem::take(&mut app.rt.relaxation.uncollected);
     let mut calls = SHARED.with(|s| publish(&mut s.borrow_mut(), app, finished));
     calls.extend(SHARED.with(|s| settle_relaxations(&mut s.borrow_mut(), relaxed)));
     make(calls);

@@ -151,7 +151,8 @@ fn category_chart<'a, 'b, Y>(
     title: &str,
     y_desc: &str,
     series: &[Series<'_>],
-    (y, scale): (Y, Scale),
+    y: Y,
+    scale: Scale,
 ) -> Result<CategoryChart<'a, 'b, Y::CoordDescType>, Box<dyn std::error::Error>>
 where
     Y: AsRangedCoord<Value = f64>,
@@ -197,8 +198,7 @@ pub fn boxplot(
     match scale {
         Scale::Linear => {
             let top = upper(all().fold(0.0, f64::max) * CENSOR_ROOM);
-            let mut chart =
-                category_chart(&root, title, y_desc, series, (0.0..top, Scale::Linear))?;
+            let mut chart = category_chart(&root, title, y_desc, series, 0.0..top, Scale::Linear)?;
             draw_boxes(&mut chart, series, top, Scale::Linear, top)?;
         }
         Scale::Log => {
@@ -209,7 +209,8 @@ pub fn boxplot(
                 title,
                 y_desc,
                 series,
-                (log_axis(range.clone()), Scale::Log),
+                log_axis(range.clone()),
+                Scale::Log,
             )?;
             let measure = (range.end / range.start).ln();
             draw_boxes(&mut chart, series, top, Scale::Log, measure)?;
@@ -545,13 +546,7 @@ pub fn bars_ci(path: &Path, title: &str, y_desc: &str, series: &[Series<'_>]) ->
         .map(|s| mean_ci99(&s.values).unwrap_or((0.0, 0.0)))
         .collect();
     let max = stats.iter().map(|(m, h)| m + h).fold(0.0, f64::max);
-    let mut chart = category_chart(
-        &root,
-        title,
-        y_desc,
-        series,
-        (0.0..upper(max), Scale::Linear),
-    )?;
+    let mut chart = category_chart(&root, title, y_desc, series, 0.0..upper(max), Scale::Linear)?;
     for (i, &(m, hw)) in stats.iter().enumerate() {
         let c = colour(i);
         let mut bar = Rectangle::new(

@@ -28,10 +28,10 @@ use anyhow::{bail, Context};
 use indicatif::{ProgressBar, ProgressStyle};
 use pickmilp::formulation::{Model, ModelOptions};
 use pickmilp::scene::instances::{MAX_INSTANCE_GRIPPERS, STEPS_PER_DELIVERY};
-use pickmilp::scene::rearrangement::Family;
 use pickmilp::scene::tables::{MAX_TABLE_DELIVERIES, MAX_TABLE_GRIPPERS};
 use pickmilp::solver::{SolveOptions, SolverKind, DEFAULT_MIP_REL_GAP};
 use pickmilp::SolveRequest;
+use pickmilp_harness::rearrangement::Family;
 
 use rows::{Key, ProgressRow, ResultRow, PROGRESS_COLUMNS, RESULT_COLUMNS};
 pub use spec::recorded_command;

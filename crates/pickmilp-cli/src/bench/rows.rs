@@ -1,10 +1,11 @@
 //! The rows of `results.csv` and `progress.csv`: one per solve, and one per progress report.
 //!
-//! Fields are numbers and identifiers this program writes itself (never a comma or a quote),
-//! so the CSV is written and read by hand; an empty field means "the backend cannot say".
+//! One row is one line; its fields are quoted and read by the csv crate (an instance named
+//! from a user's file may hold a comma or a quote). The values are formatted here, as they
+//! always were (`Display` of each number), so that the rows of earlier runs read the same and
+//! merged shards compare byte for byte; an empty field means "the backend cannot say".
 
 use std::collections::HashMap;
-use std::fmt::Write as _;
 
 /// The columns of `results.csv`, in order.
 pub const RESULT_COLUMNS: &[&str] = &[
@@ -127,28 +128,53 @@ fn opt<T: std::fmt::Display>(v: Option<T>) -> String {
     v.map(|x| x.to_string()).unwrap_or_default()
 }
 
+/// `fields` as one CSV line (no line break), each quoted where CSV needs it.
+fn record_line(fields: &[String]) -> String {
+    let mut out = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(Vec::new());
+    out.write_record(fields)
+        .expect("writing CSV into memory cannot fail");
+    let bytes = out
+        .into_inner()
+        .expect("flushing CSV into memory cannot fail");
+    let mut line = String::from_utf8(bytes).expect("the fields are UTF-8 strings");
+    line.pop();
+    line
+}
+
+/// The fields of one CSV line, its quotes read.
+fn line_fields(line: &str) -> Result<Vec<String>, String> {
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .from_reader(line.as_bytes());
+    match reader.records().next() {
+        Some(Ok(record)) => Ok(record.iter().map(str::to_owned).collect()),
+        Some(Err(e)) => Err(format!("not a CSV line: {e}")),
+        None => Err("an empty line".to_owned()),
+    }
+}
+
 impl ResultRow {
     /// The CSV line (without newline).
     pub fn to_csv(&self) -> String {
         let k = &self.key;
-        let mut s = String::new();
-        let _ = write!(
-            s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            k.instance,
-            self.deliveries,
-            k.steps,
-            k.model,
-            k.variant,
-            k.solver,
-            self.status,
-            self.seconds,
+        record_line(&[
+            k.instance.clone(),
+            self.deliveries.to_string(),
+            k.steps.to_string(),
+            k.model.clone(),
+            k.variant.clone(),
+            k.solver.clone(),
+            self.status.clone(),
+            self.seconds.to_string(),
             opt(self.first_plan_seconds),
             opt(self.last_plan_seconds),
             opt(self.last_plan_nodes),
-            self.binaries,
+            self.binaries.to_string(),
             opt(self.binaries_presolved),
-            self.constraints,
+            self.constraints.to_string(),
             opt(self.constraints_presolved),
             opt(self.nodes),
             opt(self.lp_iterations),
@@ -159,16 +185,15 @@ impl ResultRow {
             opt(self.j_dist),
             opt(self.j_route),
             opt(self.completion_step),
-            self.verified,
-            self.threads,
-            self.time_limit,
-        );
-        s
+            self.verified.to_string(),
+            self.threads.to_string(),
+            self.time_limit.to_string(),
+        ])
     }
 
     /// Parses a CSV line written by [`ResultRow::to_csv`], given the header's column order.
     pub fn from_csv(header: &[&str], line: &str) -> Result<ResultRow, String> {
-        let cells: Vec<&str> = line.split(',').collect();
+        let cells = line_fields(line)?;
         if cells.len() != header.len() {
             return Err(format!(
                 "{} fields, the header has {}",
@@ -176,7 +201,11 @@ impl ResultRow {
                 header.len()
             ));
         }
-        let map: HashMap<&str, &str> = header.iter().copied().zip(cells).collect();
+        let map: HashMap<&str, &str> = header
+            .iter()
+            .copied()
+            .zip(cells.iter().map(String::as_str))
+            .collect();
         let get = |name: &str| -> Result<&str, String> {
             match map.get(name) {
                 Some(cell) => Ok(*cell),
@@ -271,22 +300,21 @@ impl ProgressRow {
     /// The CSV line.
     pub fn to_csv(&self) -> String {
         let k = &self.key;
-        format!(
-            "{},{},{},{},{},{},{},{}",
-            k.instance,
-            k.steps,
-            k.model,
-            k.variant,
-            k.solver,
-            self.seconds,
+        record_line(&[
+            k.instance.clone(),
+            k.steps.to_string(),
+            k.model.clone(),
+            k.variant.clone(),
+            k.solver.clone(),
+            self.seconds.to_string(),
             opt(self.primal_bound),
-            opt(self.dual_bound)
-        )
+            opt(self.dual_bound),
+        ])
     }
 
     /// Parses [`ProgressRow::to_csv`].
     pub fn from_csv(line: &str) -> Result<ProgressRow, String> {
-        let c: Vec<&str> = line.split(',').collect();
+        let c = line_fields(line)?;
         if c.len() != PROGRESS_COLUMNS.len() {
             return Err(format!(
                 "{} fields, expected {}",
@@ -294,7 +322,7 @@ impl ProgressRow {
                 PROGRESS_COLUMNS.len()
             ));
         }
-        let f = |s: &str| -> Result<Option<f64>, String> {
+        let f = |s: &String| -> Result<Option<f64>, String> {
             if s.is_empty() {
                 Ok(None)
             } else {
@@ -305,17 +333,80 @@ impl ProgressRow {
         };
         Ok(ProgressRow {
             key: Key {
-                instance: c[0].into(),
+                instance: c[0].clone(),
                 steps: c[1]
                     .parse()
                     .map_err(|_| format!("cannot read steps {:?}", c[1]))?,
-                model: c[2].into(),
-                variant: c[3].into(),
-                solver: c[4].into(),
+                model: c[2].clone(),
+                variant: c[3].clone(),
+                solver: c[4].clone(),
             },
-            seconds: f(c[5])?.unwrap_or(0.0),
-            primal_bound: f(c[6])?,
-            dual_bound: f(c[7])?,
+            seconds: f(&c[5])?.unwrap_or(0.0),
+            primal_bound: f(&c[6])?,
+            dual_bound: f(&c[7])?,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(instance: &str) -> ResultRow {
+        ResultRow {
+            key: Key {
+                instance: instance.to_owned(),
+                steps: 30,
+                model: "hard".into(),
+                variant: "fixed".into(),
+                solver: "highs".into(),
+            },
+            deliveries: 2,
+            status: "optimal".into(),
+            seconds: 1.5,
+            first_plan_seconds: Some(0.25),
+            last_plan_seconds: None,
+            last_plan_nodes: Some(7),
+            binaries: 120,
+            binaries_presolved: None,
+            constraints: 400,
+            constraints_presolved: Some(310),
+            nodes: Some(9),
+            lp_iterations: None,
+            mip_gap: Some(0.0),
+            root_lp_bound: None,
+            objective: Some(0.375),
+            j_time: Some(0.35),
+            j_dist: Some(0.025),
+            j_route: None,
+            completion_step: Some(10),
+            verified: true,
+            threads: 1,
+            time_limit: 60.0,
+        }
+    }
+
+    #[test]
+    fn a_row_is_written_as_before_and_read_back_whatever_its_name() {
+        // Plain fields: the line of the hand-written format, unchanged.
+        let plain = row("d2-i000");
+        assert_eq!(
+            plain.to_csv(),
+            "d2-i000,2,30,hard,fixed,highs,optimal,1.5,0.25,,7,120,,400,310,9,,0,,0.375,0.35,0.025,,10,true,1,60"
+        );
+        // A name with a comma and a quote is quoted, and read back whole.
+        for name in ["d2-i000", "left, \"fast\""] {
+            let r = row(name);
+            assert_eq!(ResultRow::from_csv(RESULT_COLUMNS, &r.to_csv()), Ok(r));
+        }
+        let p = ProgressRow {
+            key: row("a,b").key,
+            seconds: 0.5,
+            primal_bound: Some(1.25),
+            dual_bound: None,
+        };
+        assert_eq!(p.to_csv(), "\"a,b\",30,hard,fixed,highs,0.5,1.25,");
+        assert_eq!(ProgressRow::from_csv(&p.to_csv()), Ok(p));
+        assert!(ResultRow::from_csv(RESULT_COLUMNS, "a,b").is_err());
     }
 }

@@ -14,8 +14,8 @@ use std::path::Path;
 use anyhow::{bail, Context};
 use pickmilp::formulation::{Model, ModelOptions};
 use pickmilp::scene::instances::{generate, instance_seed, with_grippers, PAPER_RANGES};
-use pickmilp::scene::rearrangement::{self, Family};
 use pickmilp::scene::tables::{self, MAX_TABLE_DELIVERIES, MAX_TABLE_GRIPPERS};
+use pickmilp_harness::rearrangement::{self, Family};
 use serde::{Deserialize, Serialize};
 
 use super::rows::Key;

@@ -1,8 +1,11 @@
 //! The statistics of the report: quantiles, means with 99 % confidence intervals, kernel
 //! density estimates and the mean relative MIP gap over time.
+//!
+//! Student's t comes from statrs. The kernel density estimate stays here: a Gaussian kernel
+//! with Silverman's rule of thumb is a few lines, and statrs' own (`kde`) brings nalgebra and a
+//! k-d tree into the CLI's build for them.
 
-/// z of the two-sided 99 % normal interval.
-const Z_99: f64 = 2.575_829_303_548_901;
+use statrs::distribution::{ContinuousCDF, StudentsT};
 
 /// The q-quantile (0..=1) with linear interpolation between order statistics; `None` when empty.
 pub fn quantile(values: &[f64], q: f64) -> Option<f64> {
@@ -35,25 +38,13 @@ pub fn std_dev(values: &[f64]) -> f64 {
     (values.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (values.len() - 1) as f64).sqrt()
 }
 
-/// Two-sided 99 % quantiles of Student's t for 1 to 10 degrees of freedom (the table).
-const T_99_TABLE: [f64; 10] = [
-    63.657, 9.925, 5.841, 4.604, 4.032, 3.707, 3.499, 3.355, 3.250, 3.169,
-];
-
-/// The two-sided 99 % quantile of Student's t with `dof` degrees of freedom: the table up to
-/// 10, then the Cornish–Fisher expansion around the normal quantile (within 0.1 % there).
+/// The two-sided 99 % quantile of Student's t with `dof` degrees of freedom (statrs' inverse
+/// CDF at 0.995); infinite with none.
 pub fn t_99(dof: usize) -> f64 {
-    match dof {
-        0 => f64::INFINITY,
-        1..=10 => T_99_TABLE[dof - 1],
-        _ => {
-            let (z, v) = (Z_99, dof as f64);
-            z + (z.powi(3) + z) / (4.0 * v)
-                + (5.0 * z.powi(5) + 16.0 * z.powi(3) + 3.0 * z) / (96.0 * v * v)
-                + (3.0 * z.powi(7) + 19.0 * z.powi(5) + 17.0 * z.powi(3) - 15.0 * z)
-                    / (384.0 * v.powi(3))
-        }
+    if dof == 0 {
+        return f64::INFINITY;
     }
+    StudentsT::new(0.0, 1.0, dof as f64).map_or(f64::INFINITY, |t| t.inverse_cdf(0.995))
 }
 
 /// Mean and the half width of its 99 % confidence interval.
@@ -147,7 +138,12 @@ mod tests {
 
     #[test]
     fn t_quantiles_are_close_to_the_table() {
-        // Two-sided 99 % quantiles: 3.106 (11), 2.845 (20), 2.750 (30).
+        // Two-sided 99 % quantiles of the printed tables: 63.657 (1), 9.925 (2), 3.169 (10),
+        // 3.106 (11), 2.845 (20), 2.750 (30).
+        for (dof, table) in [(1, 63.657), (2, 9.925), (10, 3.169)] {
+            assert!((t_99(dof) - table).abs() < 0.005, "{dof}: {}", t_99(dof));
+        }
+        assert_eq!(t_99(0), f64::INFINITY);
         assert!((t_99(11) - 3.106).abs() < 0.005, "{}", t_99(11));
         assert!((t_99(20) - 2.845).abs() < 0.005, "{}", t_99(20));
         assert!((t_99(30) - 2.750).abs() < 0.005, "{}", t_99(30));

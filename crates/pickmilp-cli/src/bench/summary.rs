@@ -360,7 +360,7 @@ fn write_settings(md: &mut String, settings: &Settings) {
 /// (`why::explain`) prove a cycle of targets. The scenes are drawn again from the seed.
 fn write_buffer_needs(
     md: &mut String,
-    family: pickmilp::scene::rearrangement::Family,
+    family: pickmilp_harness::rearrangement::Family,
     seed: u64,
     rows: &[ResultRow],
 ) {
@@ -378,7 +378,7 @@ fn write_buffer_needs(
         };
         let instance_seed =
             pickmilp::scene::instances::instance_seed(seed, family.deliveries(), index);
-        let mut scene = pickmilp::scene::rearrangement::generate(family, instance_seed, *steps);
+        let mut scene = pickmilp_harness::rearrangement::generate(family, instance_seed, *steps);
         scene.buffers.clear();
         let cycle = pickmilp::why::explain::explain(&scene).iter().any(|r| {
             matches!(

@@ -7,6 +7,7 @@ pub mod bounds;
 pub(crate) mod detour;
 pub(crate) mod lower;
 pub(crate) mod passage;
+pub mod proofs;
 pub(crate) mod reach;
 pub mod regions;
 pub(crate) mod regrasp;

@@ -41,6 +41,22 @@ enum Rest {
 /// else the delivery and its rest then).
 type State = (Vec<Rest>, Option<(usize, Rest)>);
 
+/// A grasp that can follow: delivery `j` from its rest `from` to `goal`.
+#[derive(Clone, Copy, Debug)]
+struct Move {
+    j: usize,
+    from: Rest,
+    goal: Rest,
+}
+
+/// Where a depth-first walk over sequences stands: every delivery's rest, the last release
+/// (as in [`State`]) and its step.
+struct Stage {
+    rests: Vec<Rest>,
+    last: Option<(usize, Rest)>,
+    t: usize,
+}
+
 /// A box of centres (min, max); a point has min = max.
 type Spot = (DVec3, DVec3);
 
@@ -102,14 +118,11 @@ pub fn earliest_done(scene: &Scene, j: usize, first_grasp_at_start: usize) -> us
     first_grasp_at_start + carry
 }
 
-/// Where the gripper is after the last release (`None`: at its start) and the grasp of
-/// delivery `j` from its rest `from` to `goal`: the steps of the empty move to the pick and of
-/// the carry to the release, at their distance bounds. `None` when a rest has no spot.
-fn leg_steps(
-    scene: &Scene,
-    last: Option<(usize, Rest)>,
-    (j, from, goal): (usize, Rest, Rest),
-) -> Option<(usize, usize)> {
+/// Where the gripper is after the last release (`None`: at its start) and the grasp `next`:
+/// the steps of the empty move to the pick and of the carry to the release, at their distance
+/// bounds. `None` when a rest has no spot.
+fn leg_steps(scene: &Scene, last: Option<(usize, Rest)>, next: Move) -> Option<(usize, usize)> {
+    let Move { j, from, goal } = next;
     let ee = &scene.end_effectors[0];
     let dt = scene.planning.dt;
     let over = |m: usize, rest: Rest| -> Option<Spot> {
@@ -126,10 +139,10 @@ fn leg_steps(
     Some((empty, carry))
 }
 
-/// The grasps that can follow in state `rests`: (delivery, from, goal), a delivery not yet
-/// grasped to its target or into a zone it fits, one in a zone to its target; never onto a
-/// target a delivery not grasped yet stands on.
-fn next_grasps(scene: &Scene, rests: &[Rest], to_move: &[usize]) -> Vec<(usize, Rest, Rest)> {
+/// The grasps that can follow in state `rests`: a delivery not yet grasped to its target or
+/// into a zone it fits, one in a zone to its target; never onto a target a delivery not
+/// grasped yet stands on.
+fn next_grasps(scene: &Scene, rests: &[Rest], to_move: &[usize]) -> Vec<Move> {
     let mut out = Vec::new();
     for &j in to_move {
         let from = rests[j];
@@ -137,15 +150,18 @@ fn next_grasps(scene: &Scene, rests: &[Rest], to_move: &[usize]) -> Vec<(usize, 
             continue;
         }
         if !blocked(scene, rests, j) {
-            out.push((j, from, Rest::Done));
+            out.push(Move {
+                j,
+                from,
+                goal: Rest::Done,
+            });
         }
         if from == Rest::Start && scene.may_regrasp(j) {
-            out.extend(
-                scene
-                    .buffers_for(j)
-                    .into_iter()
-                    .map(|k| (j, from, Rest::Zone(k))),
-            );
+            out.extend(scene.buffers_for(j).into_iter().map(|k| Move {
+                j,
+                from,
+                goal: Rest::Zone(k),
+            }));
         }
     }
     out
@@ -196,10 +212,11 @@ pub fn one_gripper_completion(
     for _ in 0..2 * to_move.len() {
         let mut next: HashMap<State, usize> = HashMap::new();
         for ((rests, last), &t) in &layer {
-            for (j, from, goal) in next_grasps(scene, rests, to_move) {
-                let Some((empty, carry)) = leg_steps(scene, *last, (j, from, goal)) else {
+            for grasp in next_grasps(scene, rests, to_move) {
+                let Some((empty, carry)) = leg_steps(scene, *last, grasp) else {
                     continue;
                 };
+                let Move { j, goal, .. } = grasp;
                 let end = t + empty + carry;
                 let mut after = rests.clone();
                 after[j] = goal;
@@ -239,7 +256,11 @@ pub fn for_each_sequence(
         scene,
         &to_move,
         horizon,
-        (initial(scene, &to_move), None, 0),
+        Stage {
+            rests: initial(scene, &to_move),
+            last: None,
+            t: 0,
+        },
         &mut stack,
         visit,
     ))
@@ -263,24 +284,25 @@ pub struct Grasp {
     pub carry: usize,
 }
 
-/// Depth-first over the sequences from `(rests, last release, step)` whose earliest schedule
-/// ends by `horizon`; `visit` gets each complete one and returns false to stop. Returns false
-/// when stopped.
+/// Depth-first over the sequences from `stage` whose earliest schedule ends by `horizon`;
+/// `visit` gets each complete one and returns false to stop. Returns false when stopped.
 fn enumerate(
     scene: &Scene,
     to_move: &[usize],
     horizon: usize,
-    (rests, last, t): (Vec<Rest>, Option<(usize, Rest)>, usize),
+    stage: Stage,
     stack: &mut Vec<Grasp>,
     visit: &mut dyn FnMut(&[Grasp]) -> bool,
 ) -> bool {
+    let Stage { rests, last, t } = stage;
     if rests.iter().all(|r| *r == Rest::Done) {
         return visit(stack);
     }
-    for (j, from, goal) in next_grasps(scene, &rests, to_move) {
-        let Some((empty, carry)) = leg_steps(scene, last, (j, from, goal)) else {
+    for next in next_grasps(scene, &rests, to_move) {
+        let Some((empty, carry)) = leg_steps(scene, last, next) else {
             continue;
         };
+        let Move { j, goal, .. } = next;
         let (pick, release) = (t + empty, t + empty + carry);
         if release > horizon {
             continue;
@@ -302,7 +324,11 @@ fn enumerate(
             scene,
             to_move,
             horizon,
-            (after, Some((j, goal)), release),
+            Stage {
+                rests: after,
+                last: Some((j, goal)),
+                t: release,
+            },
             stack,
             visit,
         );

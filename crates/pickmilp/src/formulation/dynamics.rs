@@ -81,13 +81,37 @@ fn delivery_columns(b: &mut Builder<'_>) {
     }
 }
 
-/// One column per gripper, delivery and step, named `{prefix}_i{i}_j{j}_t{t}`, with `upper(t)`.
+/// A family of columns: the prefix of their names, their kind and their group.
+#[derive(Clone, Copy)]
+struct Family {
+    prefix: &'static str,
+    kind: ColumnKind,
+    group: Group,
+}
+
+impl Family {
+    fn new(prefix: &'static str, kind: ColumnKind, group: Group) -> Self {
+        Self {
+            prefix,
+            kind,
+            group,
+        }
+    }
+}
+
+/// One column of `family` per gripper, delivery and step, named `{prefix}_i{i}_j{j}_t{t}`, with
+/// `upper(t)`.
 fn per_grasp(
     b: &mut Builder<'_>,
     (i, j): (usize, usize),
-    (prefix, kind, group): (&str, ColumnKind, Group),
+    family: Family,
     upper: impl Fn(usize) -> f64,
 ) -> Vec<usize> {
+    let Family {
+        prefix,
+        kind,
+        group,
+    } = family;
     (0..=b.steps)
         .map(|t| {
             b.col(
@@ -110,19 +134,29 @@ fn action_columns(b: &mut Builder<'_>) {
             gsp.push(per_grasp(
                 b,
                 (i, j),
-                ("gsp", BINARY, Group::OneDeliveryPerGripper6),
+                Family::new("gsp", BINARY, Group::OneDeliveryPerGripper6),
                 |_| 1.0,
             ));
-            pck.push(per_grasp(b, (i, j), ("pck", REAL, Group::Pick7), |_| 1.0));
+            pck.push(per_grasp(
+                b,
+                (i, j),
+                Family::new("pck", REAL, Group::Pick7),
+                |_| 1.0,
+            ));
             // Nothing was grasped before t = 0, so nothing is placed at t = 0 (Eq. 8).
             let place_upper = |t: usize| if t == 0 { 0.0 } else { 1.0 };
             plc.push(per_grasp(
                 b,
                 (i, j),
-                ("plc", REAL, Group::Place8),
+                Family::new("plc", REAL, Group::Place8),
                 place_upper,
             ));
-            cry.push(per_grasp(b, (i, j), ("cry", REAL, Group::Carry9), |_| 1.0));
+            cry.push(per_grasp(
+                b,
+                (i, j),
+                Family::new("cry", REAL, Group::Carry9),
+                |_| 1.0,
+            ));
         }
         b.vars.grasp.push(gsp);
         b.vars.pick.push(pck);

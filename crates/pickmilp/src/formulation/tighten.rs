@@ -1,7 +1,7 @@
 //! The fast mode's bounds in the model: columns that no plan can use fixed to 0, and each
 //! gripper's position at step t bounded by where it can be. Every fixing is a proof that no plan
 //! of the model is lost, said at each one; the differential harness tests them
-//! (`crate::pipeline::differential`).
+//! (the differential harness, `pickmilp_harness::differential`).
 
 use glam::DVec3;
 

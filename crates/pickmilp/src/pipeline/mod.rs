@@ -4,8 +4,6 @@
 //! rows and by the verifier, and why there is no plan.
 
 pub(crate) mod decompose;
-#[cfg(any(test, feature = "harness"))]
-pub mod differential;
 pub(crate) mod lexicographic;
 pub mod relaxation;
 pub mod rolling;
@@ -188,13 +186,8 @@ pub fn solve_observed(
         )
     } else {
         request.options.time_limit_secs = budget.left();
-        run_solver(
-            scene,
-            &request,
-            backend,
-            (formulation, start, &step_bounds),
-            progress,
-        )?
+        let prepared = Prepared::new(&request, formulation, start, &step_bounds);
+        run_solver(scene, &request, backend, prepared, progress)?
     };
     request.options.time_limit_secs = budget.left();
     let mut plan = formulation::extract(scene, &formulation, &solution, request.solver);
@@ -285,91 +278,158 @@ fn checks_before(scene: &Scene, request: &SolveRequest, formulation: &Formulatio
     Some(plan)
 }
 
-/// Solves: lexicographically, one schedule at a time (where the start completes at the bound
-/// and that pays, [`decompose::worth_it`]), or the model whole; from the start where there is
-/// one, on the model it starts. Returns the model solved (the start's, cut at its completion
-/// where that is exact) and the solution.
+/// The model to solve and what is known of it before the solve: the start's model where there
+/// is a start (cut at its completion where that is exact), else the full one; the backend's
+/// settings with the start as MIP start; the start's completion and states.
+struct Prepared<'a> {
+    formulation: Formulation,
+    options: SolveOptions,
+    known_feasible: Option<(usize, Vec<crate::plan::PlanStep>)>,
+    step_bounds: &'a StepBounds,
+}
+
+impl<'a> Prepared<'a> {
+    /// `full` solved from `start` where there is one.
+    fn new(
+        request: &SolveRequest,
+        full: Formulation,
+        start: Option<start::Start>,
+        step_bounds: &'a StepBounds,
+    ) -> Self {
+        let mut options = request.options.clone();
+        let Some(s) = start else {
+            return Self {
+                formulation: full,
+                options,
+                known_feasible: None,
+                step_bounds,
+            };
+        };
+        // At the proven earliest completion the start is at or near the optimum: the sub-MIP
+        // searches for better plans, and restarts of the search, only cost time.
+        let at_bound = s.completion <= step_bounds.completion;
+        options.sub_mip_heuristics = !at_bound;
+        options.restarts = !at_bound;
+        options.mip_start = Some(s.values);
+        Self {
+            formulation: s.formulation,
+            options,
+            known_feasible: Some((s.completion, s.steps)),
+            step_bounds,
+        }
+    }
+}
+
+/// How the model is solved: chosen once, from the request, the scene and the prepared model.
+enum Strategy {
+    /// Two phases, the earliest completion and then the distance (`lexicographic`).
+    Lexicographic,
+    /// One group of schedules at a time (`decompose::solve`): where the start completes at or
+    /// near the bound and that pays (`decompose::worth_it`).
+    BySchedule(Vec<crate::analysis::schedule::Schedule>),
+    /// With buffer zones, one group of sequences of grasps through them at a time
+    /// (`decompose::solve_regrasp`).
+    BySequence(Vec<Vec<crate::analysis::regrasp::Grasp>>),
+    /// The model whole; in the fast mode with rows that bound each gripper's part of J_dist
+    /// over the schedules (`schedule_rows::with_distance_bounds`).
+    Whole {
+        /// Add the distance-bound rows where they apply.
+        distance_bounds: bool,
+    },
+}
+
+impl Strategy {
+    /// The strategy for `prepared`: the request's lexicographic mode; else, in the fast mode
+    /// (`constructive_start`), by schedule or by sequence where that applies; else whole.
+    fn choose(scene: &Scene, request: &SolveRequest, prepared: &Prepared<'_>) -> Self {
+        if request.lexicographic {
+            return Strategy::Lexicographic;
+        }
+        if !request.constructive_start {
+            return Strategy::Whole {
+                distance_bounds: false,
+            };
+        }
+        let f = &prepared.formulation;
+        if let Some(schedules) = decompose::worth_it(prepared.step_bounds, f) {
+            return Strategy::BySchedule(schedules);
+        }
+        if scene.has_regrasps() {
+            if let Some(sequences) = decompose::sequences_that_fit(scene, f) {
+                return Strategy::BySequence(sequences);
+            }
+        }
+        Strategy::Whole {
+            distance_bounds: true,
+        }
+    }
+}
+
+/// Solves `prepared` by `strategy`, from its start where there is one. Returns the model solved
+/// and the solution.
 fn run_solver(
     scene: &Scene,
     request: &SolveRequest,
     backend: &dyn solver::MilpSolver,
-    (full, start, step_bounds): (Formulation, Option<start::Start>, &StepBounds),
+    prepared: Prepared<'_>,
     progress: &mut dyn FnMut(&solver::Progress),
 ) -> Result<(Formulation, MilpSolution), PlanError> {
-    let mut options = request.options.clone();
-    let (formulation, known_feasible) = match start {
-        Some(s) => {
-            // At the proven earliest completion the start is at or near the optimum: the
-            // sub-MIP searches for better plans, and restarts of the search, only cost time.
-            let at_bound = s.completion <= step_bounds.completion;
-            options.sub_mip_heuristics = !at_bound;
-            options.restarts = !at_bound;
-            options.mip_start = Some(s.values);
-            (s.formulation, Some((s.completion, s.steps)))
+    let strategy = Strategy::choose(scene, request, &prepared);
+    let Prepared {
+        formulation,
+        options,
+        known_feasible,
+        step_bounds,
+    } = prepared;
+    let start_steps = known_feasible.as_ref().map(|(_, steps)| steps.as_slice());
+    let solution = match strategy {
+        Strategy::Lexicographic => {
+            let (f, solution, _) = lexicographic::solve(
+                scene,
+                request.model,
+                backend,
+                &request.options,
+                step_bounds.completion,
+                known_feasible,
+                progress,
+            )?;
+            return Ok((f, solution));
         }
-        None => (full, None),
-    };
-    if request.lexicographic {
-        let (f, solution, _) = lexicographic::solve(
-            scene,
-            request.model,
-            backend,
-            &request.options,
-            step_bounds.completion,
-            known_feasible,
-            progress,
-        )?;
-        return Ok((f, solution));
-    }
-    let schedules = request
-        .constructive_start
-        .then(|| decompose::worth_it(step_bounds, &formulation))
-        .flatten();
-    let solution = match schedules {
-        Some(schedules) => {
-            let start_schedule = known_feasible
-                .as_ref()
-                .map(|(_, steps)| crate::analysis::schedule::schedule_of(scene, steps));
-            let start = start_schedule.as_ref().zip(options.mip_start.as_deref());
+        Strategy::BySchedule(schedules) => {
+            let start_schedule =
+                start_steps.map(|steps| crate::analysis::schedule::schedule_of(scene, steps));
             let problem = decompose::Problem {
                 scene,
                 formulation: &formulation,
                 bounds: step_bounds,
                 schedules: &schedules,
-                start,
+                start: start_schedule.as_ref().zip(options.mip_start.as_deref()),
             };
             decompose::solve(&problem, backend, &options, progress)?
         }
-        None => {
-            // With buffer zones: one group of sequences of grasps through them at a time.
-            let start = known_feasible
-                .as_ref()
-                .map(|(_, steps)| steps.as_slice())
-                .zip(options.mip_start.as_deref());
-            let by_sequence = if request.constructive_start && scene.has_regrasps() {
-                let problem = (&formulation, step_bounds.completion);
-                decompose::solve_regrasp(scene, problem, start, backend, &options, progress)?
-            } else {
-                None
+        Strategy::BySequence(sequences) => {
+            let problem = decompose::RegraspProblem {
+                scene,
+                formulation: &formulation,
+                sequences,
+                completion_bound: step_bounds.completion,
+                start: start_steps.zip(options.mip_start.as_deref()),
             };
-            match by_sequence {
-                Some(solution) => solution,
-                None => {
-                    let bounded = request
-                        .constructive_start
-                        .then(|| {
-                            schedule_rows::with_distance_bounds(
-                                scene,
-                                step_bounds,
-                                &formulation,
-                                decompose::MAX_SCHEDULES,
-                            )
-                        })
-                        .flatten();
-                    let milp = bounded.as_ref().unwrap_or(&formulation.milp);
-                    solver::solve_checked(backend, milp, &options, progress)?
-                }
-            }
+            decompose::solve_regrasp(&problem, backend, &options, progress)?
+        }
+        Strategy::Whole { distance_bounds } => {
+            let bounded = distance_bounds
+                .then(|| {
+                    schedule_rows::with_distance_bounds(
+                        scene,
+                        step_bounds,
+                        &formulation,
+                        decompose::MAX_SCHEDULES,
+                    )
+                })
+                .flatten();
+            let milp = bounded.as_ref().unwrap_or(&formulation.milp);
+            solver::solve_checked(backend, milp, &options, progress)?
         }
     };
     Ok((formulation, solution))
@@ -481,6 +541,50 @@ mod tests {
         let mut request = SolveRequest::fast(Model::Hard);
         request.solver = SolverKind::Microlp;
         solve_with(&scene, &request, &Liar { answer }, &mut |_| {}).expect("runs")
+    }
+
+    /// The strategy `request` gets on `scene`, in words.
+    fn strategy(scene: &Scene, request: &SolveRequest) -> &'static str {
+        let f = formulation::build(scene, request.model).expect("builds");
+        let bounds = bounds::step_bounds(scene, request.model.ties_held_deliveries());
+        let start = if request.constructive_start {
+            start::constructive_start(scene, &f, &bounds, None).expect("starts")
+        } else {
+            None
+        };
+        let prepared = Prepared::new(request, f, start, &bounds);
+        match Strategy::choose(scene, request, &prepared) {
+            Strategy::Lexicographic => "lexicographic",
+            Strategy::BySchedule(_) => "by schedule",
+            Strategy::BySequence(_) => "by sequence",
+            Strategy::Whole {
+                distance_bounds: true,
+            } => "whole, with distance rows",
+            Strategy::Whole {
+                distance_bounds: false,
+            } => "whole",
+        }
+    }
+
+    #[test]
+    fn the_strategy_is_chosen_once_from_the_request_and_the_scene() {
+        let three = crate::test_support::scene("three-deliveries");
+        let fast = SolveRequest::fast(Model::Hard);
+        // Several orders pinned at the start's completion: one schedule at a time.
+        assert_eq!(strategy(&three, &fast), "by schedule");
+        // The model as built is solved whole, with nothing added.
+        assert_eq!(strategy(&three, &SolveRequest::plain(Model::Hard)), "whole");
+        let lexicographic = SolveRequest {
+            lexicographic: true,
+            ..fast.clone()
+        };
+        assert_eq!(strategy(&three, &lexicographic), "lexicographic");
+        // One order only: whole, with the distance rows.
+        let one = crate::test_support::scene("one-delivery");
+        assert_eq!(strategy(&one, &fast), "whole, with distance rows");
+        // Two boxes trading places through a buffer zone: one sequence of grasps at a time.
+        let swap = crate::test_support::scene("swap");
+        assert_eq!(strategy(&swap, &fast), "by sequence");
     }
 
     #[test]

@@ -1,8 +1,6 @@
 //! The trajectory as CSV, for spreadsheets, plots and robot controllers: one row per gripper
 //! and step, with the time, the gripper's centre, what it does and the delivery concerned.
 
-use std::fmt::Write as _;
-
 use super::Plan;
 use crate::scene::Scene;
 
@@ -13,38 +11,40 @@ impl Plan {
     /// The trajectory as CSV ([`TRAJECTORY_CSV_HEADER`], then one row per step and gripper, in
     /// step order and the scene's gripper order): positions in metres to the micrometre, the
     /// action as in the plan file (`move`, `pick`, `carry`, `place`), the delivery's name or
-    /// nothing. Names are quoted where CSV needs it.
+    /// nothing. Names are quoted where CSV needs it (the csv crate's rules: a comma, a quote or
+    /// a line break).
     pub fn trajectory_csv(&self, scene: &Scene) -> String {
-        let mut out = String::from(TRAJECTORY_CSV_HEADER);
-        out.push('\n');
+        let mut out = csv::WriterBuilder::new()
+            .terminator(csv::Terminator::Any(b'\n'))
+            .from_writer(Vec::new());
+        let mut rows = vec![TRAJECTORY_CSV_HEADER
+            .split(',')
+            .map(str::to_owned)
+            .collect::<Vec<String>>()];
         for step in &self.steps {
             for (i, state) in step.end_effectors.iter().enumerate() {
                 let gripper = scene.end_effectors.get(i).map_or("", |e| e.name.as_str());
                 let p = state.position;
-                let _ = writeln!(
-                    out,
-                    "{:.3},{},{},{:.6},{:.6},{:.6},{},{}",
-                    step.t as f64 * self.dt,
-                    step.t,
-                    field(gripper),
-                    p.x,
-                    p.y,
-                    p.z,
-                    state.action.name(),
-                    field(state.delivery.as_deref().unwrap_or("")),
-                );
+                rows.push(vec![
+                    format!("{:.3}", step.t as f64 * self.dt),
+                    step.t.to_string(),
+                    gripper.to_owned(),
+                    format!("{:.6}", p.x),
+                    format!("{:.6}", p.y),
+                    format!("{:.6}", p.z),
+                    state.action.name().to_owned(),
+                    state.delivery.clone().unwrap_or_default(),
+                ]);
             }
         }
-        out
-    }
-}
-
-/// A CSV field: quoted (with doubled quotes) when it holds a comma, a quote or a line break.
-fn field(text: &str) -> String {
-    if text.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", text.replace('"', "\"\""))
-    } else {
-        text.to_string()
+        for row in &rows {
+            out.write_record(row)
+                .expect("writing CSV into memory cannot fail");
+        }
+        let bytes = out
+            .into_inner()
+            .expect("flushing CSV into memory cannot fail");
+        String::from_utf8(bytes).expect("the fields are UTF-8 strings")
     }
 }
 

@@ -10,17 +10,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::geometry::Aabb;
 
-#[cfg(any(test, feature = "harness"))]
-pub mod adversarial;
 mod builder;
-#[cfg(any(test, feature = "harness"))]
-pub mod families;
-#[cfg(any(test, feature = "harness"))]
 pub mod instances;
 pub mod presets;
-#[cfg(any(test, feature = "harness"))]
-pub mod rearrangement;
-#[cfg(any(test, feature = "harness"))]
 pub mod tables;
 mod validate;
 

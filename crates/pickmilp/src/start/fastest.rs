@@ -334,7 +334,7 @@ mod tests {
         let full = formulation::build(&scene, ModelOptions::default()).expect("builds");
         let (steps, _) = fastest_plan(&scene, &full).expect("a plan");
         let plan = crate::test_support::verified_plan(&scene, steps);
-        let broken = crate::pipeline::differential::bound_violations(&scene, &plan, true);
+        let broken = crate::analysis::proofs::bound_violations(&scene, &plan, true);
         assert!(broken.is_empty(), "{broken:?}");
         assert!(crate::why::explain::explain(&scene).is_empty());
     }

@@ -206,3 +206,76 @@ pub fn constructive_plan(scene: &Scene, steps: usize) -> Option<(Vec<PlanStep>, 
     crate::plan::pad_to(&mut plan, steps);
     Some((plan, completion))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::formulation::{Model, ModelOptions};
+    use crate::plan::Plan;
+    use crate::solver::{SolveStatus, SolverKind};
+
+    #[test]
+    fn the_constructive_plan_is_verified_and_a_valid_mip_start() {
+        // Where nothing can be lifted over everything, the heuristic gives up, as documented.
+        for name in ["low-shelf", "tall-wall"] {
+            let scene = crate::test_support::scene(name);
+            assert!(constructive_plan(&scene, scene.steps()).is_none(), "{name}");
+        }
+        for name in [
+            "two-deliveries-wall",
+            "three-deliveries",
+            "one-delivery",
+            "lift-through",
+            "swap",
+            "ring",
+        ] {
+            let scene = crate::test_support::scene(name);
+            let (steps, completion) = constructive_plan(&scene, scene.steps())
+                .unwrap_or_else(|| panic!("{name}: no constructive plan"));
+            assert!(
+                completion >= crate::analysis::bounds::step_bounds(&scene, true).completion,
+                "{name}"
+            );
+            // As a plan of the scene, it passes the verifier.
+            let plan = Plan {
+                format: crate::plan::PLAN_FORMAT.into(),
+                status: SolveStatus::Feasible,
+                model: Model::Hard,
+                printed_hard: false,
+                solver: SolverKind::Highs,
+                dt: scene.planning.dt,
+                objective: None,
+                j_time: Some(completion as f64 / (scene.steps() + 1) as f64),
+                j_dist: None,
+                j_route: None,
+                completion_step: Some(completion),
+                stats: Default::default(),
+                verified: false,
+                violations: Vec::new(),
+                reasons: Vec::new(),
+                message: None,
+                steps: steps.clone(),
+            };
+            let verdict = crate::verify::verify(&scene, &plan);
+            assert!(verdict.is_valid(), "{name}: {:?}", verdict.violations);
+            // As a MIP start, it satisfies every row of every model with the horizon cut to it.
+            for model in [Model::Baseline, Model::Hard, Model::HardSoft] {
+                let f = crate::formulation::build(
+                    &scene,
+                    ModelOptions {
+                        model,
+                        printed_hard: false,
+                        tightened: true,
+                        horizon: Some(completion),
+                    },
+                )
+                .expect("builds");
+                let x = crate::formulation::assignment(&scene, &f, &steps[..=completion]);
+                assert!(
+                    x.is_some(),
+                    "{name} {model:?}: the constructive plan is not a MIP start"
+                );
+            }
+        }
+    }
+}

@@ -3,10 +3,10 @@
 //!
 //! Three builders, tried earliest-completing first: with several grippers the shared work of
 //! `shared`, the fastest legs of the first gripper in the model's own regions ([`fastest`]),
-//! and the lift-travel-descend plan ([`lift`]), which covers scenes the others cannot.
+//! and the lift-travel-descend plan (`lift`), which covers scenes the others cannot.
 
 pub mod fastest;
-pub mod lift;
+pub(crate) mod lift;
 pub(crate) mod shared;
 pub(crate) mod transfers;
 

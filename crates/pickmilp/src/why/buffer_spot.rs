@@ -59,3 +59,24 @@ pub fn free_spot(scene: &Scene, j: usize, near: DVec3) -> Option<(DVec3, DVec3)>
     }
     best.map(|(_, center)| (center, size))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_spot_suggested_for_a_swap_is_a_valid_zone_both_boxes_may_use() {
+        let mut scene = crate::test_support::scene("swap");
+        scene.buffers.clear();
+        assert!(!scene.may_regrasp(0));
+        let (center, size) =
+            free_spot(&scene, 0, scene.deliveries[0].start).expect("the table has room");
+        scene.buffers.push(crate::scene::Buffer {
+            name: "suggested".into(),
+            center,
+            size,
+        });
+        scene.validate().expect("the suggested zone is valid");
+        assert!(scene.may_regrasp(0) && scene.may_regrasp(1));
+    }
+}

@@ -22,7 +22,7 @@
 //!   `planning.max_grasps` is 1). Such a delivery is carried once and put down only on its
 //!   target (Eqs. 15–17), and one gripper holds one delivery, so the first delivery of the cycle
 //!   to be placed finds its target still occupied. The message says what would help: a zone,
-//!   and where one fits ([`crate::why::buffer_spot`], a hint, never a claim), or why the zones
+//!   and where one fits (`why::buffer_spot`, a hint, never a claim), or why the zones
 //!   there do not. With several grippers one can hold a delivery up while another places: the
 //!   check does not run.
 //! - **The horizon** is shorter than the completion bound of [`crate::analysis::bounds`], whose

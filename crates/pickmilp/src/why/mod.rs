@@ -2,6 +2,6 @@
 //! proof ([`explain`]), and the diagnosis by relaxing families of rows when only the solver
 //! proves infeasibility (`diagnose`).
 
-pub mod buffer_spot;
+pub(crate) mod buffer_spot;
 pub(crate) mod diagnose;
 pub mod explain;

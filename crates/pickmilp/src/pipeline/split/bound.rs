@@ -2,6 +2,7 @@
 //! cutoff that lets the last part prune the schedule, and the least objective of a plan of the
 //! schedule from the parts' bounds (the argument is in the module doc of [`super`]).
 
+use super::Aligned;
 use crate::formulation::Formulation;
 use crate::milp::Milp;
 use crate::solver::SolveStatus;
@@ -92,17 +93,24 @@ pub(super) fn part_answer(
     })
 }
 
-/// The least objective of a plan of the schedule, from the parts' answers at completion `last`
-/// (see the module doc): the least over plans completing at `last`, later, and earlier (those
-/// ruled out when the bound `latest_bound` of the part `latest` that ended at `last` in its solve
-/// from `completion` is above any plan of it completing before `last`).
+/// The least objective of a plan of the schedule, from the parts' answers aligned at the
+/// completion `aligned.last` (see the module doc): the least over plans completing at `last`,
+/// later, and earlier than it down to `completion` (those ruled out when the bound
+/// `aligned.latest_bound` of the part `aligned.latest` that ended at `last` in its solve from
+/// `completion` is above any plan of it completing before `last`).
 pub(super) fn lower_bound(
     f: &Formulation,
-    answers: &[PartAnswer],
-    (completion, last): (usize, usize),
-    (latest, latest_bound): (usize, f64),
+    aligned: &Aligned,
+    completion: usize,
     distance_lower: &[f64],
 ) -> f64 {
+    let Aligned {
+        answers,
+        last,
+        latest,
+        latest_bound,
+    } = aligned;
+    let (last, latest, latest_bound) = (*last, *latest, *latest_bound);
     let k = answers.len() as f64;
     let distance_floor: f64 = distance_lower.iter().sum();
     let at_last = time_term(f, last).map_or(f64::INFINITY, |time| {

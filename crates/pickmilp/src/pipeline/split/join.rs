@@ -16,11 +16,8 @@
 
 use super::bound::PartAnswer;
 use super::part::Clock;
-use super::{wait, Part, Tally};
-use crate::analysis::schedule::Schedule;
-use crate::formulation::Formulation;
-use crate::milp::{Column, ColumnKind, Milp};
-use crate::scene::Scene;
+use super::{wait, Part, ScheduleModel, Tally};
+use crate::milp::{Column, ColumnKind};
 use crate::solver::{MilpSolver, SolveOptions, SolveStatus, SolverError};
 
 /// A plan of the schedule: its objective and its column values.
@@ -44,17 +41,20 @@ pub(super) struct Limits<'a> {
     pub lower: f64,
 }
 
-/// The parts' plans joined into a plan of `milp` (the model restricted to `schedule`), mended in
+/// The parts' plans (`answers`, the columns labelled by `parts`) joined into a plan of
+/// `model.milp` (the model restricted to its schedule), mended in
 /// the order of the module doc until one is within the gap of the bound; the best plan found
 /// below the incumbent, or `None`, and what gave the plan that ended the join (empty when none
 /// came within the gap).
 pub(super) fn join(
-    (scene, f, schedule): (&Scene, &Formulation, &Schedule),
-    (milp, parts, answers): (&Milp, &[Part], &[PartAnswer]),
+    model: &ScheduleModel<'_>,
+    parts: &[Part],
+    answers: &[PartAnswer],
     again: Again<'_>,
     limits: &Limits<'_>,
     tally: &mut Tally,
 ) -> Result<(Option<Joined>, Vec<Mend>), SolverError> {
+    let milp = model.milp;
     let gap = limits.clock.options.mip_rel_gap;
     let within = |o: f64| o - limits.lower <= gap * o.abs();
     let mut best: Option<Joined> = None;
@@ -68,7 +68,7 @@ pub(super) fn join(
         within(objective)
     };
     let values: Vec<&[f64]> = answers.iter().map(|a| a.values.as_slice()).collect();
-    let joined = together((scene, f, schedule), (milp, parts, &values), limits, tally)?;
+    let joined = together(model, parts, &values, limits, tally)?;
     if let Some(mend) = joined.as_ref().map(|(m, _)| *m) {
         if keep(joined.map(|(_, p)| p), &mut best) {
             return Ok((best, vec![mend]));
@@ -83,7 +83,7 @@ pub(super) fn join(
             if let Some(a) = again(free, tally)? {
                 let mut values = values.clone();
                 values[free] = &a.values;
-                let joined = together((scene, f, schedule), (milp, parts, &values), limits, tally)?;
+                let joined = together(model, parts, &values, limits, tally)?;
                 if let Some(mend) = joined.as_ref().map(|(m, _)| *m) {
                     if keep(joined.map(|(_, p)| p), &mut best) {
                         return Ok((best, vec![Mend::Again, mend]));
@@ -131,11 +131,13 @@ fn cutoff(incumbent: Option<f64>, best: &Option<Joined>) -> Option<f64> {
 /// solved for in `milp` with the others fixed. Where that has no plan, one gripper waiting a few
 /// steps ([`wait::waiting_plan`]). The plan, and which of the two gave it.
 fn together(
-    (scene, f, schedule): (&Scene, &Formulation, &Schedule),
-    (milp, parts, values): (&Milp, &[Part], &[&[f64]]),
+    model: &ScheduleModel<'_>,
+    parts: &[Part],
+    values: &[&[f64]],
     limits: &Limits<'_>,
     tally: &mut Tally,
 ) -> Result<Option<(Mend, Joined)>, SolverError> {
+    let ScheduleModel { scene, f, milp, .. } = *model;
     let mut fixed = milp.clone();
     for (c, col) in fixed.columns.iter_mut().enumerate() {
         let value = match parts[c] {
@@ -170,7 +172,7 @@ fn together(
         }
     }
     let joined = crate::formulation::states(scene, f, &x);
-    let waited = wait::waiting_plan((scene, f, milp), &joined, schedule, limits.incumbent);
+    let waited = wait::waiting_plan(model, &joined, limits.incumbent);
     Ok(waited.map(|plan| (Mend::Waited, plan)))
 }
 
@@ -216,6 +218,7 @@ fn fix(col: &mut Column, x: f64) {
 #[cfg(all(test, feature = "highs"))]
 mod tests {
     use super::*;
+    use crate::analysis::schedule::Schedule;
     use crate::solver::HighsSolver;
 
     #[test]

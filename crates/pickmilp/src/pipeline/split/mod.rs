@@ -284,13 +284,7 @@ pub(crate) fn solve(
     let Some(aligned) = run.solve_to_last_completion(answers)? else {
         return Ok(Some(Split::unproven(run.tally)));
     };
-    let lower = lower_bound(
-        f,
-        &aligned.answers,
-        (known.completion, aligned.last),
-        (aligned.latest, aligned.latest_bound),
-        known.distance_lower,
-    );
+    let lower = lower_bound(f, &aligned, known.completion, known.distance_lower);
     // No need to join plans that cannot beat the incumbent.
     let beaten = known
         .incumbent
@@ -332,11 +326,13 @@ enum Parts {
 
 /// The parts' answers once every part is solved to the step the last one completes.
 struct Aligned {
+    /// Each part's answer, at completions up to `last`.
     answers: Vec<PartAnswer>,
     /// The step the last part completes.
     last: usize,
-    /// Which part that is, and its bound from the first pass.
+    /// Which part that is.
     latest: usize,
+    /// That part's bound from the first pass.
     latest_bound: f64,
 }
 
@@ -439,12 +435,13 @@ impl Run<'_> {
         lower: f64,
         incumbent: Option<f64>,
     ) -> Result<Joined, SolverError> {
+        let model = self.model;
         let ScheduleModel {
             scene,
             f,
             milp,
             schedule,
-        } = *self.model;
+        } = *model;
         let solver = self.solver;
         let (last, budget) = (aligned.last, self.budget);
         let mut rested: Option<(Milp, Option<Vec<Part>>)> = None;
@@ -477,8 +474,9 @@ impl Run<'_> {
             lower,
         };
         join::join(
-            (scene, f, schedule),
-            (milp, self.parts, &aligned.answers),
+            model,
+            self.parts,
+            &aligned.answers,
             &mut again,
             &limits,
             &mut self.tally,

@@ -12,10 +12,8 @@
 //! meet every bound and row of the restricted model. It is then one of the schedule's plans. The
 //! split's bound, not this plan, is what proves a schedule's optimum.
 
-use crate::formulation::Formulation;
-use crate::milp::Milp;
+use super::ScheduleModel;
 use crate::plan::{Action, EndEffectorState, PlanStep};
-use crate::scene::Scene;
 use crate::start::MILP_CHECK_TOLERANCE;
 
 /// How far apart two positions of a solver's plan may be and still be one (m): a solver leaves
@@ -26,26 +24,37 @@ const IDLE_TOLERANCE_M: f64 = 1e-7;
 /// than the schedule allows, and each candidate costs a check of every row.
 const MAX_WAIT_STEPS: usize = 8;
 
-/// The cheapest plan of `milp` (the model of `f` restricted to one schedule) in which one
+/// The cheapest plan of `model.milp` (the model restricted to one schedule) in which one
 /// gripper of `joined` (the parts' plans read together, `steps + 1` states) waits after one of
-/// its steps, for the fewest steps that give any plan, below `below` (the incumbent). The steps it waits are
-/// taken from the idle ones nearest that step on one side, so its work keeps its length.
-/// `carried[i]` lists the deliveries gripper `i` carries (they wait with it). A wait whose
-/// boxes collide (the verifier's test) is not tried further. `None` when no such wait gives a
-/// plan.
+/// its steps, for the fewest steps that give any plan, below `below` (the incumbent). The steps
+/// it waits are taken from the idle ones nearest that step on one side, so its work keeps its
+/// length. The deliveries the schedule gives a gripper wait with it. A wait whose boxes collide
+/// (the verifier's test) is not tried further. `None` when no such wait gives a plan.
 pub(super) fn waiting_plan(
-    (scene, f, milp): (&Scene, &Formulation, &Milp),
+    model: &ScheduleModel<'_>,
     joined: &[PlanStep],
-    carried: &[Vec<usize>],
     below: Option<f64>,
 ) -> Option<(f64, Vec<f64>)> {
-    for wait in 1..=MAX_WAIT_STEPS {
+    let ScheduleModel {
+        scene,
+        f,
+        milp,
+        schedule: carried,
+    } = *model;
+    for steps_waited in 1..=MAX_WAIT_STEPS {
         let mut best: Option<(f64, Vec<f64>)> = None;
-        for (i, own) in carried.iter().enumerate() {
-            let idle = idle_steps(joined, i, own);
+        for (gripper, own) in carried.iter().enumerate() {
+            let idle = idle_steps(joined, gripper, own);
             for at in 0..joined.len() {
                 for later in [true, false] {
-                    let Some(steps) = waited(joined, (i, own), (at, wait), &idle, later) else {
+                    let wait = Wait {
+                        gripper,
+                        own,
+                        at,
+                        steps: steps_waited,
+                        later,
+                    };
+                    let Some(steps) = waited(joined, &wait, &idle) else {
                         continue;
                     };
                     if !crate::verify::collisions(scene, &steps).is_empty() {
@@ -90,18 +99,28 @@ fn idle_steps(steps: &[PlanStep], i: usize, own: &[usize]) -> Vec<usize> {
         .collect()
 }
 
-/// `steps` with gripper `i` (and the deliveries in `own`) holding its state of step `at` for
-/// `wait` more steps; the `wait` idle steps nearest `at` on one side (`later`: after it, so
-/// the steps between come later; else before it, so they come earlier) are dropped. The other
+/// One wait: gripper `gripper` (and the deliveries in `own`) holds its state of step `at` for
+/// `steps` more steps, and as many of its idle steps nearest `at` on one side are dropped
+/// (`later`: after it, so the steps between come later; else before it, so they come earlier).
+struct Wait<'a> {
+    gripper: usize,
+    own: &'a [usize],
+    at: usize,
+    steps: usize,
+    later: bool,
+}
+
+/// `steps` with `wait` in them (`idle`: the gripper's idle steps, [`idle_steps`]); the other
 /// grippers as they were. `None` where there are not so many idle steps there, or the state of
 /// `at` cannot be held ([`holding`]).
-fn waited(
-    steps: &[PlanStep],
-    (i, own): (usize, &[usize]),
-    (at, wait): (usize, usize),
-    idle: &[usize],
-    later: bool,
-) -> Option<Vec<PlanStep>> {
+fn waited(steps: &[PlanStep], wait: &Wait<'_>, idle: &[usize]) -> Option<Vec<PlanStep>> {
+    let Wait {
+        gripper: i,
+        own,
+        at,
+        steps: wait,
+        later,
+    } = *wait;
     let held = holding(&steps.get(at)?.end_effectors[i])?;
     let dropped: Vec<usize> = if later {
         idle.iter()
@@ -201,6 +220,17 @@ mod tests {
             .collect()
     }
 
+    /// Gripper 0 with delivery 0 holding step `at` for `steps` more steps.
+    fn wait(at: usize, steps: usize, later: bool) -> Wait<'static> {
+        Wait {
+            gripper: 0,
+            own: &[0],
+            at,
+            steps,
+            later,
+        }
+    }
+
     #[test]
     fn a_wait_holds_the_carry_and_keeps_the_other_gripper_on_time() {
         let steps = plan();
@@ -208,8 +238,8 @@ mod tests {
         let idle = idle_steps(&steps, 0, own);
         assert_eq!(idle, [4, 5]);
         // A pick cannot be held: the delivery hangs lower in a carry.
-        assert!(waited(&steps, (0, own), (1, 1), &idle, true).is_none());
-        let w = waited(&steps, (0, own), (2, 1), &idle, true).expect("a carry holds");
+        assert!(waited(&steps, &wait(1, 1, true), &idle).is_none());
+        let w = waited(&steps, &wait(2, 1, true), &idle).expect("a carry holds");
         assert_eq!(w.len(), steps.len());
         let actions: Vec<Action> = w.iter().map(|s| s.end_effectors[0].action).collect();
         use Action::{Carry, Move, Pick, Place};
@@ -224,14 +254,14 @@ mod tests {
             assert_eq!(a.end_effectors[1], b.end_effectors[1]);
         }
         // Three idle steps are not there; none before step 2.
-        assert!(waited(&steps, (0, own), (2, 3), &idle, true).is_none());
-        assert!(waited(&steps, (0, own), (2, 1), &idle, false).is_none());
+        assert!(waited(&steps, &wait(2, 3, true), &idle).is_none());
+        assert!(waited(&steps, &wait(2, 1, false), &idle).is_none());
         // Waiting at the start, before the pick: everything comes two steps later.
-        let w = waited(&steps, (0, own), (0, 2), &idle, true).expect("two idle steps");
+        let w = waited(&steps, &wait(0, 2, true), &idle).expect("two idle steps");
         let actions: Vec<Action> = w.iter().map(|s| s.end_effectors[0].action).collect();
         assert_eq!(actions, [Move, Move, Move, Pick, Carry, Place]);
         // Taking the idle steps from before: the place comes a step earlier.
-        let w = waited(&steps, (0, own), (5, 1), &idle, false).expect("one idle step");
+        let w = waited(&steps, &wait(5, 1, false), &idle).expect("one idle step");
         let actions: Vec<Action> = w.iter().map(|s| s.end_effectors[0].action).collect();
         assert_eq!(actions, [Move, Pick, Carry, Place, Move, Move]);
     }

@@ -8,10 +8,10 @@
 
 use glam::DVec3;
 
-use super::instances::{SplitMix64, DELIVERY_SIZE_M};
-use super::presets::default_scene;
-use super::{Buffer, Delivery, Scene};
-use crate::geometry::Aabb;
+use pickmilp::geometry::Aabb;
+use pickmilp::scene::instances::{SplitMix64, DELIVERY_SIZE_M};
+use pickmilp::scene::presets::default_scene;
+use pickmilp::scene::{Buffer, Delivery, Planning, Scene};
 
 /// A family of rearrangement scenes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -110,7 +110,7 @@ pub fn generate(family: Family, seed: u64, steps: u64) -> Scene {
             center: zone,
             size: BUFFER_SIZE_M,
         }],
-        planning: super::Planning {
+        planning: Planning {
             steps,
             ..layout.planning
         },
@@ -126,9 +126,9 @@ mod tests {
     fn needs_a_buffer(scene: &Scene) -> bool {
         let mut without = scene.clone();
         without.buffers.clear();
-        crate::why::explain::explain(&without)
+        pickmilp::why::explain::explain(&without)
             .iter()
-            .any(|r| matches!(r.kind, crate::plan::ReasonKind::TargetCycle { .. }))
+            .any(|r| matches!(r.kind, pickmilp::plan::ReasonKind::TargetCycle { .. }))
     }
 
     #[test]

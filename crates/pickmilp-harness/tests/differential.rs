@@ -6,8 +6,8 @@
 // what the browser ships) runs the unit tests, the validation and the verifier tests.
 #![cfg(feature = "highs")]
 
-use pickmilp::pipeline::differential::{adversarial_case, compare, Case, HarnessOptions, Verdict};
 use pickmilp::{Model, Scene};
+use pickmilp_harness::differential::{adversarial_case, compare, Case, HarnessOptions, Verdict};
 
 /// Every disagreement the harness found, kept: (file under `tests/scenes/`, model,
 /// lexicographic). Each file's description tells its story.

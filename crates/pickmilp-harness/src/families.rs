@@ -1,5 +1,5 @@
 //! The differential harness's families of scenes for the checks before a solve
-//! ([`crate::why::explain`]): where the carried body is not one rigid box, and where no single
+//! (`pickmilp::why::explain`): where the carried body is not one rigid box, and where no single
 //! gripper needs a passage from start to target.
 //!
 //! Why: a check that says "no plan exists" must hold under each model's own rules, and the
@@ -7,19 +7,22 @@
 //! that puts the gripper beside the box or higher at the pick and place steps, a gripper wider
 //! or taller than its box, a box standing against a wall or under a shelf, a box set down in a
 //! zone and carried on by another gripper of another shape. The mixed family
-//! ([`super::adversarial`]) draws these rarely; these families draw little else. Seeded and
+//! ([`crate::adversarial`]) draws these rarely; these families draw little else. Seeded and
 //! independent per index, as the mixed family is.
 
 use glam::DVec3;
 
-use super::adversarial::{resting, Draw};
-use super::instances::{instance_seed, SplitMix64};
-use super::{Buffer, Delivery, EndEffector, Obstacle, Planning, Scene, Workspace, SCENE_FORMAT};
+use crate::adversarial::{resting, Draw};
+use pickmilp::scene::instances::{instance_seed, SplitMix64};
+use pickmilp::scene::{
+    Buffer, Delivery, EndEffector, Obstacle, Planning, Scene, Workspace, DEFAULT_MAX_GRASPS,
+    SCENE_FORMAT,
+};
 
 /// A family of generated scenes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Family {
-    /// The mixed adversarial scenes of [`super::adversarial`].
+    /// The mixed adversarial scenes of [`crate::adversarial`].
     Mixed,
     /// Grasps that are not one rigid body: sideways and vertical grasp margins, grippers wider
     /// and taller than their boxes, boxes against walls, under shelves and overhangs.
@@ -54,10 +57,10 @@ const MAX_ATTEMPTS: usize = 64;
 
 /// The scene `index` of family `family` in a run seeded `seed`, and the draws that go on from
 /// it; `None` only when no valid scene came out of [`MAX_ATTEMPTS`] draws. The mixed family is
-/// exactly [`super::adversarial::scene`].
+/// exactly [`crate::adversarial::scene`].
 pub fn scene(family: Family, seed: u64, index: u64) -> Option<(Scene, Draw)> {
     let salt = match family {
-        Family::Mixed => return super::adversarial::scene(seed, index),
+        Family::Mixed => return crate::adversarial::scene(seed, index),
         Family::Grasp => 0x6A5F_0001,
         Family::Handover => 0x4A4D_0002,
     };
@@ -231,14 +234,13 @@ fn grasp_scene(draw: &mut Draw, seed: u64, index: u64) -> Scene {
             size,
         });
     }
-    finish(
-        draw,
-        seed,
-        index,
-        ws,
-        (end_effectors, deliveries, obstacles),
-        6.0,
-    )
+    let drawn = Drawn {
+        workspace: ws,
+        end_effectors,
+        deliveries,
+        obstacles,
+    };
+    finish(draw, format!("grasp {seed}/{index}"), drawn, 6.0)
 }
 
 /// One draw of a hand-over scene: a flat wide gripper and a narrow tall one (and now and then
@@ -336,16 +338,14 @@ fn handover_scene(draw: &mut Draw, seed: u64, index: u64) -> Scene {
             margin: DVec3::ZERO,
         });
     }
-    let mut scene = finish(
-        draw,
-        seed,
-        index,
-        ws,
-        (end_effectors, deliveries, obstacles),
-        10.0,
-    );
+    let drawn = Drawn {
+        workspace: ws,
+        end_effectors,
+        deliveries,
+        obstacles,
+    };
+    let mut scene = finish(draw, format!("handover {seed}/{index}"), drawn, 10.0);
     scene.buffers = buffers;
-    scene.name = format!("handover {seed}/{index}");
     scene
 }
 
@@ -353,16 +353,23 @@ fn handover_scene(draw: &mut Draw, seed: u64, index: u64) -> Scene {
 /// time limit with two or three grippers.
 const MAX_STEPS: f64 = 22.0;
 
-/// The scene from its parts, with a horizon near what the moves need plus `detour` steps
-/// (sometimes fewer than needed, on purpose).
-fn finish(
-    draw: &mut Draw,
-    seed: u64,
-    index: u64,
+/// What one draw placed: the workspace and the boxes in it.
+struct Drawn {
     workspace: Workspace,
-    (end_effectors, deliveries, obstacles): (Vec<EndEffector>, Vec<Delivery>, Vec<Obstacle>),
-    detour: f64,
-) -> Scene {
+    end_effectors: Vec<EndEffector>,
+    deliveries: Vec<Delivery>,
+    obstacles: Vec<Obstacle>,
+}
+
+/// The scene `name` from what was drawn, with a horizon near what the moves need plus `detour`
+/// steps (sometimes fewer than needed, on purpose).
+fn finish(draw: &mut Draw, name: String, drawn: Drawn, detour: f64) -> Scene {
+    let Drawn {
+        workspace,
+        end_effectors,
+        deliveries,
+        obstacles,
+    } = drawn;
     let step = end_effectors[0].max_speed * 0.5;
     let steps_for = |d: DVec3| (d.abs() / step).max_element().ceil();
     let moves: f64 = deliveries
@@ -377,7 +384,7 @@ fn finish(
         .clamp(3.0, MAX_STEPS) as u64;
     Scene {
         format: SCENE_FORMAT.to_owned(),
-        name: format!("grasp {seed}/{index}"),
+        name,
         description: String::new(),
         workspace,
         end_effectors,
@@ -388,7 +395,7 @@ fn finish(
             dt: 0.5,
             steps,
             alpha: 1.0,
-            max_grasps: crate::scene::DEFAULT_MAX_GRASPS,
+            max_grasps: DEFAULT_MAX_GRASPS,
         },
     }
 }

@@ -15,12 +15,13 @@
 
 use glam::DVec3;
 
-use super::{PlanError, SolveRequest};
-use crate::formulation::Model;
-use crate::plan::Plan;
-use crate::scene::families::Family;
-use crate::scene::Scene;
-use crate::solver::{SolveOptions, SolveStatus, SolverKind};
+use crate::families::Family;
+use pickmilp::analysis::proofs::bound_violations;
+use pickmilp::formulation::Model;
+use pickmilp::plan::Plan;
+use pickmilp::scene::Scene;
+use pickmilp::solver::{SolveOptions, SolveStatus, SolverKind};
+use pickmilp::{PlanError, SolveRequest};
 
 /// One case: a scene and how to solve it.
 #[derive(Clone, Debug, PartialEq)]
@@ -116,13 +117,13 @@ fn solve_options(options: &HarnessOptions) -> SolveOptions {
 /// side's plan, whatever its status (a verified plan of the model must respect every bound).
 pub fn compare(case: &Case, options: &HarnessOptions) -> Result<Report, PlanError> {
     let default =
-        crate::pipeline::solve(&case.scene, &default_request(case, options), &mut |_| {})?;
-    let plain = crate::pipeline::solve(&case.scene, &plain_request(case, options), &mut |_| {})?;
+        pickmilp::pipeline::solve(&case.scene, &default_request(case, options), &mut |_| {})?;
+    let plain = pickmilp::pipeline::solve(&case.scene, &plain_request(case, options), &mut |_| {})?;
     let mut verdict = judge(&default, &plain, options.mip_rel_gap);
     if !verdict.is_disagreement() && plain.verified {
-        let held = crate::formulation::ModelOptions {
+        let held = pickmilp::formulation::ModelOptions {
             model: case.model,
-            ..crate::formulation::ModelOptions::default()
+            ..pickmilp::formulation::ModelOptions::default()
         }
         .ties_held_deliveries();
         let broken = bound_violations(&case.scene, &plain, held);
@@ -230,131 +231,6 @@ pub fn judge(default: &Plan, plain: &Plan, gap: f64) -> Verdict {
     }
 }
 
-/// Where a verified plan of `scene` breaks a lower bound of [`crate::analysis::bounds::step_bounds`]
-/// or of its own schedule
-/// ([`crate::analysis::bounds::StepBounds::schedule_lower_bounds`]) (empty: it breaks none). Every bound holds for every plan of the model, so a violation is a
-/// false bound, found without knowing the optimum.
-pub fn bound_violations(scene: &Scene, plan: &Plan, held_chains: bool) -> Vec<String> {
-    let bounds = crate::analysis::bounds::step_bounds(scene, held_chains);
-    let mut out = Vec::new();
-    if let Some(c) = plan.completion_step.filter(|&c| c < bounds.completion) {
-        out.push(format!(
-            "completes at {c}, before the completion bound {}",
-            bounds.completion
-        ));
-    }
-    // The large tables' bounds hold for every plan, though they run only past the enumerable:
-    // the assignment bound on completion, and the objective's and J_dist's own lower bounds
-    // (each compared at its own scale).
-    let legs = crate::analysis::bounds::all_legs(scene, &bounds, held_chains);
-    if let Some(relaxed) = legs.map(|l| crate::analysis::bounds::relaxed_completion(&l)) {
-        if let Some(c) = plan.completion_step.filter(|&c| c < relaxed) {
-            out.push(format!(
-                "completes at {c}, before the assignment bound {relaxed}"
-            ));
-        }
-    }
-    if let (Some(t), Some(d)) = (plan.j_time, plan.j_dist) {
-        let least_dist = crate::analysis::lower::distance_lower_bound(scene);
-        if least_dist > d + DISTANCE_BOUND_TOLERANCE * d.max(least_dist) {
-            out.push(format!(
-                "travels J_dist {d:.9}, below the distance lower bound {least_dist:.9}"
-            ));
-        }
-        let own = t + d + plan.j_route.unwrap_or(0.0);
-        let least = crate::analysis::lower::objective_lower_bound(scene, &bounds);
-        if least > own + DISTANCE_BOUND_TOLERANCE * own.max(least) {
-            out.push(format!(
-                "has objective {own:.9}, below the objective lower bound {least:.9}"
-            ));
-        }
-    }
-    let index = |name: &Option<String>| {
-        name.as_deref()
-            .and_then(|n| scene.deliveries.iter().position(|d| d.name == n))
-    };
-    let mut picked = vec![false; scene.deliveries.len()];
-    for step in &plan.steps {
-        for (i, e) in step.end_effectors.iter().enumerate() {
-            let Some(j) = index(&e.delivery) else {
-                continue;
-            };
-            if e.action == crate::plan::Action::Pick && !picked[j] {
-                picked[j] = true;
-                let bound = bounds.earliest_grasp[i][j];
-                if step.t < bound {
-                    out.push(format!(
-                        "{} picks {} at {}, before its bound {bound}",
-                        scene.end_effectors[i].name, scene.deliveries[j].name, step.t
-                    ));
-                }
-            }
-            if e.action == crate::plan::Action::Place && step.t < bounds.earliest_done[j] {
-                out.push(format!(
-                    "{} is placed at {}, before its bound {}",
-                    scene.deliveries[j].name, step.t, bounds.earliest_done[j]
-                ));
-            }
-        }
-    }
-    // The bounds of the plan's own schedule (its completion, each gripper's J_dist) hold.
-    if let (Some(c), Some(_)) = (plan.completion_step, bounds.legs.as_ref()) {
-        let schedule = crate::analysis::schedule::schedule_of(scene, &plan.steps);
-        match bounds.schedule_lower_bounds(scene, &schedule, c, held_chains) {
-            None => out.push(format!(
-                "completes at {c}, before its schedule {schedule:?} can end"
-            )),
-            Some(b) => {
-                for (i, &bound) in b.distance.iter().enumerate() {
-                    let own = crate::plan::gripper_distance_term(scene, &plan.steps, i);
-                    if bound > own + DISTANCE_BOUND_TOLERANCE * own.max(bound) {
-                        out.push(format!(
-                            "{} travels J_dist {own:.9}, below its schedule's bound {bound:.9}",
-                            scene.end_effectors[i].name
-                        ));
-                    }
-                }
-            }
-        }
-    }
-    // Every grasp lies inside its gripper's windows for the plan's own completion step.
-    let windows = plan.completion_step.and_then(|c| {
-        bounds
-            .grasp_windows(c)
-            .or_else(|| crate::analysis::schedule::regrasp_windows(scene, c, held_chains))
-    });
-    if let Some(windows) = windows {
-        for step in &plan.steps {
-            for (i, e) in step.end_effectors.iter().enumerate() {
-                let Some(j) = index(&e.delivery) else {
-                    continue;
-                };
-                let w = &windows[i][j];
-                let t = step.t;
-                let inside = match e.action {
-                    crate::plan::Action::Pick => w.pick.get(t).copied().unwrap_or(false),
-                    crate::plan::Action::Carry => w.hold.get(t).copied().unwrap_or(false),
-                    crate::plan::Action::Place | crate::plan::Action::SetDown => {
-                        w.place.get(t).copied().unwrap_or(false)
-                    }
-                    crate::plan::Action::Move => true,
-                };
-                if !inside {
-                    out.push(format!(
-                        "{:?} of {} by {} at {t} is outside its grasp window",
-                        e.action, scene.deliveries[j].name, scene.end_effectors[i].name
-                    ));
-                }
-            }
-        }
-    }
-    out
-}
-
-/// Relative slack of the J_dist bound check: the plan's positions are a solver's, within its
-/// tolerances (about 1e-6 m on a way of a metre).
-const DISTANCE_BOUND_TOLERANCE: f64 = 1e-5;
-
 fn reasons_text(plan: &Plan) -> String {
     if plan.reasons.is_empty() {
         "proven by the solver".to_owned()
@@ -445,19 +321,19 @@ fn reductions(case: &Case) -> Vec<Case> {
 }
 
 /// The case `index` of a run seeded `seed`: an adversarial scene
-/// ([`crate::scene::adversarial`]) with a model drawn for it (Hard half the time, the Baseline
+/// ([`crate::adversarial`]) with a model drawn for it (Hard half the time, the Baseline
 /// and Hard+Soft a quarter each) and lexicographic solving now and then. The same on every
 /// machine; `None` only when no valid scene came out of the generator's draws.
 pub fn adversarial_case(seed: u64, index: u64) -> Option<Case> {
     family_case(Family::Mixed, seed, index)
 }
 
-/// The case `index` of family `family` ([`crate::scene::families`]) in a run seeded `seed`,
+/// The case `index` of family `family` ([`crate::families`]) in a run seeded `seed`,
 /// its model and lexicographic solving drawn as [`adversarial_case`] draws them (the mixed
 /// family is exactly that). The grasp family draws the Baseline as often as Hard: under a
 /// shelf the two differ.
 pub fn family_case(family: Family, seed: u64, index: u64) -> Option<Case> {
-    let (scene, mut draw) = crate::scene::families::scene(family, seed, index)?;
+    let (scene, mut draw) = crate::families::scene(family, seed, index)?;
     let weights = match family {
         Family::Grasp => [1.0, 1.0, 1.0],
         _ => [2.0, 1.0, 1.0],
@@ -480,11 +356,12 @@ mod tests {
 
     #[test]
     fn the_judge_tells_agreement_from_disagreement() {
-        let scene = crate::scene::presets::preset("one-delivery")
+        let scene = pickmilp::scene::presets::preset("one-delivery")
             .and_then(Result::ok)
             .expect("preset");
-        let plain = crate::pipeline::solve(&scene, &SolveRequest::plain(Model::Hard), &mut |_| {})
-            .expect("solves");
+        let plain =
+            pickmilp::pipeline::solve(&scene, &SolveRequest::plain(Model::Hard), &mut |_| {})
+                .expect("solves");
         assert_eq!(judge(&plain, &plain, 1e-4), Verdict::Agree);
         let mut later = plain.clone();
         later.completion_step = later.completion_step.map(|c| c + 1);

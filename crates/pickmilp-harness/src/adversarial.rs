@@ -1,4 +1,4 @@
-//! Adversarial scenes for the differential harness ([`crate::pipeline::differential`]):
+//! Adversarial scenes for the differential harness ([`crate::differential`]):
 //! seeded, chosen to be nasty for the fast mode's tricks. Clusters of small posts within one
 //! step of each other, boxes snapped face to face with obstacles and with each other, low
 //! ceilings and shelves, targets against the workspace's sides, one to three grippers of
@@ -8,8 +8,11 @@
 
 use glam::DVec3;
 
-use super::instances::SplitMix64;
-use super::{Buffer, Delivery, EndEffector, Obstacle, Planning, Scene, Workspace, SCENE_FORMAT};
+use pickmilp::scene::instances::{instance_seed, SplitMix64};
+use pickmilp::scene::{
+    Buffer, Delivery, EndEffector, Obstacle, Planning, Scene, Workspace, DEFAULT_MAX_GRASPS,
+    SCENE_FORMAT,
+};
 
 /// Draws with the knobs the generator needs.
 pub struct Draw(SplitMix64);
@@ -63,7 +66,7 @@ const MAX_ATTEMPTS: usize = 64;
 /// only when no valid scene came out of [`MAX_ATTEMPTS`] draws.
 pub fn scene(seed: u64, index: u64) -> Option<(Scene, Draw)> {
     let mut draw = Draw(SplitMix64::new(
-        super::instances::instance_seed(seed, 0, index as usize) ^ 0xD1FF_E4E7,
+        instance_seed(seed, 0, index as usize) ^ 0xD1FF_E4E7,
     ));
     for _ in 0..MAX_ATTEMPTS {
         let mut scene = adversarial_scene(&mut draw, seed, index);
@@ -85,7 +88,7 @@ const BUFFER_CHANCE: f64 = 0.25;
 /// it was when no valid zone comes out of [`MAX_ATTEMPTS`] draws.
 fn with_buffer(scene: &mut Scene, seed: u64, index: u64) {
     let mut draw = Draw(SplitMix64::new(
-        super::instances::instance_seed(seed, 1, index as usize) ^ 0xB0FF_E125,
+        instance_seed(seed, 1, index as usize) ^ 0xB0FF_E125,
     ));
     if !draw.chance(BUFFER_CHANCE) {
         return;
@@ -190,7 +193,7 @@ fn adversarial_scene(draw: &mut Draw, seed: u64, index: u64) -> Scene {
             dt,
             steps: 1,
             alpha: [1.0, 0.0, 0.5, 3.0][draw.weighted(&[6.0, 1.5, 1.0, 1.5])],
-            max_grasps: crate::scene::DEFAULT_MAX_GRASPS,
+            max_grasps: DEFAULT_MAX_GRASPS,
         },
     };
     if snap {

@@ -1,0 +1,144 @@
+//! The decomposition against the model solved whole (HiGHS).
+
+use super::groups::groups;
+use super::*;
+use crate::solver::HighsSolver;
+use crate::solver::SolveStatus;
+
+/// Solves `cut` whole and one group of `schedules` at a time: both optimal, the same
+/// objective within the gap. Returns the decomposition's solution.
+fn parts_match_whole(
+    scene: &Scene,
+    bounds: &StepBounds,
+    cut: &Formulation,
+    schedules: &[Schedule],
+) -> MilpSolution {
+    let options = SolveOptions::default();
+    let whole =
+        solver::solve_checked(&HighsSolver, &cut.milp, &options, &mut |_| {}).expect("solves");
+    let problem = Problem {
+        scene,
+        formulation: cut,
+        bounds,
+        schedules,
+        start: None,
+    };
+    let parts = solve(&problem, &HighsSolver, &options, &mut |_| {}).expect("solves");
+    assert_eq!(
+        (whole.status, parts.status),
+        (SolveStatus::Optimal, SolveStatus::Optimal)
+    );
+    let (a, b) = (
+        whole.objective.unwrap_or(f64::NAN),
+        parts.objective.unwrap_or(f64::NAN),
+    );
+    assert!(
+        (a - b).abs() <= 2e-4 * a.abs(),
+        "whole {a} vs one at a time {b}"
+    );
+    parts
+}
+
+#[test]
+fn a_plan_the_bounds_prove_alone_says_no_solver_ran() {
+    // The bench's d4-i001 (one gripper, four deliveries): every schedule's bound meets the
+    // constructive plan within the gap, so the answer is proven with no solve and says so;
+    // d4-i000 needs a solve and says nothing of the kind.
+    let request = crate::pipeline::SolveRequest::fast(crate::formulation::Model::Hard);
+    let note = |index: usize| {
+        let scene = crate::test_support::bench_instance(4, index, 60, 1);
+        let plan = crate::pipeline::solve(&scene, &request, &mut |_| {}).expect("solves");
+        assert_eq!(plan.status, SolveStatus::Optimal);
+        assert!(plan.verified, "{:?}", plan.violations);
+        (plan.stats.nodes, plan.message)
+    };
+    assert_eq!(note(1), (Some(0), Some(PROVEN_BY_BOUNDS.to_owned())));
+    let (nodes, message) = note(0);
+    assert!(nodes.is_some_and(|n| n > 0), "{nodes:?}");
+    assert_eq!(message, None);
+}
+
+/// How far two exact optima may differ (relative): the solvers' own tolerances.
+const EXACT_AGREE: f64 = 1e-7;
+
+#[test]
+fn a_group_its_split_leaves_open_is_solved_whole_after_the_others() {
+    // g2-d2-i006 two steps past its bound, every solve asked to close exactly: no joined plan
+    // is within that gap of its split's bound, so each split leaves its group open, and the
+    // group is solved whole in the second pass, after every split. The least optimum is the
+    // whole model's, to the solver's tolerance, not a joined plan's (within 1e-4 of it).
+    let scene = crate::test_support::bench_instance(2, 6, 20, 2);
+    let bounds = crate::analysis::bounds::step_bounds(&scene, true);
+    let cut = crate::test_support::tightened_cut(&scene, bounds.completion + 2);
+    let schedules = worth_it(&bounds, &cut).expect("decomposes with two grippers");
+    let exact = SolveOptions {
+        mip_rel_gap: 0.0,
+        ..SolveOptions::default()
+    };
+    let whole =
+        solver::solve_checked(&HighsSolver, &cut.milp, &exact, &mut |_| {}).expect("solves");
+    let optimum = whole.objective.expect("an optimum");
+    let problem = Problem {
+        scene: &scene,
+        formulation: &cut,
+        bounds: &bounds,
+        schedules: &schedules,
+        start: None,
+    };
+    let parts = solve(&problem, &HighsSolver, &exact, &mut |_| {}).expect("solves");
+    assert_eq!(parts.status, SolveStatus::Optimal);
+    // The best plan is the whole solve's, not a joined one: no note of a join.
+    assert!(parts.message.is_none(), "{:?}", parts.message);
+    let objective = parts.objective.expect("a plan");
+    assert!(
+        (objective - optimum).abs() <= EXACT_AGREE * optimum.abs(),
+        "{objective} against the whole model's {optimum}"
+    );
+}
+
+#[test]
+fn one_schedule_at_a_time_gives_the_whole_models_optimum() {
+    // Three deliveries over the wall at the completion bound: several orders fit, each
+    // pinned. The least optimum over them must be the model's.
+    let scene = crate::test_support::scene("three-deliveries");
+    let bounds = crate::analysis::bounds::step_bounds(&scene, true);
+    let cut = crate::test_support::tightened_cut(&scene, bounds.completion);
+    let schedules = worth_it(&bounds, &cut).expect("several pinned schedules");
+    assert!(schedules.len() > 1);
+    let parts = parts_match_whole(&scene, &bounds, &cut, &schedules);
+    let values = parts.values.expect("values");
+    assert!(cut
+        .milp
+        .check(&values, crate::start::MILP_CHECK_TOLERANCE)
+        .is_empty());
+    // Grouped schedules (the way many are solved) give it too.
+    let grouped = groups(&schedules);
+    assert!(grouped.iter().map(Vec::len).sum::<usize>() == schedules.len());
+}
+
+#[test]
+fn two_grippers_decompose_at_any_slack_and_keep_the_optimum() {
+    // The bench's two-gripper instance g2-d2-i006, at the horizon its constructive start
+    // completes at (two steps past the bound): there the schedules have slack, so one
+    // gripper's rule (slack ≤ 1) would not decompose; with two it does, and the least
+    // optimum over the schedules is the model's.
+    let scene = crate::test_support::bench_instance(2, 6, 20, 2);
+    let bounds = crate::analysis::bounds::step_bounds(&scene, true);
+    let horizon = bounds.completion + 2;
+    let cut = crate::test_support::tightened_cut(&scene, horizon);
+    let (_, slack) = bounds
+        .schedules_that_fit(cut.steps, MAX_SCHEDULES)
+        .expect("schedules");
+    assert!(
+        slack > MAX_SLACK_STEPS,
+        "slack {slack} at horizon {horizon}"
+    );
+    let schedules = worth_it(&bounds, &cut).expect("decomposes with two grippers");
+    let parts = parts_match_whole(&scene, &bounds, &cut, &schedules);
+    // The answer says how it was reached: a split's joined plan, and how it was mended.
+    let message = parts.message.expect("a note on the answer");
+    assert!(
+        message.starts_with("the grippers were planned one at a time"),
+        "{message}"
+    );
+}
