@@ -100,7 +100,7 @@ pub struct SolveStats {
     /// Seconds to the backend's first progress report (for HiGHS, the end of its presolve),
     /// filled by a backend that reports progress through a channel of its own instead of the
     /// `progress` argument (the browser's HiGHS, whose callbacks run inside its blocking
-    /// run). [`solve_checked`] needs it to know whether a second solve would fit the limit.
+    /// run). [`super::solve_checked`] needs it to know whether a second solve would fit the limit.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub first_report_seconds: Option<f64>,
     /// The time steps the solved model was built over (t = 0..=this), set when the plan is

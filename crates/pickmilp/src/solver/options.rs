@@ -22,7 +22,7 @@ pub enum SolverProfile {
     Default,
     /// The paper's settings (Sec. V: Gurobi's defaults, "but cut generation and feasibility
     /// pump disabled"), with the primal heuristics off too, as far as each backend lets one
-    /// turn them off. [`MilpSolver::profile_note`] says what stayed on.
+    /// turn them off. [`super::MilpSolver::profile_note`] says what stayed on.
     Paper,
 }
 
@@ -63,7 +63,7 @@ pub const HIGHS_PAPER_HEURISTIC_EFFORT: f64 = 0.0;
 /// no switch for these.
 pub const HIGHS_PAPER_STAYS_ON: &str = "the separation rounds at the root (HiGHS has no switch for them; no patch is carried), the randomized rounding at the root and in the tree and the central rounding at the root (no switch), presolve, probing, symmetry detection, conflict analysis, reduced-cost fixing and restarts (none of them is a cut or a heuristic; the paper left presolve on too)";
 
-/// [`MilpSolver::paper_settings`] of either HiGHS build (native or WebAssembly): what they set
+/// [`super::MilpSolver::paper_settings`] of either HiGHS build (native or WebAssembly): what they set
 /// and what stays on.
 pub fn highs_paper_settings() -> String {
     format!(

@@ -6,7 +6,7 @@
 //!
 //! Why: the solve time of the fast mode is dominated by the horizon (its binaries grow with it),
 //! and the horizon is cut to the completion step of the constructive plan. A plan that lifts,
-//! travels and descends one axis at a time ([`super::lift`]) completes far later than the
+//! travels and descends one axis at a time (`start::lift`) completes far later than the
 //! optimum; this one completes at the optimum of a single gripper in most scenes.
 
 use glam::DVec3;
