@@ -38,9 +38,11 @@ pub fn test() -> Result {
             MANIFEST,
             "--profile",
             "dev",
-            // Built here for here: a plain linux tag, not a manylinux claim it was not audited for.
+            // A manylinux wheel, audited by maturin against the policy (the libraries the module
+            // links and their symbol versions: glibc 2.35, libstdc++ of gcc 12); maturin refuses
+            // the tag when the module needs more.
             "--compatibility",
-            "linux",
+            "manylinux_2_35",
             "--interpreter",
             &python,
             "--out",
