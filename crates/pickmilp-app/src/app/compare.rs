@@ -10,11 +10,24 @@
 //! verdict, inspectable in the rejected-plan mode, never played or shown as a plan.
 
 use eframe::egui;
+use serde::{Deserialize, Serialize};
 
 use super::{PickApp, ShownPlan};
 use crate::solve::compare::{CompareEntry, Comparison};
 use crate::solve::job::{JobEvent, JobRequest, JobTask};
 use crate::solve::runner::{Outcome, RunningSolve};
+
+/// The Compare tab's state: the choice the user makes (saved with the session) and the last
+/// comparison (runtime only: its solves are not saved, and a restored session compares again).
+#[derive(Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct CompareState {
+    /// The Hard models as printed too.
+    pub printed: bool,
+    /// The last comparison of the models.
+    #[serde(skip)]
+    pub comparison: Option<Comparison>,
+}
 
 impl PickApp {
     /// Starts comparing the models on the working scene (the Compare tab and the JS API).
@@ -31,13 +44,13 @@ impl PickApp {
         printed: bool,
     ) -> Result<(), String> {
         self.can_solve(base.solver)?;
-        self.rt.comparison = Some(Comparison::new(self.scene.clone(), &base, printed));
+        self.compare.comparison = Some(Comparison::new(self.scene.clone(), &base, printed));
         self.next_comparison_solve(ctx)
     }
 
     /// The comparison of the scene on screen, if there is one.
     pub fn comparison(&self) -> Option<&Comparison> {
-        self.rt
+        self.compare
             .comparison
             .as_ref()
             .filter(|c| c.scene == self.scene)
@@ -45,7 +58,7 @@ impl PickApp {
 
     /// Starts the first entry without an outcome; ends the comparison when there is none.
     fn next_comparison_solve(&mut self, ctx: &egui::Context) -> Result<(), String> {
-        let Some(c) = &mut self.rt.comparison else {
+        let Some(c) = &mut self.compare.comparison else {
             return Ok(());
         };
         let Some(i) = (!c.cancelled)
@@ -82,7 +95,7 @@ impl PickApp {
 
     /// Whether the running solve belongs to the comparison.
     pub(super) fn comparing(&self) -> bool {
-        self.rt
+        self.compare
             .comparison
             .as_ref()
             .is_some_and(|c| c.running.is_some())
@@ -96,7 +109,7 @@ impl PickApp {
         outcome: Outcome,
         search: Vec<pickmilp::solver::Progress>,
     ) {
-        let Some(c) = &mut self.rt.comparison else {
+        let Some(c) = &mut self.compare.comparison else {
             return;
         };
         let Some(i) = c.running.take() else {

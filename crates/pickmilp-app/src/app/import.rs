@@ -187,7 +187,7 @@ impl PickApp {
     fn forget_results(&mut self) {
         self.rt.loads += 1;
         self.cancel_solve();
-        if let Some(c) = &mut self.rt.comparison {
+        if let Some(c) = &mut self.compare.comparison {
             c.cancelled = true;
         }
         self.shown = None;

@@ -359,18 +359,18 @@ impl PickApp {
         let actions = compare_ui(
             ui,
             comparison.as_ref(),
-            &mut self.compare_printed,
+            &mut self.compare.printed,
             busy,
             valid,
             shown.as_ref(),
         );
         if actions.start {
-            if let Err(e) = self.start_comparison(ui.ctx(), self.compare_printed) {
+            if let Err(e) = self.start_comparison(ui.ctx(), self.compare.printed) {
                 self.notify(e, true);
             }
         }
         if actions.cancel {
-            if let Some(c) = &mut self.rt.comparison {
+            if let Some(c) = &mut self.compare.comparison {
                 c.cancelled = true;
             }
             self.cancel_solve();

@@ -31,6 +31,7 @@ mod relaxation;
 mod shortcuts;
 mod solve_flow;
 
+pub use compare::CompareState;
 pub use import::{default_scene, new_scene};
 pub use rejected::{RejectedPlan, RejectedState};
 pub use relaxation::{relaxation_frame, RelaxationResult, RelaxationState, ShownRelaxation};
@@ -38,7 +39,6 @@ pub use shortcuts::KEYS;
 
 use crate::document::files::Files;
 use crate::document::{History, Item};
-use crate::solve::compare::Comparison;
 use crate::solve::job::{self, SolveSettings};
 use crate::solve::runner::{RunningSolve, WorkerPool};
 use crate::ui::timeline::{self, Playback};
@@ -130,8 +130,6 @@ pub struct Runtime {
     /// The rejected-plan mode: the last solve's plan if the verifier refused it, and whether it
     /// is being inspected (`rejected`); never a plan on screen.
     pub rejected: RejectedState,
-    /// The last comparison of the models (`compare`).
-    pub comparison: Option<Comparison>,
     /// How many times the scene was replaced (a preset, Open, a link, the JS API's
     /// `loadScene`): a solve started before the latest replacement belongs to another scene,
     /// and its result is handed to its requester but never shown.
@@ -161,8 +159,8 @@ pub struct PickApp {
     pub playback: Playback,
     /// The right panel's tab.
     pub right_tab: RightTab,
-    /// The Compare tab's choice: the Hard models as printed too.
-    pub compare_printed: bool,
+    /// The Compare tab: its choice (saved) and its last comparison (runtime only).
+    pub compare: CompareState,
     /// The plan on screen.
     pub shown: Option<ShownPlan>,
     /// Runtime-only state.
@@ -186,7 +184,7 @@ impl Default for PickApp {
             selection: None,
             playback: Playback::default(),
             right_tab: RightTab::Solve,
-            compare_printed: false,
+            compare: CompareState::default(),
             shown: None,
             rt: Runtime::default(),
         }

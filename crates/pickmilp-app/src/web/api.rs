@@ -292,7 +292,7 @@ fn publish(s: &mut Shared, app: &PickApp, finished: Vec<Result<Plan, String>>) -
     s.settings.clone_from(&app.settings);
     s.rejection_json = rejection_json(app);
     s.status_json = status_json(app);
-    if let Some(c) = app.rt.comparison.as_ref().filter(|c| c.is_done()) {
+    if let Some(c) = app.compare.comparison.as_ref().filter(|c| c.is_done()) {
         if let Some((resolve, _)) = s.compare_waiting.take() {
             calls.push(Call::Settle {
                 function: resolve,
