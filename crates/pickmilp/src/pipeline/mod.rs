@@ -1,7 +1,8 @@
 //! The one place that runs the stages in order: the checks before the solve ([`crate::why`]),
-//! the model ([`crate::formulation`]), the constructive start ([`crate::start`]), the solve
-//! (whole, one schedule at a time, or lexicographically), the answer checked against our own
-//! rows and by the verifier, and why there is no plan.
+//! the model ([`crate::formulation`]), the constructive start ([`crate::start`]), the solve by
+//! the one strategy chosen for it (whole, one schedule or one sequence of grasps through buffer
+//! zones at a time, or lexicographically), the answer checked against our own rows and by the
+//! verifier, and why there is no plan.
 
 pub(crate) mod decompose;
 pub(crate) mod lexicographic;
@@ -177,6 +178,17 @@ pub fn solve_observed(
     if let Some(plan) = &verified_start {
         incumbent(plan.clone());
     }
+    // The fast mode's own lower bound: in every progress report beside the solver's, and the
+    // bound of a plan the solve could not prove.
+    let lower = proven_lower_bound(scene, request, &step_bounds);
+    let mut progress = |p: &solver::Progress| {
+        let mut p = *p;
+        if let Some(lower) = lower {
+            p.dual_bound = Some(p.dual_bound.map_or(lower, |d| d.max(lower)));
+        }
+        progress(&p);
+    };
+    let progress: &mut dyn FnMut(&solver::Progress) = &mut progress;
     let mut request = request.clone();
     let (formulation, solution) = if budget.is_spent() {
         let stats = solver::SolveStats::for_model(&formulation.milp);
@@ -192,9 +204,11 @@ pub fn solve_observed(
     request.options.time_limit_secs = budget.left();
     let mut plan = formulation::extract(scene, &formulation, &solution, request.solver);
     check_answer(scene, &formulation, &solution, &mut plan);
-    if let Some(kept) = keep_verified_start(&solution, &plan, verified_start) {
+    if let Some(mut kept) = keep_verified_start(&solution, &plan, verified_start) {
+        bound_unproven(&mut kept, lower, request.options.mip_rel_gap);
         return Ok(kept);
     }
+    bound_unproven(&mut plan, lower, request.options.mip_rel_gap);
     if solution.status == SolveStatus::Infeasible
         && request.diagnose
         && plan.reasons.is_empty()
@@ -210,6 +224,48 @@ pub fn solve_observed(
         ));
     }
     Ok(plan)
+}
+
+/// The lower bound on every plan's objective the fast mode may claim
+/// ([`crate::analysis::lower::objective_lower_bound`]: the step bounds' completion and the
+/// distances every delivery and gripper must travel), `None` where it does not apply: outside
+/// the fast mode (the model as built is solved as built), for the printed Hard models (the
+/// bounds are proofs about the corrected ones), and lexicographically (the first phase reports
+/// bounds on its own objective, not the model's).
+fn proven_lower_bound(
+    scene: &Scene,
+    request: &SolveRequest,
+    step_bounds: &StepBounds,
+) -> Option<f64> {
+    let applies =
+        request.constructive_start && !request.lexicographic && !request.model.is_printed_hard();
+    applies.then(|| crate::analysis::lower::objective_lower_bound(scene, step_bounds))
+}
+
+/// A verified plan the solve found but could not prove (`feasible`) gets the fast mode's lower
+/// bound `lower` as its bound, and the gap to it, where the solver proved no smaller gap, so
+/// that it says how far from the best it can be; one within `gap_tolerance` of the bound is
+/// proven optimal by it.
+fn bound_unproven(plan: &mut Plan, lower: Option<f64>, gap_tolerance: f64) {
+    let (Some(lower), Some(objective)) = (lower, plan.objective) else {
+        return;
+    };
+    if plan.status != SolveStatus::Feasible || !plan.verified {
+        return;
+    }
+    let gap = ((objective - lower) / objective.abs().max(f64::MIN_POSITIVE)).max(0.0);
+    // The solver's own gap where it proved more (both bound every plan of the model).
+    if plan.stats.mip_gap.is_some_and(|g| g <= gap) {
+        return;
+    }
+    plan.stats.objective_bound = Some(lower);
+    plan.stats.mip_gap = Some(gap);
+    if gap <= gap_tolerance {
+        plan.status = SolveStatus::Optimal;
+        plan.message = Some(format!(
+            "proven optimal by the lower bound (the step bounds and the distances every delivery must travel): {lower:.6}"
+        ));
+    }
 }
 
 /// The optimum of the LP relaxation of `scene`'s model as built with `model`'s options over
@@ -365,8 +421,8 @@ impl Strategy {
     }
 }
 
-/// Solves `prepared` by `strategy`, from its start where there is one. Returns the model solved
-/// and the solution.
+/// Solves `prepared` by the strategy [`Strategy::choose`] picks for it, from its start where
+/// there is one. Returns the model solved and the solution.
 fn run_solver(
     scene: &Scene,
     request: &SolveRequest,
@@ -510,9 +566,11 @@ mod tests {
     use crate::milp::Milp;
     use crate::solver::{MilpSolver, Progress, SolveStats, SolverError};
 
-    /// A backend that lies: it answers every model with `answer`, whatever the model says.
+    /// A backend that lies: it answers every model with `answer`, whatever the model says,
+    /// after one progress report with the dual bound `report` where that is set.
     struct Liar {
         answer: fn(&Milp) -> MilpSolution,
+        report: Option<f64>,
     }
 
     impl MilpSolver for Liar {
@@ -530,8 +588,16 @@ mod tests {
             &self,
             milp: &Milp,
             _: &SolveOptions,
-            _: &mut dyn FnMut(&Progress),
+            progress: &mut dyn FnMut(&Progress),
         ) -> Result<MilpSolution, SolverError> {
+            if let Some(dual_bound) = self.report {
+                progress(&Progress {
+                    seconds: 0.0,
+                    primal_bound: None,
+                    dual_bound: Some(dual_bound),
+                    nodes: None,
+                });
+            }
             Ok((self.answer)(milp))
         }
     }
@@ -540,7 +606,11 @@ mod tests {
         let scene = crate::test_support::scene("one-delivery");
         let mut request = SolveRequest::fast(Model::Hard);
         request.solver = SolverKind::Microlp;
-        solve_with(&scene, &request, &Liar { answer }, &mut |_| {}).expect("runs")
+        let liar = Liar {
+            answer,
+            report: None,
+        };
+        solve_with(&scene, &request, &liar, &mut |_| {}).expect("runs")
     }
 
     /// The strategy `request` gets on `scene`, in words.
@@ -585,6 +655,65 @@ mod tests {
         // Two boxes trading places through a buffer zone: one sequence of grasps at a time.
         let swap = crate::test_support::scene("swap");
         assert_eq!(strategy(&swap, &fast), "by sequence");
+    }
+
+    #[test]
+    fn a_plan_the_solve_could_not_prove_says_how_far_from_the_best_it_can_be() {
+        // The swap through its buffer zone, cancelled before any group of sequences is solved:
+        // the answer is the verified constructive plan, feasible, and its bound is the fast
+        // mode's lower bound, reported in the progress too.
+        let scene = crate::test_support::scene("swap");
+        let mut request = SolveRequest::fast(Model::Hard);
+        request.solver = SolverKind::Microlp;
+        request.options.cancel = Some(std::sync::Arc::new(std::sync::atomic::AtomicBool::new(
+            true,
+        )));
+        let mut duals = Vec::new();
+        let plan = solve_with(&scene, &request, &crate::solver::MicrolpSolver, &mut |p| {
+            duals.push(p.dual_bound)
+        })
+        .expect("runs");
+        assert_eq!(plan.status, SolveStatus::Feasible, "{:?}", plan.message);
+        assert!(plan.verified, "{:?}", plan.violations);
+        let lower = crate::analysis::lower::objective_lower_bound(
+            &scene,
+            &bounds::step_bounds(&scene, true),
+        );
+        assert_eq!(plan.stats.objective_bound, Some(lower));
+        let objective = plan.objective.expect("a plan");
+        assert!(lower > 0.0 && lower <= objective, "{lower} vs {objective}");
+        let gap = plan.stats.mip_gap.expect("a gap");
+        assert!(
+            (gap - (objective - lower) / objective).abs() < 1e-12,
+            "{gap}"
+        );
+        assert!(
+            duals.iter().all(|d| d.is_some_and(|d| d >= lower)),
+            "{duals:?}"
+        );
+        // The model as built is solved as built: no bound of ours.
+        let mut plain = SolveRequest::plain(Model::Hard);
+        plain.options = request.options.clone();
+        let plan =
+            solve_with(&scene, &plain, &crate::solver::MicrolpSolver, &mut |_| {}).expect("runs");
+        assert_eq!(plan.stats.objective_bound, None);
+        // A backend's report with a weaker bound than ours reaches the caller with ours.
+        duals.clear();
+        let reporting = Liar {
+            answer: |milp| {
+                MilpSolution::without_values(SolveStatus::TimeLimit, SolveStats::for_model(milp))
+            },
+            report: Some(0.0),
+        };
+        request.options.cancel = None;
+        let one = crate::test_support::scene("one-delivery");
+        let lower_one =
+            crate::analysis::lower::objective_lower_bound(&one, &bounds::step_bounds(&one, true));
+        solve_with(&one, &request, &reporting, &mut |p| {
+            duals.push(p.dual_bound)
+        })
+        .expect("runs");
+        assert_eq!(duals, [Some(lower_one)]);
     }
 
     #[test]
