@@ -253,7 +253,7 @@ fn bound_unproven(plan: &mut Plan, lower: Option<f64>, gap_tolerance: f64) {
     if plan.status != SolveStatus::Feasible || !plan.verified {
         return;
     }
-    let gap = ((objective - lower) / objective.abs().max(f64::MIN_POSITIVE)).max(0.0);
+    let gap = solver::relative_gap(objective, lower);
     // The solver's own gap where it proved more (both bound every plan of the model).
     if plan.stats.mip_gap.is_some_and(|g| g <= gap) {
         return;

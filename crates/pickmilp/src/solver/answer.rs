@@ -46,6 +46,12 @@ impl SolveStatus {
     }
 }
 
+/// How far `objective` may be from the best (relative to it, at least 0) when no plan costs less
+/// than `bound`: the gap of a solve, and of a plan beside a lower bound of ours.
+pub fn relative_gap(objective: f64, bound: f64) -> f64 {
+    ((objective - bound) / objective.abs().max(f64::MIN_POSITIVE)).max(0.0)
+}
+
 /// A progress report during a solve.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Progress {

@@ -461,7 +461,7 @@ fn answer(
         let objective = raw_objective + milp.objective_constant;
         let bound = raw_bound + milp.objective_constant;
         stats.mip_gap = (raw_bound.is_finite() && raw_bound.abs() < NO_SOLUTION_OBJECTIVE)
-            .then(|| ((objective - bound) / objective.abs().max(f64::MIN_POSITIVE)).max(0.0));
+            .then(|| super::relative_gap(objective, bound));
     }
     let status = if abandoned || unbounded {
         let why = if unbounded {

@@ -127,7 +127,7 @@ impl Search<'_> {
                 let lower = deferred.as_ref().map_or(group.lower, |d| d.lower);
                 let beaten = state.best.as_ref().and_then(|(b, _)| {
                     (lower >= b - options.mip_rel_gap * b.abs())
-                        .then(|| ((b - lower) / b.abs().max(f64::MIN_POSITIVE)).max(0.0))
+                        .then(|| solver::relative_gap(*b, lower))
                 });
                 if let Some(gap) = beaten {
                     state.gap = state.gap.max(gap);
@@ -228,9 +228,7 @@ impl Search<'_> {
             }
             if let Some((objective, values)) = split.plan {
                 if objective - lower <= options.mip_rel_gap * objective.abs() {
-                    state.gap = state
-                        .gap
-                        .max(((objective - lower) / objective.abs()).max(0.0));
+                    state.gap = state.gap.max(solver::relative_gap(objective, lower));
                     take_better(state, objective, values, clock.offset, Some(&split.mends));
                     return Ok(None);
                 }
@@ -247,7 +245,7 @@ impl Search<'_> {
                 }
             }
             if let Some(b) = incumbent.filter(|b| lower >= b - options.mip_rel_gap * b.abs()) {
-                state.gap = state.gap.max(((b - lower) / b.abs()).max(0.0));
+                state.gap = state.gap.max(solver::relative_gap(b, lower));
                 return Ok(None);
             }
             if turn.defer {

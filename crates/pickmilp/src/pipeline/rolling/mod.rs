@@ -352,7 +352,7 @@ impl Planner<'_> {
 
     /// The status, stats and message of a plan of objective `objective`.
     fn describe(&self, plan: &mut Plan, objective: f64) {
-        let gap = ((objective - self.bound) / objective.abs().max(f64::MIN_POSITIVE)).max(0.0);
+        let gap = crate::solver::relative_gap(objective, self.bound);
         plan.stats.objective_bound = Some(self.bound);
         plan.stats.mip_gap = Some(gap);
         plan.stats.seconds = self.budget.elapsed();
