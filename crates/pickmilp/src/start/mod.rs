@@ -56,6 +56,8 @@ pub fn constructive_start(
         .flatten(),
     );
     candidates.sort_by_key(|(_, completion)| *completion);
+    // A plan completing after the model's horizon (a caller's cut) is no start of it.
+    candidates.retain(|(_, completion)| *completion <= full.steps);
     for (steps, completion) in candidates {
         let candidate = if full.options.horizon_cut_is_exact() {
             formulation::build(

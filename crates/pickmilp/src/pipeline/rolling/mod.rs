@@ -13,6 +13,10 @@
 //!    it); its plan is spliced in (`window::splice`), and the whole plan is kept when it
 //!    passes the verifier with a smaller objective. Windows sweep the plan, and grow when a
 //!    sweep finds nothing.
+//!    Where the whole model is small over the plan's completion (several grippers and a few
+//!    deliveries), it is first cut at the earliest completion not ruled out (`whole`): a plan
+//!    found there beats every plan completing later, and a proof that none completes by a step
+//!    raises the bound.
 //! 3. **An honest bound** (`crate::analysis::lower`): the plan's status says how far from the
 //!    best it can be; `optimal` only when the plan meets the bound.
 //!
@@ -20,6 +24,7 @@
 //! before, so stopping (the time limit, cancel) keeps the best so far.
 
 mod order;
+mod whole;
 mod window;
 
 use crate::analysis::bounds::{self, StepBounds};
@@ -82,10 +87,6 @@ pub fn needed(scene: &Scene, horizon: Option<usize>) -> bool {
 /// the windows.
 pub const WHOLE_AT_COMPLETION_MAX_COLUMNS: usize = 60_000;
 
-/// The most seconds the whole model over the plan's completion gets ([`Planner::whole_model`]),
-/// and its share of a time limit: the windows need the rest.
-const WHOLE_MODEL_SECS: f64 = 30.0;
-const WHOLE_MODEL_SHARE: f64 = 0.5;
 
 /// This planner's first plan of `scene` (verified, its states t = 0..=N), or `None`: a start the
 /// fast mode tries on a whole model.
@@ -102,6 +103,7 @@ pub(super) fn first_plan(
         backend,
         budget: Budget::start(request.options.time_limit_secs),
         bound: 0.0,
+        earliest_completion: step_bounds.completion,
         best: None,
         window_secs: WINDOW_SECS,
     };
@@ -130,6 +132,7 @@ pub(super) fn solve(
         backend,
         budget,
         bound,
+        earliest_completion: step_bounds.completion,
         best: None,
         window_secs: WINDOW_SECS,
     };
@@ -159,6 +162,9 @@ struct Planner<'a> {
     budget: Budget,
     /// The lower bound on every plan's objective.
     bound: f64,
+    /// No plan completes before this step: the step bounds' completion, raised by each proof
+    /// that no plan completes by a step ([`whole`]).
+    earliest_completion: usize,
     /// The best verified plan so far, with its objective.
     best: Option<(Plan, f64)>,
     /// The time limit of each window's MILP: [`WINDOW_SECS`], doubled by each round of
@@ -378,84 +384,6 @@ impl Planner<'_> {
         });
     }
 
-    /// The whole scene's MILP over the best plan's completion step, where that model is small
-    /// ([`WHOLE_AT_COMPLETION_MAX_COLUMNS`]) and cutting the horizon there is exact (every
-    /// model but Hard+Soft, [`ModelOptions::horizon_cut_is_exact`]): it finds what no window
-    /// holds (grippers working at once across the windows' boundaries) and can prove a plan
-    /// optimal. Its answer is verified here like a window's. Whether the plan is now proven
-    /// optimal (nothing is left to repair).
-    fn whole_model(
-        &mut self,
-        progress: &mut dyn FnMut(&Progress),
-        incumbent: &mut dyn FnMut(Plan),
-    ) -> bool {
-        if !self.request.model.horizon_cut_is_exact() || self.stopped() {
-            return false;
-        }
-        let Some((best, _)) = &self.best else {
-            return false;
-        };
-        let Some(completion) = best.completion_step else {
-            return false;
-        };
-        if formulation::estimated_columns_over(self.scene, completion)
-            > WHOLE_AT_COMPLETION_MAX_COLUMNS
-        {
-            return false;
-        }
-        let mut request = self.request.clone();
-        request.model.horizon = Some(completion);
-        request.known_plan = Some(best.steps.clone());
-        // The checks before the solve ran already.
-        request.checks_before = false;
-        request.options.time_limit_secs = Some(self.budget.left().map_or(WHOLE_MODEL_SECS, |l| {
-            (l * WHOLE_MODEL_SHARE).min(WHOLE_MODEL_SECS)
-        }));
-        let started = self.budget.elapsed();
-        let (best_objective, bound) = (
-            self.best.as_ref().map_or(f64::INFINITY, |b| b.1),
-            self.bound,
-        );
-        // Its reports in the whole solve's terms: only incumbents better than the plan in hand,
-        // and its bound where it is higher (a bound of the cut model is one of the scene's).
-        let mut report = |p: &Progress| {
-            progress(&Progress {
-                seconds: started + p.seconds,
-                primal_bound: p.primal_bound.filter(|&v| v < best_objective),
-                dual_bound: Some(p.dual_bound.map_or(bound, |d| d.max(bound))),
-                nodes: p.nodes,
-            })
-        };
-        let Ok(whole) =
-            super::solve_observed(self.scene, &request, self.backend, &mut report, &mut |_| {})
-        else {
-            return false;
-        };
-        // A proof of the whole model at the cut horizon is one for the scene (the cut is exact):
-        // its optimum bounds every plan, less its gap.
-        if whole.status == SolveStatus::Optimal {
-            if let Some(objective) = whole.objective {
-                let gap = whole
-                    .stats
-                    .mip_gap
-                    .unwrap_or(self.request.options.mip_rel_gap);
-                self.bound = self.bound.max(objective - gap * objective.abs());
-            }
-        }
-        let proven = whole.status == SolveStatus::Optimal;
-        if let Some(plan) = self.finish(whole.steps) {
-            self.offer(plan, progress, incumbent);
-        }
-        // The best so far (the whole model's or the windows'), described against the bound it
-        // may have gained.
-        if let Some((best, objective)) = &self.best {
-            let (mut best, objective) = (best.clone(), *objective);
-            self.describe(&mut best, objective);
-            self.best = Some((best, objective));
-        }
-        proven
-    }
-
     /// Repairs windows of the best plan while time is left: each window size sweeps the plan
     /// from its start; a sweep that finds nothing better moves to larger windows.
     fn improve(&mut self, progress: &mut dyn FnMut(&Progress), incumbent: &mut dyn FnMut(Plan)) {
@@ -465,8 +393,13 @@ impl Planner<'_> {
         // bound), each swept until it finds nothing; once the windows of one delivery per
         // gripper find nothing, the whole model over the plan's completion is tried once (where
         // it is small). When a whole round finds nothing, the windows get twice the time, while
-        // there is time.
+        // there is time. Before any window, where the whole model is small, it is cut at the
+        // earliest completion the step bounds allow ([`whole`]): the windows keep their first
+        // plan's rounds, and a plan that completes earlier beats any that completes later.
         let mut whole_tried = false;
+        if self.earliest_first(progress, incumbent) {
+            return;
+        }
         while self.window_secs <= MAX_WINDOW_SECS {
             let mut size = 1;
             while size <= MAX_WINDOW_PER_GRIPPER * grippers {
@@ -614,189 +547,4 @@ fn local_steps(plan: &Plan) -> Option<Vec<PlanStep>> {
 }
 
 #[cfg(all(test, feature = "highs"))]
-mod tests {
-    use std::sync::atomic::{AtomicBool, Ordering};
-    use std::sync::Arc;
-
-    use super::*;
-    use crate::formulation::Model;
-    use crate::scene::tables;
-    use crate::solver::SolverKind;
-
-    /// The fast mode on `scene` with HiGHS, stopped through `cancel` once `stop_after` plans
-    /// have come; every plan handed out, and the result.
-    fn solve_until(scene: &Scene, stop_after: usize) -> (Vec<Plan>, Plan) {
-        let cancel = Arc::new(AtomicBool::new(false));
-        let mut request = SolveRequest::fast(Model::Hard);
-        request.solver = SolverKind::Highs;
-        request.options.cancel = Some(cancel.clone());
-        let backend = request.solver.backend().expect("HiGHS");
-        let mut seen: Vec<Plan> = Vec::new();
-        let plan = crate::pipeline::solve_observed(
-            scene,
-            &request,
-            backend.as_ref(),
-            &mut |_| {},
-            &mut |p| {
-                seen.push(p);
-                if seen.len() >= stop_after {
-                    cancel.store(true, Ordering::Relaxed);
-                }
-            },
-        )
-        .expect("runs");
-        (seen, plan)
-    }
-
-    #[test]
-    fn a_table_of_thirty_gets_a_verified_plan_at_once_and_cancel_keeps_it() {
-        let scene = tables::generate(30, 1, 5).expect("a table");
-        assert!(
-            needed(&scene, None),
-            "thirty deliveries are past the whole model"
-        );
-        let (seen, plan) = solve_until(&scene, 1);
-        assert_eq!(seen.len(), 1);
-        assert!(plan.verified && verify(&scene, &plan).is_valid());
-        assert_eq!(plan.status, SolveStatus::Feasible);
-        assert_eq!(plan.objective, seen[0].objective);
-        let bound = plan.stats.objective_bound.expect("a bound");
-        let objective = plan.objective.expect("an objective");
-        assert!(
-            bound > 0.0 && bound <= objective,
-            "{bound} against {objective}"
-        );
-        assert!(plan
-            .message
-            .as_deref()
-            .is_some_and(|m| m.contains("% of the best possible")));
-    }
-
-    #[test]
-    fn every_improvement_is_verified_and_better_than_the_one_before() {
-        let scene = tables::generate(12, 1, 2).expect("a table");
-        assert!(needed(&scene, None));
-        let (seen, plan) = solve_until(&scene, 3);
-        assert!(seen.len() >= 2, "the windows improve the first plan");
-        for pair in seen.windows(2) {
-            assert!(
-                pair[1].objective < pair[0].objective,
-                "{:?}",
-                pair.iter().map(|p| p.objective).collect::<Vec<_>>()
-            );
-        }
-        for p in &seen {
-            assert!(verify(&scene, p).is_valid());
-        }
-        assert_eq!(plan.objective, seen.last().and_then(|p| p.objective));
-    }
-
-    #[test]
-    fn two_grippers_share_a_large_table() {
-        let scene = tables::generate(16, 2, 3).expect("a table");
-        assert!(needed(&scene, None));
-        let (_, plan) = solve_until(&scene, 1);
-        assert!(plan.verified && verify(&scene, &plan).is_valid());
-        let busy = (0..2).filter(|&i| {
-            plan.steps
-                .iter()
-                .any(|s| s.end_effectors[i].action == crate::plan::Action::Pick)
-        });
-        assert_eq!(busy.count(), 2, "both grippers carry");
-    }
-
-    #[test]
-    fn a_cycle_of_targets_is_proven_without_a_zone_and_only_reported_with_one() {
-        // Two boxes of a large table trade places: with no zone the check before the solve
-        // proves it impossible; with a zone on the wall the model may have a plan, and the
-        // windows, which set nothing down, say they found none, and that it proves nothing.
-        let mut scene = tables::generate(13, 1, 4).expect("a table");
-        let (a, b) = (scene.deliveries[0].start, scene.deliveries[1].start);
-        scene.deliveries[0].target = b;
-        scene.deliveries[1].target = a;
-        assert!(needed(&scene, None));
-        let (_, plan) = solve_until(&scene, 1);
-        assert_eq!(plan.status, SolveStatus::Infeasible);
-        assert!(!plan.reasons.is_empty());
-        scene.buffers.push(crate::scene::Buffer {
-            name: "on the wall".into(),
-            center: glam::DVec3::new(0.4, 0.0, 0.175),
-            size: glam::DVec3::new(0.05, 0.1, 0.05),
-        });
-        scene.validate().expect("valid with a zone");
-        let (seen, plan) = solve_until(&scene, 1);
-        assert!(seen.is_empty());
-        assert_eq!(plan.status, SolveStatus::Error);
-        assert!(plan.steps.is_empty() && !plan.verified);
-        let message = plan.message.unwrap_or_default();
-        assert!(
-            message.contains("cycle") && message.contains("no proof"),
-            "{message}"
-        );
-    }
-
-    #[test]
-    fn a_window_spliced_back_as_it_was_changes_nothing() {
-        let scene = tables::generate(12, 1, 2).expect("a table");
-        let (seen, _) = solve_until(&scene, 1);
-        let steps = &seen[0].steps;
-        let c = seen[0].completion_step.expect("complete");
-        let marks = window::boundaries(steps, c);
-        let (from, to) = window_at(&scene, steps, &marks, 2, 2).expect("a window");
-        let moved = window::picked_between(&scene, steps, from, to);
-        assert_eq!(moved.len(), 2);
-        let local = window::local_states(&moved, &steps[from..=to]);
-        let spliced = window::splice(&scene, steps, (from, to), &moved, &local).expect("splices");
-        assert_eq!(spliced.len(), steps.len());
-        for (a, b) in spliced.iter().zip(steps) {
-            assert_eq!(a.deliveries, b.deliveries);
-            for (x, y) in a.end_effectors.iter().zip(&b.end_effectors) {
-                assert!(x.position.distance(y.position) < 1e-12);
-            }
-        }
-    }
-
-    #[test]
-    fn the_whole_model_over_the_first_plans_completion_proves_a_small_table_optimal() {
-        // Two deliveries: the model over the windows' plan's completion is small; its optimum,
-        // found from that plan, is the fast mode's optimum of the whole scene, and a proof.
-        let scene = tables::generate(2, 1, 7).expect("a table");
-        let mut request = SolveRequest::fast(Model::Hard);
-        request.solver = SolverKind::Highs;
-        let backend = request.solver.backend().expect("HiGHS");
-        let step_bounds = bounds::step_bounds(&scene, true);
-        let mut planner = Planner {
-            scene: &scene,
-            request: &request,
-            backend: backend.as_ref(),
-            budget: Budget::start(None),
-            bound: lower::objective_lower_bound(&scene, &step_bounds),
-            best: None,
-            window_secs: WINDOW_SECS,
-        };
-        let first = planner
-            .finish(planner.first_plan(&step_bounds).expect("a first plan"))
-            .expect("verified");
-        let first_objective = first.objective.expect("objective");
-        let bound_before = planner.bound;
-        planner.offer(first, &mut |_| {}, &mut |_| {});
-        let mut handed = Vec::new();
-        assert!(
-            planner.whole_model(&mut |_| {}, &mut |p| handed.push(p)),
-            "two deliveries close"
-        );
-        let plan = planner.result();
-        assert!(plan.verified && verify(&scene, &plan).is_valid());
-        assert_eq!(plan.status, SolveStatus::Optimal);
-        let objective = plan.objective.expect("objective");
-        assert!(objective <= first_objective);
-        assert!(plan.stats.objective_bound.expect("bound") >= bound_before);
-        let whole = crate::pipeline::solve(&scene, &request, &mut |_| {}).expect("runs");
-        assert_eq!(whole.status, SolveStatus::Optimal);
-        let reference = whole.objective.expect("objective");
-        assert!(
-            (objective - reference).abs() <= request.options.mip_rel_gap * reference + 1e-9,
-            "{objective} vs the whole scene's {reference}"
-        );
-    }
-}
+mod tests;
