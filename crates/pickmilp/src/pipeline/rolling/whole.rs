@@ -163,11 +163,10 @@ impl Planner<'_> {
         // Its reports in the whole solve's terms: only incumbents better than the plan in hand,
         // and its bound where it is higher.
         let mut report = |p: &Progress| {
-            let scene_bound = p.dual_bound.map(|d| d.min(later));
             progress(&Progress {
                 seconds: started + p.seconds,
                 primal_bound: p.primal_bound.filter(|&v| v < best_objective),
-                dual_bound: Some(scene_bound.map_or(bound, |d| d.max(bound))),
+                dual_bound: Some(scene_bound(p.dual_bound, later, bound)),
                 nodes: p.nodes,
             })
         };
@@ -202,5 +201,25 @@ impl Planner<'_> {
         } else {
             Cut::Open
         }
+    }
+}
+
+/// The scene's bound while a cut model is solved: the cut's dual bound `cut` holds for the plans
+/// completing by its horizon, `later` for the others, `known` for all.
+fn scene_bound(cut: Option<f64>, later: f64, known: f64) -> f64 {
+    cut.map_or(known, |d| d.min(later).max(known))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::scene_bound;
+
+    #[test]
+    fn a_cut_models_bound_counts_only_below_the_plans_completing_later() {
+        // An infeasible cut reports +∞: the plans completing later bound the scene.
+        assert_eq!(scene_bound(Some(f64::INFINITY), 0.5, 0.3), 0.5);
+        assert_eq!(scene_bound(Some(0.4), 0.5, 0.3), 0.4);
+        assert_eq!(scene_bound(Some(0.2), 0.5, 0.3), 0.3);
+        assert_eq!(scene_bound(None, 0.5, 0.3), 0.3);
     }
 }
