@@ -213,7 +213,10 @@ fn summary(scene: &Scene, plan: &Plan) {
     let s = &plan.stats;
     let within = match (plan.status, s.mip_gap) {
         (SolveStatus::Feasible, Some(g)) if g.is_finite() => {
-            format!(", within {:.1} % of the best possible", 100.0 * g)
+            format!(
+                ", within {} of the best possible",
+                pickmilp::solver::gap_percent(g)
+            )
         }
         _ => String::new(),
     };
@@ -269,8 +272,11 @@ fn progress_line(p: &pickmilp::solver::Progress) -> String {
     if let Some(primal) = p.primal_bound {
         line.push_str(&format!(" {primal:.6}"));
         if let Some(dual) = p.dual_bound {
-            let gap = ((primal - dual) / primal.abs().max(f64::MIN_POSITIVE)).max(0.0);
-            line.push_str(&format!("  bound {dual:.6}  (within {:.1} %)", 100.0 * gap));
+            let gap = pickmilp::solver::relative_gap(primal, dual);
+            line.push_str(&format!(
+                "  bound {dual:.6}  (within {})",
+                pickmilp::solver::gap_percent(gap)
+            ));
         }
     }
     line

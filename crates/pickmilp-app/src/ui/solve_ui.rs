@@ -289,8 +289,8 @@ fn verdict_ui(ui: &mut egui::Ui, plan: &Plan, stale: bool) {
     // A feasible plan with a proven bound says how far from the best it can be.
     let within = plan.stats.mip_gap.filter(|g| g.is_finite()).map(|g| {
         format!(
-            "feasible plan, verified: within {:.1} % of the best possible",
-            100.0 * g
+            "feasible plan, verified: within {} of the best possible",
+            pickmilp::solver::gap_percent(g)
         )
     });
     let (text, color) = match (plan.status, plan.verified) {

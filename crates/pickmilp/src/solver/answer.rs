@@ -52,6 +52,18 @@ pub fn relative_gap(objective: f64, bound: f64) -> f64 {
     ((objective - bound) / objective.abs().max(f64::MIN_POSITIVE)).max(0.0)
 }
 
+/// A relative gap in words, as a percentage: one decimal from 0.1 % on, two significant digits
+/// below (a plan 0.013 % from its bound is not "within 0.0 %").
+pub fn gap_percent(gap: f64) -> String {
+    let percent = 100.0 * gap;
+    if percent >= 0.1 || percent <= 0.0 || !percent.is_finite() {
+        return format!("{percent:.1} %");
+    }
+    // Two significant digits: 0.013, 0.0021.
+    let decimals = (1.0 - percent.log10().floor()) as usize;
+    format!("{percent:.decimals$} %")
+}
+
 /// A progress report during a solve.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Progress {
@@ -99,8 +111,9 @@ pub struct SolveStats {
     /// Final relative MIP gap.
     pub mip_gap: Option<f64>,
     /// A proven lower bound on the objective of every plan, where the pipeline has one of its
-    /// own (the large-table planner's, `crate::analysis::lower`); `mip_gap` is then the plan's
-    /// distance from it, relative to the plan's objective.
+    /// own (the large-table planner's, the schedules left open by a stopped decomposition,
+    /// `crate::analysis::lower`); `mip_gap` is then the plan's distance from it, relative to the
+    /// plan's objective.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub objective_bound: Option<f64>,
     /// Seconds to the backend's first progress report (for HiGHS, the end of its presolve),
@@ -171,5 +184,20 @@ impl MilpSolution {
             stats,
             message: Some(message),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::gap_percent;
+
+    #[test]
+    fn a_gap_in_words_keeps_two_significant_digits_below_a_tenth_of_a_percent() {
+        assert_eq!(gap_percent(0.023), "2.3 %");
+        assert_eq!(gap_percent(0.001), "0.1 %");
+        assert_eq!(gap_percent(0.000126), "0.013 %");
+        assert_eq!(gap_percent(0.0000214), "0.0021 %");
+        assert_eq!(gap_percent(0.0), "0.0 %");
+        assert_eq!(gap_percent(f64::INFINITY), "inf %");
     }
 }

@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::milp::Milp;
 
-pub use self::answer::{relative_gap, MilpSolution, Progress, SolveStats, SolveStatus};
+pub use self::answer::{gap_percent, relative_gap, MilpSolution, Progress, SolveStats, SolveStatus};
 pub use self::capabilities::Capabilities;
 #[cfg(feature = "cbc")]
 pub use self::cbc::CbcSolver;

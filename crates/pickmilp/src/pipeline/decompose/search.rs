@@ -52,6 +52,23 @@ struct Progressed {
     solved: bool,
     /// How the best plan was mended, when it is a split's joined plan.
     joined_by: Option<Vec<split::Mend>>,
+    /// The least bound of the groups whose turn ended unproven or never came (+∞ while none):
+    /// every plan not ruled out is in one of them.
+    open_lower: f64,
+}
+
+impl Progressed {
+    /// A lower bound on every plan of the problem, with `waiting` the least bound of the groups
+    /// still to come: those left open and waiting, and the best plan less the largest gap a
+    /// settled group was ruled out within (each was beaten by an incumbent no better than the
+    /// best is now). −∞ without a plan while some group is open (its plans are unknown below
+    /// its bound, which is the term then).
+    fn lower_bound(&self, waiting: f64, gap_tolerance: f64) -> f64 {
+        let settled = self.best.as_ref().map_or(f64::INFINITY, |(b, _)| {
+            b - self.gap.max(gap_tolerance) * b.abs()
+        });
+        self.open_lower.min(waiting).min(settled)
+    }
 }
 
 /// One group's turn: the group, what its split left for its whole solve (its second turn), and
@@ -111,6 +128,7 @@ impl Search<'_> {
             message: None,
             solved: false,
             joined_by: None,
+            open_lower: f64::INFINITY,
         };
         // First every group's split (cheap), then the whole solves of the groups whose split
         // left them open: a plan joined in a later group may prune an earlier one.
@@ -121,10 +139,17 @@ impl Search<'_> {
             .collect::<Vec<(Group, Option<Deferred>)>>();
         let mut stopped = false;
         for pass in 0..2 {
-            for (group, deferred) in passes.drain(..) {
+            let turns = std::mem::take(&mut passes);
+            // The least bound from each turn on (the groups come by bound, but a split may
+            // have raised a deferred one's).
+            let mut from_here: Vec<f64> = turns.iter().map(|(g, d)| turn_lower(g, d)).collect();
+            for k in (0..from_here.len().saturating_sub(1)).rev() {
+                from_here[k] = from_here[k].min(from_here[k + 1]);
+            }
+            for (k, (group, deferred)) in turns.into_iter().enumerate() {
                 // Exact within the gap: every plan of the group costs at least its bound; the
                 // gap this leaves is the answer's too.
-                let lower = deferred.as_ref().map_or(group.lower, |d| d.lower);
+                let lower = turn_lower(&group, &deferred);
                 let beaten = state.best.as_ref().and_then(|(b, _)| {
                     (lower >= b - options.mip_rel_gap * b.abs())
                         .then(|| solver::relative_gap(*b, lower))
@@ -139,18 +164,29 @@ impl Search<'_> {
                         .map(|limit| limit - started.elapsed().as_secs_f64()),
                     offset: started.elapsed().as_secs_f64(),
                 };
+                let deferred_lower = least_lower(&open);
                 if options.is_cancelled() || clock.remaining.is_some_and(|r| r <= 0.0) {
                     state.complete = false;
+                    state.open_lower = state.open_lower.min(from_here[k]).min(deferred_lower);
                     stopped = true;
                     break;
                 }
                 state.solved = true;
+                // What every plan costs at least while this group is solved: the groups settled
+                // so far were beaten by incumbents no better than the one now.
+                let floor = state.lower_bound(from_here[k].min(deferred_lower), options.mip_rel_gap);
                 let turn = Turn {
                     group: &group,
                     deferred,
                     defer: pass == 0,
                 };
-                if let Some(d) = self.solve_group(turn, clock, &mut state, progress)? {
+                let mut report = |p: &Progress| {
+                    progress(&Progress {
+                        dual_bound: Some(floor).filter(|d| d.is_finite()),
+                        ..*p
+                    })
+                };
+                if let Some(d) = self.solve_group(turn, clock, &mut state, &mut report)? {
                     open.push((group, Some(d)));
                 }
             }
@@ -175,8 +211,11 @@ impl Search<'_> {
         progress: &mut dyn FnMut(&Progress),
     ) -> Result<Option<Deferred>, solver::SolverError> {
         let (f, group, options) = (self.f, turn.group, self.options);
+        // Every plan of the group costs at least this; raised by what its split proves.
+        let mut group_lower = turn_lower(group, &turn.deferred);
         let Some(windows) = group.windows.as_ref() else {
             state.complete = false;
+            state.open_lower = state.open_lower.min(group.lower);
             return Ok(None);
         };
         let mut milp = restricted(f, windows);
@@ -222,6 +261,7 @@ impl Search<'_> {
                 nodes: state.counts.nodes,
             });
             let lower = split.lower.max(group.lower);
+            group_lower = group_lower.max(lower);
             if lower == f64::INFINITY {
                 // The schedule has no plan (a part of it has none).
                 return Ok(None);
@@ -266,7 +306,7 @@ impl Search<'_> {
             offset: clock.offset,
             incumbent,
         };
-        solve_whole(
+        let proven = solve_whole(
             self.backend,
             &milp,
             &sub_options,
@@ -274,6 +314,9 @@ impl Search<'_> {
             &mut report,
             state,
         )?;
+        if !proven {
+            state.open_lower = state.open_lower.min(group_lower);
+        }
         Ok(None)
     }
 
@@ -316,6 +359,18 @@ impl Search<'_> {
     }
 }
 
+/// The bound of a group's turn: its own, or what its split proved.
+fn turn_lower(group: &Group, deferred: &Option<Deferred>) -> f64 {
+    deferred.as_ref().map_or(group.lower, |d| d.lower)
+}
+
+/// The least bound of the groups left for their whole solve (+∞: none).
+fn least_lower(open: &[(Group, Option<Deferred>)]) -> f64 {
+    open.iter()
+        .map(|(g, d)| turn_lower(g, d))
+        .fold(f64::INFINITY, f64::min)
+}
+
 /// Where a group's solves report: the caller's progress, their times after what ran before
 /// (`offset`), their plans against the incumbent.
 struct Report<'a> {
@@ -326,7 +381,7 @@ struct Report<'a> {
 
 /// A group's restricted model solved whole with `sub_options` (its cutoff, its start), and what
 /// it finds taken: a better plan, the gap it closed within (`gap` when the backend cannot say),
-/// or that the search did not end.
+/// or that the search did not end. Whether it ended proven (optimal, infeasible or cut off).
 fn solve_whole(
     backend: &dyn MilpSolver,
     milp: &Milp,
@@ -334,7 +389,7 @@ fn solve_whole(
     gap: f64,
     report: &mut Report<'_>,
     state: &mut Progressed,
-) -> Result<(), solver::SolverError> {
+) -> Result<bool, solver::SolverError> {
     let (offset, incumbent) = (report.offset, report.incumbent);
     let solution = solver::solve_checked(backend, milp, sub_options, &mut |p| {
         (report.progress)(&Progress {
@@ -355,17 +410,21 @@ fn solve_whole(
         .objective_cutoff
         .zip(solution.objective)
         .is_some_and(|(cutoff, objective)| objective >= cutoff);
-    match solution.status {
-        SolveStatus::Optimal if cut_off => return Ok(()),
+    let proven = match solution.status {
+        SolveStatus::Optimal if cut_off => return Ok(true),
         SolveStatus::Optimal => {
             state.gap = state.gap.max(solution.stats.mip_gap.unwrap_or(gap));
+            true
         }
         // No plan in these schedules, or none better than the cutoff.
-        SolveStatus::Infeasible => return Ok(()),
-        _ => state.complete = false,
-    }
+        SolveStatus::Infeasible => return Ok(true),
+        _ => {
+            state.complete = false;
+            false
+        }
+    };
     if cut_off {
-        return Ok(());
+        return Ok(proven);
     }
     if let (Some(objective), Some(values)) = (solution.objective, solution.values) {
         take_better(
@@ -376,7 +435,7 @@ fn solve_whole(
             None,
         );
     }
-    Ok(())
+    Ok(proven)
 }
 
 /// Makes a plan the incumbent when it is better.
@@ -429,6 +488,14 @@ fn finish(
     stats.lp_iterations = state.counts.iterations;
     // Each subproblem closed within its own gap, so the whole within the largest of them.
     stats.mip_gap = (status == SolveStatus::Optimal).then_some(state.gap);
+    // Stopped with a plan: how far from the best it can be, from the groups left open.
+    if status == SolveStatus::Feasible {
+        let lower = state.lower_bound(f64::INFINITY, options.mip_rel_gap);
+        if let Some((b, _)) = state.best.as_ref().filter(|_| lower.is_finite()) {
+            stats.objective_bound = Some(lower);
+            stats.mip_gap = Some(solver::relative_gap(*b, lower));
+        }
+    }
     let (objective, values) = state.best.map_or((None, None), |(o, x)| (Some(o), Some(x)));
     let proven_by_bounds = status == SolveStatus::Optimal && !state.solved;
     MilpSolution {

@@ -142,3 +142,50 @@ fn two_grippers_decompose_at_any_slack_and_keep_the_optimum() {
         "{message}"
     );
 }
+
+#[test]
+fn a_search_stopped_early_bounds_its_plan_by_the_groups_left_open() {
+    // A table of two grippers and four deliveries (decomposed by schedule; the constructive
+    // start completes at step 32, the optimum at 15), cancelled before any group is solved (its
+    // plan the start, 6.6 % above the optimum) and at the first report of a plan (where the groups left may all be beaten by it): the groups not
+    // yet settled bound every plan, so the answer's
+    // bound lies between the fast mode's own lower bound and the optimum, and so does every
+    // bound reported on the way.
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let scene = crate::scene::tables::generate(4, 2, 1).expect("a table");
+    let mut request = crate::pipeline::SolveRequest::fast(crate::formulation::Model::Hard);
+    let optimum = crate::pipeline::solve(&scene, &request, &mut |_| {}).expect("solves");
+    assert_eq!(optimum.status, SolveStatus::Optimal);
+    let optimum = optimum.objective.expect("an optimum");
+    let step_bounds = crate::analysis::bounds::step_bounds(&scene, true);
+    let ours = crate::analysis::lower::objective_lower_bound(&scene, &step_bounds);
+    for at_once in [true, false] {
+        let cancel = std::sync::Arc::new(AtomicBool::new(at_once));
+        request.options.cancel = Some(cancel.clone());
+        let mut reported = Vec::new();
+        let plan = crate::pipeline::solve(&scene, &request, &mut |p| {
+            reported.extend(p.dual_bound);
+            if p.primal_bound.is_some() {
+                cancel.store(true, Ordering::Relaxed);
+            }
+        })
+        .expect("solves");
+        assert!(plan.verified);
+        let objective = plan.objective.expect("a plan");
+        assert!(
+            reported.iter().all(|&b| b <= optimum),
+            "{reported:?} against {optimum}"
+        );
+        if !at_once && plan.status == SolveStatus::Optimal {
+            // The groups left after the first plan were all beaten by it.
+            assert!(objective <= optimum * (1.0 + request.options.mip_rel_gap));
+            continue;
+        }
+        assert_eq!(plan.status, SolveStatus::Feasible, "{:?}", plan.message);
+        assert!(!at_once || objective > optimum * 1.05, "the start is no optimum");
+        let bound = plan.stats.objective_bound.expect("a bound");
+        assert!(bound > ours && bound <= optimum, "{ours} < {bound} ≤ {optimum}");
+        assert_eq!(plan.stats.mip_gap, Some(solver::relative_gap(objective, bound)));
+    }
+}
+

@@ -378,8 +378,8 @@ impl Planner<'_> {
             "planned window by window (the table is too large for one MILP); the plan meets the lower bound, so it is optimal".to_owned()
         } else {
             format!(
-                "planned window by window (the table is too large for one MILP); within {:.1} % of the best possible (a lower bound from the step bounds and the distances every delivery must travel)",
-                100.0 * gap
+                "planned window by window (the table is too large for one MILP); within {} of the best possible (a lower bound from the step bounds and the distances every delivery must travel)",
+                crate::solver::gap_percent(gap)
             )
         });
     }
