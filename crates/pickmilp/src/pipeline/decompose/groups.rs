@@ -14,7 +14,21 @@ pub(super) fn ordered_groups(problem: &Problem<'_>) -> Vec<Group> {
     let f = problem.formulation;
     let n = problem.scene.steps();
     let held_chains = f.options.ties_held_deliveries();
-    let mut out: Vec<Group> = groups(problem.schedules)
+    // One gripper whose every schedule ends at the horizon: each alone is pinned and closes at
+    // its root, where a group's joined windows are not.
+    let pinned = f.vars.p_ee.len() == 1
+        && problem.schedules.iter().all(|s| {
+            problem
+                .bounds
+                .schedule_lower_bounds(problem.scene, s, f.steps, held_chains)
+                .is_some_and(|b| b.completion == f.steps)
+        });
+    let most = if pinned {
+        MAX_PINNED_SUBPROBLEMS
+    } else {
+        MAX_SUBPROBLEMS
+    };
+    let mut out: Vec<Group> = groups(problem.schedules, most)
         .into_iter()
         .map(|members| {
             let member_bounds: Vec<Option<ScheduleBound>> = members
@@ -72,6 +86,13 @@ pub(super) fn sort_groups(groups: &mut [Group]) {
 /// deliveries are solved together (their windows joined).
 pub(crate) const MAX_SUBPROBLEMS: usize = 120;
 
+/// The most subproblems when every schedule is one gripper's and pinned (each pick, carry and
+/// place step known): every order of six deliveries. Alone, such a schedule's model closes at
+/// its root or is cut off by the incumbent in about a tenth of a second; a group of them with
+/// their windows joined took 0.2–3.9 s (one gripper, six table deliveries: none of three proven
+/// in 10 s in groups of two or three, all three alone; `docs/speed.md`).
+pub(crate) const MAX_PINNED_SUBPROBLEMS: usize = 720;
+
 /// Schedules (or sequences of grasps through buffer zones) solved as one subproblem: the union
 /// of their windows (`None`: some member has none, and the group is left unsolved), a lower
 /// bound on the objective of their plans, and whether the start is one of them.
@@ -87,9 +108,9 @@ pub(super) struct Group {
     pub(super) has_start: bool,
 }
 
-/// The schedules in at most [`MAX_SUBPROBLEMS`] groups: each alone when they are few, else
-/// grouped by each gripper's first k deliveries, for the least k that is few enough.
-pub(super) fn groups(schedules: &[Schedule]) -> Vec<Vec<&Schedule>> {
+/// The schedules in at most `most` groups: each alone when they are few, else grouped by each
+/// gripper's first k deliveries, for the least k that is few enough.
+pub(super) fn groups(schedules: &[Schedule], most: usize) -> Vec<Vec<&Schedule>> {
     let longest = schedules
         .iter()
         .flat_map(|s| s.iter().map(Vec::len))
@@ -98,19 +119,20 @@ pub(super) fn groups(schedules: &[Schedule]) -> Vec<Vec<&Schedule>> {
     let head = |i: usize, k: usize| -> Vec<&[usize]> {
         schedules[i].iter().map(|o| &o[..k.min(o.len())]).collect()
     };
-    grouped_by_head(schedules.len(), longest, head)
+    grouped_by_head(schedules.len(), longest, head, most)
         .into_iter()
         .map(|members| members.into_iter().map(|i| &schedules[i]).collect())
         .collect()
 }
 
-/// Indices `0..count` in at most [`MAX_SUBPROBLEMS`] groups of equal `head(i, k)` (what item i
-/// begins with, up to k steps of it), for the largest k ≤ `longest` that is few enough; one
-/// group of all when none is. Each alone when they are few.
+/// Indices `0..count` in at most `most` groups of equal `head(i, k)` (what item i begins with,
+/// up to k steps of it), for the largest k ≤ `longest` that is few enough; one group of all
+/// when none is. Each alone when they are few.
 pub(super) fn grouped_by_head<H: PartialEq>(
     count: usize,
     longest: usize,
     head: impl Fn(usize, usize) -> H,
+    most: usize,
 ) -> Vec<Vec<usize>> {
     for k in (1..=longest).rev() {
         let mut heads: Vec<H> = Vec::new();
@@ -125,7 +147,7 @@ pub(super) fn grouped_by_head<H: PartialEq>(
                 }
             }
         }
-        if out.len() <= MAX_SUBPROBLEMS {
+        if out.len() <= most {
             return out;
         }
     }

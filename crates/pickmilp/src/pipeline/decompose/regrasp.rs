@@ -5,7 +5,7 @@
 //! ([`crate::analysis::schedule::regrasp_windows`]), so the least optimum over the groups is
 //! the model's.
 
-use super::groups::{grouped_by_head, sort_groups, Group};
+use super::groups::{grouped_by_head, sort_groups, Group, MAX_SUBPROBLEMS};
 use super::search::Search;
 use super::MAX_SCHEDULES;
 use crate::analysis::regrasp::{self, Grasp};
@@ -70,7 +70,7 @@ pub(crate) fn solve_regrasp(
     let lower = problem.completion_bound as f64 / (scene.steps() + 1) as f64;
     let longest = keys.iter().map(Vec::len).max().unwrap_or(0);
     let head = |i: usize, k: usize| &keys[i][..k.min(keys[i].len())];
-    let mut groups: Vec<Group> = grouped_by_head(keys.len(), longest, head)
+    let mut groups: Vec<Group> = grouped_by_head(keys.len(), longest, head, MAX_SUBPROBLEMS)
         .into_iter()
         .map(|members| {
             let mut windows = schedule::closed_for_sequences(scene, horizon);

@@ -112,7 +112,7 @@ fn one_schedule_at_a_time_gives_the_whole_models_optimum() {
         .check(&values, crate::start::MILP_CHECK_TOLERANCE)
         .is_empty());
     // Grouped schedules (the way many are solved) give it too.
-    let grouped = groups(&schedules);
+    let grouped = groups(&schedules, 2);
     assert!(grouped.iter().map(Vec::len).sum::<usize>() == schedules.len());
 }
 
