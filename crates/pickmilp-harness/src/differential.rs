@@ -168,6 +168,15 @@ pub fn judge(default: &Plan, plain: &Plan, gap: f64) -> Verdict {
         }
     }
     let objective = |p: &Plan| p.objective.unwrap_or(f64::NAN);
+    // A bound the default mode claims holds for every plan of the model, the plain one's too.
+    if let (Some(bound), true) = (default.stats.objective_bound, plain.status.has_solution()) {
+        if bound > objective(plain) && !within_gap(bound, objective(plain), gap) {
+            return Verdict::Disagree(format!(
+                "the default mode's lower bound {bound:.9} is above the plain model's verified plan {:.9}",
+                objective(plain)
+            ));
+        }
+    }
     match (default.status, plain.status) {
         (S::Optimal, S::Optimal) => {
             if default.completion_step != plain.completion_step {
@@ -369,6 +378,12 @@ mod tests {
         let mut worse = plain.clone();
         worse.objective = worse.objective.map(|o| o * (1.0 + 1e-3));
         assert!(judge(&worse, &plain, 1e-4).is_disagreement());
+        let mut overbound = plain.clone();
+        overbound.status = SolveStatus::Feasible;
+        overbound.stats.objective_bound = plain.objective.map(|o| o * (1.0 + 1e-3));
+        assert!(judge(&overbound, &plain, 1e-4).is_disagreement());
+        overbound.stats.objective_bound = plain.objective.map(|o| o * (1.0 - 1e-3));
+        assert!(!judge(&overbound, &plain, 1e-4).is_disagreement());
         let mut infeasible = plain.clone();
         infeasible.status = SolveStatus::Infeasible;
         assert!(judge(&infeasible, &plain, 1e-4).is_disagreement());
