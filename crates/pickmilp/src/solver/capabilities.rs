@@ -30,6 +30,9 @@ pub struct Capabilities {
     pub paper_settings: bool,
     /// Reports incumbents and bounds while it runs (the progress callback).
     pub progress: bool,
+    /// Finds plans of its own without a start (primal heuristics: diving, sub-MIPs, the
+    /// feasibility pump): a model no known plan starts is worth its time only then.
+    pub primal_heuristics: bool,
 }
 
 impl Capabilities {
@@ -44,6 +47,7 @@ impl Capabilities {
         presolved_size: true,
         paper_settings: true,
         progress: true,
+        primal_heuristics: true,
     };
 
     /// The options in `options` set away from their defaults that a backend with these

@@ -41,8 +41,9 @@ impl MilpSolver for MicrolpSolver {
     }
 
     fn capabilities(&self) -> Capabilities {
-        // One thread, no randomness, no cutoff, no heuristics to switch: branch and bound over a
-        // warm-started simplex, reporting between its slices of nodes.
+        // One thread, no randomness, no cutoff, no heuristics (to switch, or to find a plan
+        // without a start): branch and bound over a warm-started simplex, reporting between its
+        // slices of nodes.
         Capabilities {
             threads: false,
             mip_start: true,
@@ -53,6 +54,7 @@ impl MilpSolver for MicrolpSolver {
             presolved_size: false,
             paper_settings: false,
             progress: true,
+            primal_heuristics: false,
         }
     }
 

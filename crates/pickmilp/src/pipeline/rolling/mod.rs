@@ -393,9 +393,10 @@ impl Planner<'_> {
         // bound), each swept until it finds nothing; once the windows of one delivery per
         // gripper find nothing, the whole model over the plan's completion is tried once (where
         // it is small). When a whole round finds nothing, the windows get twice the time, while
-        // there is time. Before any window, where the whole model is small, it is cut at the
-        // earliest completion the step bounds allow ([`whole`]): the windows keep their first
-        // plan's rounds, and a plan that completes earlier beats any that completes later.
+        // there is time. Before any window, where the whole model is small and the backend finds
+        // plans without a start, it is cut at the earliest completion the step bounds allow
+        // ([`whole`]): the windows keep their first plan's rounds, and a plan that completes
+        // earlier beats any that completes later.
         let mut whole_tried = false;
         if self.earliest_first(progress, incumbent) {
             return;

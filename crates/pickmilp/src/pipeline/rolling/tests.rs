@@ -244,6 +244,21 @@ fn the_earliest_completion_first_finds_what_the_windows_order_misses() {
 }
 
 #[test]
+fn a_backend_that_needs_a_start_is_not_given_a_cut_without_one() {
+    // microlp finds no plan without a start: the cut before the windows' completion is left to
+    // backends with primal heuristics, and the windows go first, as before.
+    let scene = tables::generate(4, 2, 1).expect("a table");
+    let mut request = SolveRequest::fast(Model::Hard);
+    request.solver = SolverKind::Microlp;
+    let backend = request.solver.backend().expect("microlp");
+    let (mut planner, first) = planner_with_first_plan(&scene, &request, backend.as_ref());
+    let mut handed = 0;
+    assert!(!planner.earliest_first(&mut |_| {}, &mut |_| handed += 1));
+    assert_eq!(handed, 0);
+    assert_eq!(planner.result().objective, first.objective);
+}
+
+#[test]
 fn each_completion_the_cut_model_rules_out_raises_the_bound() {
     // The same table with a weaker start: no plan is known to complete before two steps
     // earlier than the step bounds say. The cuts there and one step later have no plan (the

@@ -47,13 +47,20 @@ impl Planner<'_> {
     /// The whole scene's MILP cut at the earliest completion not yet ruled out, one step later
     /// after each proof that no plan completes by it, up to the best plan's completion, until a
     /// cut has a plan or ends open. Where the model is small over the best plan's completion
-    /// ([`WHOLE_AT_COMPLETION_MAX_COLUMNS`]) and cutting the horizon is exact (every model but
-    /// Hard+Soft). Whether the plan is now proven optimal.
+    /// ([`WHOLE_AT_COMPLETION_MAX_COLUMNS`]), cutting the horizon is exact (every model but
+    /// Hard+Soft), and the backend finds plans without a start (a cut before the best plan's
+    /// completion has none; microlp spent its share of the time there without a plan, where
+    /// the windows first and the model over the plan's completion then gained three grippers'
+    /// six deliveries 20.0 % → 15.9 % from the bound in 30 s). Whether the plan is now proven
+    /// optimal.
     pub(super) fn earliest_first(
         &mut self,
         progress: &mut dyn FnMut(&Progress),
         incumbent: &mut dyn FnMut(Plan),
     ) -> bool {
+        if !self.backend.capabilities().primal_heuristics {
+            return false;
+        }
         let Some(completion) = self.small_whole_model() else {
             return false;
         };
