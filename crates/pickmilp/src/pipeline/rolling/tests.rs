@@ -252,9 +252,9 @@ fn a_backend_that_needs_a_start_is_not_given_a_cut_without_one() {
     request.solver = SolverKind::Microlp;
     let backend = request.solver.backend().expect("microlp");
     let (mut planner, first) = planner_with_first_plan(&scene, &request, backend.as_ref());
-    let mut handed = 0;
-    assert!(!planner.earliest_first(&mut |_| {}, &mut |_| handed += 1));
-    assert_eq!(handed, 0);
+    let (mut handed, mut reports) = (0, 0);
+    assert!(!planner.earliest_first(&mut |_| reports += 1, &mut |_| handed += 1));
+    assert_eq!((handed, reports), (0, 0), "no solve ran");
     assert_eq!(planner.result().objective, first.objective);
 }
 
