@@ -299,6 +299,9 @@ impl Search<'_> {
             time_limit_secs: clock.remaining,
             objective_cutoff: incumbent.filter(|_| own_start.is_none()),
             mip_start,
+            // A subproblem's presolved size is not the model's (the answer reports none), and
+            // HiGHS would presolve each one again for it.
+            report_presolved_size: false,
             ..options.clone()
         };
         let mut report = Report {
@@ -342,6 +345,7 @@ impl Search<'_> {
             .unwrap_or_else(|| vec![0.0; grippers]);
         let part_options = SolveOptions {
             time_limit_secs: remaining,
+            report_presolved_size: false,
             ..self.options.clone()
         };
         let model = split::ScheduleModel {
