@@ -19,7 +19,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::milp::Milp;
 
-pub use self::answer::{gap_percent, relative_gap, MilpSolution, Progress, SolveStats, SolveStatus};
+pub use self::answer::{
+    gap_percent, relative_gap, MilpSolution, Progress, SolveStats, SolveStatus,
+};
 pub use self::capabilities::Capabilities;
 #[cfg(feature = "cbc")]
 pub use self::cbc::CbcSolver;

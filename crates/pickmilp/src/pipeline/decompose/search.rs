@@ -174,7 +174,8 @@ impl Search<'_> {
                 state.solved = true;
                 // What every plan costs at least while this group is solved: the groups settled
                 // so far were beaten by incumbents no better than the one now.
-                let floor = state.lower_bound(from_here[k].min(deferred_lower), options.mip_rel_gap);
+                let floor =
+                    state.lower_bound(from_here[k].min(deferred_lower), options.mip_rel_gap);
                 let turn = Turn {
                     group: &group,
                     deferred,

@@ -182,10 +182,18 @@ fn a_search_stopped_early_bounds_its_plan_by_the_groups_left_open() {
             continue;
         }
         assert_eq!(plan.status, SolveStatus::Feasible, "{:?}", plan.message);
-        assert!(!at_once || objective > optimum * 1.05, "the start is no optimum");
+        assert!(
+            !at_once || objective > optimum * 1.05,
+            "the start is no optimum"
+        );
         let bound = plan.stats.objective_bound.expect("a bound");
-        assert!(bound > ours && bound <= optimum, "{ours} < {bound} ≤ {optimum}");
-        assert_eq!(plan.stats.mip_gap, Some(solver::relative_gap(objective, bound)));
+        assert!(
+            bound > ours && bound <= optimum,
+            "{ours} < {bound} ≤ {optimum}"
+        );
+        assert_eq!(
+            plan.stats.mip_gap,
+            Some(solver::relative_gap(objective, bound))
+        );
     }
 }
-

@@ -87,7 +87,6 @@ pub fn needed(scene: &Scene, horizon: Option<usize>) -> bool {
 /// the windows.
 pub const WHOLE_AT_COMPLETION_MAX_COLUMNS: usize = 60_000;
 
-
 /// This planner's first plan of `scene` (verified, its states t = 0..=N), or `None`: a start the
 /// fast mode tries on a whole model.
 /// `step_bounds`: the scene's, as the pipeline has them already.

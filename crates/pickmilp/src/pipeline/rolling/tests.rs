@@ -17,19 +17,14 @@ fn solve_until(scene: &Scene, stop_after: usize) -> (Vec<Plan>, Plan) {
     request.options.cancel = Some(cancel.clone());
     let backend = request.solver.backend().expect("HiGHS");
     let mut seen: Vec<Plan> = Vec::new();
-    let plan = crate::pipeline::solve_observed(
-        scene,
-        &request,
-        backend.as_ref(),
-        &mut |_| {},
-        &mut |p| {
+    let plan =
+        crate::pipeline::solve_observed(scene, &request, backend.as_ref(), &mut |_| {}, &mut |p| {
             seen.push(p);
             if seen.len() >= stop_after {
                 cancel.store(true, Ordering::Relaxed);
             }
-        },
-    )
-    .expect("runs");
+        })
+        .expect("runs");
     (seen, plan)
 }
 
@@ -186,7 +181,6 @@ fn the_whole_model_over_the_first_plans_completion_proves_a_small_table_optimal(
     );
 }
 
-
 /// A planner of `scene` (fast mode, HiGHS, no time limit) holding the windows' first plan, and
 /// that plan.
 fn planner_with_first_plan<'a>(
@@ -273,17 +267,20 @@ fn each_completion_the_cut_model_rules_out_raises_the_bound() {
     planner.earliest_completion = earliest - 2;
     planner.bound = planner_bound_at(&scene, earliest - 3);
     let mut bounds_seen = Vec::new();
-    assert!(planner.earliest_first(
-        &mut |p| bounds_seen.extend(p.dual_bound),
-        &mut |_| {}
-    ));
-    assert_eq!(planner.earliest_completion, earliest, "two completions ruled out");
+    assert!(planner.earliest_first(&mut |p| bounds_seen.extend(p.dual_bound), &mut |_| {}));
+    assert_eq!(
+        planner.earliest_completion, earliest,
+        "two completions ruled out"
+    );
     let plan = planner.result();
     assert_eq!(plan.completion_step, Some(earliest));
     let objective = plan.objective.expect("objective");
     let bound = plan.stats.objective_bound.expect("a bound");
     assert!(bound >= planner_bound_at(&scene, earliest - 1) && bound <= objective);
-    assert!(bounds_seen.iter().all(|&b| b <= objective), "{bounds_seen:?}");
+    assert!(
+        bounds_seen.iter().all(|&b| b <= objective),
+        "{bounds_seen:?}"
+    );
 }
 
 /// The bound on plans completing after `horizon`: J_time one step later plus the distance bound.

@@ -177,9 +177,13 @@ impl Planner<'_> {
                 nodes: p.nodes,
             })
         };
-        let Ok(whole) =
-            super::super::solve_observed(self.scene, &request, self.backend, &mut report, &mut |_| {})
-        else {
+        let Ok(whole) = super::super::solve_observed(
+            self.scene,
+            &request,
+            self.backend,
+            &mut report,
+            &mut |_| {},
+        ) else {
             return Cut::Open;
         };
         match whole.status {
