@@ -206,14 +206,21 @@ fn planner_with_first_plan<'a>(
     (planner, first)
 }
 
+/// The table of two grippers and four deliveries the tests of the earliest completion use, the
+/// fast mode's request on `solver` and its backend.
+fn two_grippers_four_boxes(solver: SolverKind) -> (Scene, SolveRequest, Box<dyn MilpSolver>) {
+    let scene = tables::generate(4, 2, 1).expect("a table");
+    let mut request = SolveRequest::fast(Model::Hard);
+    request.solver = solver;
+    let backend = request.solver.backend().expect("a backend built in");
+    (scene, request, backend)
+}
+
 #[test]
 fn the_earliest_completion_first_finds_what_the_windows_order_misses() {
     // Two grippers, four deliveries: the windows' first plan works in rounds of one delivery per
     // gripper and completes at step 22; the model cut at the step bounds' 15 has the optimum.
-    let scene = tables::generate(4, 2, 1).expect("a table");
-    let mut request = SolveRequest::fast(Model::Hard);
-    request.solver = SolverKind::Highs;
-    let backend = request.solver.backend().expect("HiGHS");
+    let (scene, request, backend) = two_grippers_four_boxes(SolverKind::Highs);
     let (mut planner, first) = planner_with_first_plan(&scene, &request, backend.as_ref());
     let earliest = planner.earliest_completion;
     assert!(first.completion_step.expect("completes") > earliest + 2);
@@ -241,10 +248,7 @@ fn the_earliest_completion_first_finds_what_the_windows_order_misses() {
 fn a_backend_that_needs_a_start_is_not_given_a_cut_without_one() {
     // microlp finds no plan without a start: the cut before the windows' completion is left to
     // backends with primal heuristics, and the windows go first, as before.
-    let scene = tables::generate(4, 2, 1).expect("a table");
-    let mut request = SolveRequest::fast(Model::Hard);
-    request.solver = SolverKind::Microlp;
-    let backend = request.solver.backend().expect("microlp");
+    let (scene, request, backend) = two_grippers_four_boxes(SolverKind::Microlp);
     let (mut planner, first) = planner_with_first_plan(&scene, &request, backend.as_ref());
     let (mut handed, mut reports) = (0, 0);
     assert!(!planner.earliest_first(&mut |_| reports += 1, &mut |_| handed += 1));
@@ -258,10 +262,7 @@ fn each_completion_the_cut_model_rules_out_raises_the_bound() {
     // earlier than the step bounds say. The cuts there and one step later have no plan (the
     // fast mode proves it), each proof raises the bound's J_time, and the cut at the step
     // bounds' completion has the optimum, which the raised bound never passes.
-    let scene = tables::generate(4, 2, 1).expect("a table");
-    let mut request = SolveRequest::fast(Model::Hard);
-    request.solver = SolverKind::Highs;
-    let backend = request.solver.backend().expect("HiGHS");
+    let (scene, request, backend) = two_grippers_four_boxes(SolverKind::Highs);
     let (mut planner, _) = planner_with_first_plan(&scene, &request, backend.as_ref());
     let earliest = planner.earliest_completion;
     planner.earliest_completion = earliest - 2;
