@@ -144,23 +144,9 @@ fn the_whole_model_over_the_first_plans_completion_proves_a_small_table_optimal(
     let mut request = SolveRequest::fast(Model::Hard);
     request.solver = SolverKind::Highs;
     let backend = request.solver.backend().expect("HiGHS");
-    let step_bounds = bounds::step_bounds(&scene, true);
-    let mut planner = Planner {
-        scene: &scene,
-        request: &request,
-        backend: backend.as_ref(),
-        budget: Budget::start(None),
-        bound: lower::objective_lower_bound(&scene, &step_bounds),
-        earliest_completion: step_bounds.completion,
-        best: None,
-        window_secs: WINDOW_SECS,
-    };
-    let first = planner
-        .finish(planner.first_plan(&step_bounds).expect("a first plan"))
-        .expect("verified");
+    let (mut planner, first) = planner_with_first_plan(&scene, &request, backend.as_ref());
     let first_objective = first.objective.expect("objective");
     let bound_before = planner.bound;
-    planner.offer(first, &mut |_| {}, &mut |_| {});
     let mut handed = Vec::new();
     assert!(
         planner.whole_model(&mut |_| {}, &mut |p| handed.push(p)),
