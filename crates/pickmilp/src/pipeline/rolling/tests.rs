@@ -158,7 +158,12 @@ fn the_whole_model_over_the_first_plans_completion_proves_a_small_table_optimal(
     let objective = plan.objective.expect("objective");
     assert!(objective <= first_objective);
     assert!(plan.stats.objective_bound.expect("bound") >= bound_before);
-    let whole = crate::pipeline::solve(&scene, &request, &mut |_| {}).expect("runs");
+    assert_is_the_fast_modes_optimum(&scene, &request, objective);
+}
+
+/// The fast mode solves `scene` whole to an optimum that `objective` meets within the gap.
+fn assert_is_the_fast_modes_optimum(scene: &Scene, request: &SolveRequest, objective: f64) {
+    let whole = crate::pipeline::solve(scene, request, &mut |_| {}).expect("runs");
     assert_eq!(whole.status, SolveStatus::Optimal);
     let reference = whole.objective.expect("objective");
     assert!(
@@ -221,13 +226,7 @@ fn the_earliest_completion_first_finds_what_the_windows_order_misses() {
     assert!(objective < first.objective.expect("objective"));
     // The fast mode on the whole scene (small enough for it) agrees.
     assert!(!needed(&scene, None));
-    let whole = crate::pipeline::solve(&scene, &request, &mut |_| {}).expect("runs");
-    assert_eq!(whole.status, SolveStatus::Optimal);
-    let reference = whole.objective.expect("objective");
-    assert!(
-        (objective - reference).abs() <= request.options.mip_rel_gap * reference + 1e-9,
-        "{objective} vs the whole scene's {reference}"
-    );
+    assert_is_the_fast_modes_optimum(&scene, &request, objective);
 }
 
 #[test]
