@@ -493,12 +493,16 @@ fn finish(
     stats.lp_iterations = state.counts.iterations;
     // Each subproblem closed within its own gap, so the whole within the largest of them.
     stats.mip_gap = (status == SolveStatus::Optimal).then_some(state.gap);
-    // Stopped with a plan: how far from the best it can be, from the groups left open.
-    if status == SolveStatus::Feasible {
+    // Stopped: what every plan costs at least, from the groups left open; with a plan, how far
+    // from the best it can be.
+    if !state.complete {
         let lower = state.lower_bound(f64::INFINITY, options.mip_rel_gap);
-        if let Some((b, _)) = state.best.as_ref().filter(|_| lower.is_finite()) {
+        if lower.is_finite() {
             stats.objective_bound = Some(lower);
-            stats.mip_gap = Some(solver::relative_gap(*b, lower));
+            stats.mip_gap = state
+                .best
+                .as_ref()
+                .map(|(b, _)| solver::relative_gap(*b, lower));
         }
     }
     let (objective, values) = state.best.map_or((None, None), |(o, x)| (Some(o), Some(x)));

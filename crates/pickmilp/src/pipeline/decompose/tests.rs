@@ -197,3 +197,38 @@ fn a_search_stopped_early_bounds_its_plan_by_the_groups_left_open() {
         );
     }
 }
+
+#[test]
+fn a_search_stopped_before_any_plan_still_bounds_every_plan() {
+    // The same table without a start, cancelled before any group is solved: no plan, but the
+    // least bound of the groups (every plan is in one of them) is the answer's bound, at or
+    // below the optimum.
+    let scene = crate::scene::tables::generate(4, 2, 1).expect("a table");
+    let request = crate::pipeline::SolveRequest::fast(crate::formulation::Model::Hard);
+    let optimum = crate::pipeline::solve(&scene, &request, &mut |_| {}).expect("solves");
+    let optimum = optimum.objective.expect("an optimum");
+    let bounds = crate::analysis::bounds::step_bounds(&scene, true);
+    let cut = crate::test_support::tightened_cut(&scene, bounds.completion + 2);
+    let schedules = worth_it(&bounds, &cut).expect("decomposes with two grippers");
+    let problem = Problem {
+        scene: &scene,
+        formulation: &cut,
+        bounds: &bounds,
+        schedules: &schedules,
+        start: None,
+    };
+    let options = SolveOptions {
+        cancel: Some(std::sync::Arc::new(std::sync::atomic::AtomicBool::new(
+            true,
+        ))),
+        ..SolveOptions::default()
+    };
+    let answer = solve(&problem, &HighsSolver, &options, &mut |_| {}).expect("solves");
+    assert_eq!(answer.status, SolveStatus::Cancelled);
+    let least = groups::ordered_groups(&problem)
+        .iter()
+        .map(|g| g.lower)
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(answer.stats.objective_bound, Some(least));
+    assert!(least <= optimum && answer.stats.mip_gap.is_none());
+}
