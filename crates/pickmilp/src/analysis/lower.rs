@@ -18,7 +18,13 @@ use crate::scene::{grasp_offset_off, Scene};
 /// A lower bound on J_time + J_dist (+ J_route) of every plan of `scene` whose completion the
 /// step bounds `bounds` bound (those of `scene` in the model planned).
 pub fn objective_lower_bound(scene: &Scene, bounds: &StepBounds) -> f64 {
-    bounds.completion as f64 / (scene.steps() + 1) as f64 + distance_lower_bound(scene)
+    completing_from(scene, bounds.completion)
+}
+
+/// A lower bound on J_time + J_dist (+ J_route) of every plan of `scene` that completes at step
+/// `completion` or later: J_time there (Eq. 28) plus [`distance_lower_bound`].
+pub fn completing_from(scene: &Scene, completion: usize) -> f64 {
+    completion as f64 / (scene.steps() + 1) as f64 + distance_lower_bound(scene)
 }
 
 /// A lower bound on J_dist: the least weight times the L1 distance each delivery that must move

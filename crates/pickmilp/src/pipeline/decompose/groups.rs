@@ -14,15 +14,21 @@ pub(super) fn ordered_groups(problem: &Problem<'_>) -> Vec<Group> {
     let f = problem.formulation;
     let n = problem.scene.steps();
     let held_chains = f.options.ties_held_deliveries();
-    // One gripper whose every schedule ends at the horizon: each alone is pinned and closes at
-    // its root, where a group's joined windows are not.
-    let pinned = f.vars.p_ee.len() == 1
-        && problem.schedules.iter().all(|s| {
+    let schedule_bounds: Vec<Option<ScheduleBound>> = problem
+        .schedules
+        .iter()
+        .map(|s| {
             problem
                 .bounds
                 .schedule_lower_bounds(problem.scene, s, f.steps, held_chains)
-                .is_some_and(|b| b.completion == f.steps)
-        });
+        })
+        .collect();
+    // One gripper whose every schedule ends at the horizon: each alone is pinned and closes at
+    // its root, where a group's joined windows are not.
+    let pinned = f.vars.p_ee.len() == 1
+        && schedule_bounds
+            .iter()
+            .all(|b| b.as_ref().is_some_and(|b| b.completion == f.steps));
     let most = if pinned {
         MAX_PINNED_SUBPROBLEMS
     } else {
@@ -30,15 +36,10 @@ pub(super) fn ordered_groups(problem: &Problem<'_>) -> Vec<Group> {
     };
     let mut out: Vec<Group> = groups(problem.schedules, most)
         .into_iter()
-        .map(|members| {
-            let member_bounds: Vec<Option<ScheduleBound>> = members
-                .iter()
-                .map(|s| {
-                    problem
-                        .bounds
-                        .schedule_lower_bounds(problem.scene, s, f.steps, held_chains)
-                })
-                .collect();
+        .map(|indices| {
+            let members: Vec<&Schedule> = indices.iter().map(|&i| &problem.schedules[i]).collect();
+            let member_bounds: Vec<&Option<ScheduleBound>> =
+                indices.iter().map(|&i| &schedule_bounds[i]).collect();
             let lower = member_bounds
                 .iter()
                 .map(|b| b.as_ref().map_or(f64::NEG_INFINITY, |b| b.objective(n)))
@@ -108,9 +109,9 @@ pub(super) struct Group {
     pub(super) has_start: bool,
 }
 
-/// The schedules in at most `most` groups: each alone when they are few, else grouped by each
-/// gripper's first k deliveries, for the least k that is few enough.
-pub(super) fn groups(schedules: &[Schedule], most: usize) -> Vec<Vec<&Schedule>> {
+/// The schedules (by index) in at most `most` groups: each alone when they are few, else grouped
+/// by each gripper's first k deliveries, for the least k that is few enough.
+pub(super) fn groups(schedules: &[Schedule], most: usize) -> Vec<Vec<usize>> {
     let longest = schedules
         .iter()
         .flat_map(|s| s.iter().map(Vec::len))
@@ -120,9 +121,6 @@ pub(super) fn groups(schedules: &[Schedule], most: usize) -> Vec<Vec<&Schedule>>
         schedules[i].iter().map(|o| &o[..k.min(o.len())]).collect()
     };
     grouped_by_head(schedules.len(), longest, head, most)
-        .into_iter()
-        .map(|members| members.into_iter().map(|i| &schedules[i]).collect())
-        .collect()
 }
 
 /// Indices `0..count` in at most `most` groups of equal `head(i, k)` (what item i begins with,

@@ -133,6 +133,8 @@ impl Search<'_> {
         // First every group's split (cheap), then the whole solves of the groups whose split
         // left them open: a plan joined in a later group may prune an earlier one.
         let mut open = Vec::new();
+        // The least bound of the groups in `open`.
+        let mut deferred_lower = f64::INFINITY;
         let mut passes = groups
             .into_iter()
             .map(|g| (g, None))
@@ -164,7 +166,6 @@ impl Search<'_> {
                         .map(|limit| limit - started.elapsed().as_secs_f64()),
                     offset: started.elapsed().as_secs_f64(),
                 };
-                let deferred_lower = least_lower(&open);
                 if options.is_cancelled() || clock.remaining.is_some_and(|r| r <= 0.0) {
                     state.complete = false;
                     state.open_lower = state.open_lower.min(from_here[k]).min(deferred_lower);
@@ -188,6 +189,7 @@ impl Search<'_> {
                     })
                 };
                 if let Some(d) = self.solve_group(turn, clock, &mut state, &mut report)? {
+                    deferred_lower = deferred_lower.min(d.lower);
                     open.push((group, Some(d)));
                 }
             }
@@ -195,6 +197,7 @@ impl Search<'_> {
                 break;
             }
             passes = std::mem::take(&mut open);
+            deferred_lower = f64::INFINITY;
         }
         Ok(finish(self.f, state, started, options))
     }
@@ -367,13 +370,6 @@ impl Search<'_> {
 /// The bound of a group's turn: its own, or what its split proved.
 fn turn_lower(group: &Group, deferred: &Option<Deferred>) -> f64 {
     deferred.as_ref().map_or(group.lower, |d| d.lower)
-}
-
-/// The least bound of the groups left for their whole solve (+∞: none).
-fn least_lower(open: &[(Group, Option<Deferred>)]) -> f64 {
-    open.iter()
-        .map(|(g, d)| turn_lower(g, d))
-        .fold(f64::INFINITY, f64::min)
 }
 
 /// Where a group's solves report: the caller's progress, their times after what ran before

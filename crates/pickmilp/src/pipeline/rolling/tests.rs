@@ -251,7 +251,7 @@ fn each_completion_the_cut_model_rules_out_raises_the_bound() {
     let (mut planner, _) = planner_with_first_plan(&scene, &request, backend.as_ref());
     let earliest = planner.earliest_completion;
     planner.earliest_completion = earliest - 2;
-    planner.bound = planner_bound_at(&scene, earliest - 3);
+    planner.bound = lower::completing_from(&scene, earliest - 2);
     let mut bounds_seen = Vec::new();
     assert!(planner.earliest_first(&mut |p| bounds_seen.extend(p.dual_bound), &mut |_| {}));
     assert_eq!(
@@ -262,14 +262,9 @@ fn each_completion_the_cut_model_rules_out_raises_the_bound() {
     assert_eq!(plan.completion_step, Some(earliest));
     let objective = plan.objective.expect("objective");
     let bound = plan.stats.objective_bound.expect("a bound");
-    assert!(bound >= planner_bound_at(&scene, earliest - 1) && bound <= objective);
+    assert!(bound >= lower::completing_from(&scene, earliest) && bound <= objective);
     assert!(
         bounds_seen.iter().all(|&b| b <= objective),
         "{bounds_seen:?}"
     );
-}
-
-/// The bound on plans completing after `horizon`: J_time one step later plus the distance bound.
-fn planner_bound_at(scene: &Scene, horizon: usize) -> f64 {
-    (horizon + 1) as f64 / (scene.steps() + 1) as f64 + lower::distance_lower_bound(scene)
 }

@@ -112,7 +112,9 @@ impl Planner<'_> {
     /// Every plan completes after step `horizon`: the bound's J_time rises to it.
     fn rule_out_completion_by(&mut self, horizon: usize) {
         self.earliest_completion = self.earliest_completion.max(horizon + 1);
-        self.bound = self.bound.max(self.later_than(horizon));
+        self.bound = self
+            .bound
+            .max(lower::completing_from(self.scene, horizon + 1));
         self.describe_best();
     }
 
@@ -124,13 +126,6 @@ impl Planner<'_> {
             self.describe(&mut best, objective);
             self.best = Some((best, objective));
         }
-    }
-
-    /// A lower bound on every plan that completes after step `horizon`: J_time at the next step
-    /// (Eq. 28) plus the distance bound.
-    fn later_than(&self, horizon: usize) -> f64 {
-        (horizon + 1) as f64 / (self.scene.steps() + 1) as f64
-            + lower::distance_lower_bound(self.scene)
     }
 
     /// The fast mode on the scene's model cut at `horizon`, started from the best plan where it
@@ -164,7 +159,7 @@ impl Planner<'_> {
         let later = if within {
             f64::INFINITY
         } else {
-            self.later_than(horizon)
+            lower::completing_from(self.scene, horizon + 1)
         };
         let bound = self.bound;
         // Its reports in the whole solve's terms: only incumbents better than the plan in hand,
