@@ -232,3 +232,28 @@ fn a_search_stopped_before_any_plan_still_bounds_every_plan() {
     assert_eq!(answer.stats.objective_bound, Some(least));
     assert!(least <= optimum && answer.stats.mip_gap.is_none());
 }
+
+#[test]
+fn one_grippers_pinned_schedules_are_solved_each_alone_past_the_usual_cap() {
+    // The bench's six-box table `table-g1-d6-i000` at its completion bound: every order that
+    // fits ends there (pinned), more than `MAX_SUBPROBLEMS` of them, and each is a group alone.
+    let scene = crate::scene::tables::generate(6, 1, 16_665_094_317_260_265_730).expect("a table");
+    let bounds = crate::analysis::bounds::step_bounds(&scene, true);
+    let cut = crate::test_support::tightened_cut(&scene, bounds.completion);
+    let schedules = worth_it(&bounds, &cut).expect("pinned schedules");
+    assert!(
+        schedules.len() > groups::MAX_SUBPROBLEMS,
+        "{}",
+        schedules.len()
+    );
+    let problem = Problem {
+        scene: &scene,
+        formulation: &cut,
+        bounds: &bounds,
+        schedules: &schedules,
+        start: None,
+    };
+    let ordered = groups::ordered_groups(&problem);
+    assert_eq!(ordered.len(), schedules.len());
+    assert!(ordered.iter().all(|g| g.schedule.is_some()));
+}
