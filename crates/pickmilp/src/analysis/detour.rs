@@ -18,7 +18,18 @@
 //! three axes at once, and along m it travels out to the face before it travels back (a step
 //! moves along a straight segment, so no step does both: the way back begins only after the
 //! way out is covered). Each obstacle and separating axis gives one set of alternatives, and
-//! each set bounds alone. Proof slack: `E` is shrunk and the range widened by
+//! each set bounds alone.
+//!
+//! When, too: let a be the last step the path is on the start's side of `E`'s slab along k
+//! before the first step b it is on the end's side. The segment from a shares a region with the
+//! next position, which is not on the start's side: so at step a the path is beyond some face
+//! (an alternative R, along m ≠ k), and at step b beyond some face R' (the same argument
+//! backwards), having covered the slab's width along k between them. A path therefore needs
+//! the steps out to R's face, the steps across, and the steps from R''s face to its end
+//! ([`Alternative::to_face`], [`DetourSet::crossing`], [`Alternative::from_face`]), and travels
+//! at least the ways of R and of R'; a pair a leg has not the steps for is no way of its
+//! plans (`super::schedule`: a leg round the end of a wall that needs a step more than the
+//! climb over it). Proof slack: `E` is shrunk and the range widened by
 //! [`PROOF_SLACK_M`], so a position a solver's rounding puts a hair inside is never excluded.
 
 use glam::DVec3;
@@ -70,20 +81,54 @@ pub struct Detours {
     pub straight: Way,
     /// Sets of alternatives: for every path and every set, some alternative of the set is at
     /// most the path's way on every axis and part.
-    pub sets: Vec<Vec<Way>>,
+    pub sets: Vec<DetourSet>,
 }
 
 impl Detours {
     /// The ways of a path whose ends lie at most `by` (m per axis) from this one's, and that
     /// stays within `by` of it in between: every part shortened by `by`
-    /// ([`Way::shortened`]).
+    /// ([`Way::shortened`]), every distance to or from a face by `by`, every crossing by twice
+    /// `by` (its two ends).
     pub fn shortened(mut self, by: DVec3) -> Detours {
         self.straight = self.straight.shortened(by);
-        for alternative in self.sets.iter_mut().flatten() {
-            *alternative = alternative.shortened(by);
+        for set in &mut self.sets {
+            set.crossing = (set.crossing - 2.0 * by[set.axis].abs()).max(0.0);
+            for alternative in &mut set.alternatives {
+                let by_m = by[alternative.axis].abs();
+                alternative.way = alternative.way.shortened(by);
+                alternative.to_face = (alternative.to_face - by_m).max(0.0);
+                alternative.from_face = (alternative.from_face - by_m).max(0.0);
+            }
         }
         self
     }
+}
+
+/// One obstacle and one axis k that separates a leg's ends: the path crosses `E`'s slab along
+/// k while beyond a face of `E` along another axis (see the module's doc).
+#[derive(Clone, Debug, PartialEq)]
+pub struct DetourSet {
+    /// The separating axis k.
+    pub axis: usize,
+    /// The width (m) of `E` along k, which the path covers from the last step it is on the
+    /// start's side to the first step it is on the end's side.
+    pub crossing: f64,
+    /// One per face of `E` the path may be beyond while it crosses.
+    pub alternatives: Vec<Alternative>,
+}
+
+/// The way of a path that is beyond one face of `E` (along axis m ≠ k) when it begins to cross,
+/// or when it ends its crossing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Alternative {
+    /// The distances along every axis of a path that reaches the face.
+    pub way: Way,
+    /// The face's axis m.
+    pub axis: usize,
+    /// How far (m) along m the leg's start lies short of the face (0: beyond it).
+    pub to_face: f64,
+    /// How far (m) along m the leg's end lies short of the face (0: beyond it).
+    pub from_face: f64,
 }
 
 /// The detours of a box of half size `half` whose centre goes from `from` to `to` inside the
@@ -107,20 +152,33 @@ pub fn detours(scene: &Scene, half: DVec3, (from, to): (DVec3, DVec3)) -> Detour
             if !(separated(from, to) || separated(to, from)) {
                 continue;
             }
-            let mut set = Vec::new();
+            let mut alternatives = Vec::new();
             for m in (0..3).filter(|&m| m != k) {
-                if range.min[m] <= forbidden.min[m] {
+                for above in [false, true] {
+                    let (face, inside) = if above {
+                        (forbidden.max[m], range.max[m] >= forbidden.max[m])
+                    } else {
+                        (forbidden.min[m], range.min[m] <= forbidden.min[m])
+                    };
+                    if !inside {
+                        continue;
+                    }
+                    let short = |p: f64| (if above { face - p } else { p - face }).max(0.0);
                     let mut way = straight;
-                    way.axes[m] = via(from[m], to[m], forbidden.min[m], false);
-                    set.push(way);
-                }
-                if range.max[m] >= forbidden.max[m] {
-                    let mut way = straight;
-                    way.axes[m] = via(from[m], to[m], forbidden.max[m], true);
-                    set.push(way);
+                    way.axes[m] = via(from[m], to[m], face, above);
+                    alternatives.push(Alternative {
+                        way,
+                        axis: m,
+                        to_face: short(from[m]),
+                        from_face: short(to[m]),
+                    });
                 }
             }
-            sets.push(set);
+            sets.push(DetourSet {
+                axis: k,
+                crossing: forbidden.max[k] - forbidden.min[k],
+                alternatives,
+            });
         }
     }
     Detours { straight, sets }
@@ -172,23 +230,50 @@ mod tests {
         );
         assert_eq!(d.sets.len(), 1, "{d:?}");
         let set = &d.sets[0];
+        // Separated along x; the crossing is the wall's width and the box's: 0.05 + 0.04.
+        assert_eq!(set.axis, 0);
+        assert!((set.crossing - 0.09).abs() < 1e-4, "{set:?}");
         // Round either end of the wall (y beyond ±0.27) or over it (z up to 0.17, then down);
         // not under: the wall stands on the table, below it is outside the range.
-        assert_eq!(set.len(), 3, "{set:?}");
-        assert!(set
+        assert_eq!(set.alternatives.len(), 3, "{set:?}");
+        let over = set
+            .alternatives
             .iter()
-            .any(|w| close(w.axes[2], [0.1, 0.1]) && close(w.axes[1], [0.2, 0.0])));
-        assert!(set.iter().any(|w| close(w.axes[1], [0.17, 0.37])));
-        assert!(set.iter().any(|w| close(w.axes[1], [0.37, 0.17])));
+            .find(|a| close(a.way.axes[2], [0.1, 0.1]) && close(a.way.axes[1], [0.2, 0.0]))
+            .expect("over the wall");
+        assert_eq!(over.axis, 2);
+        assert!((over.to_face - 0.1).abs() < 1e-4 && (over.from_face - 0.1).abs() < 1e-4);
+        let low_end = set
+            .alternatives
+            .iter()
+            .find(|a| close(a.way.axes[1], [0.37, 0.17]))
+            .expect("round the end at y = -0.27");
+        assert!((low_end.to_face - 0.37).abs() < 1e-4 && (low_end.from_face - 0.17).abs() < 1e-4);
+        assert!(set
+            .alternatives
+            .iter()
+            .any(|a| close(a.way.axes[1], [0.17, 0.37])));
         // Every alternative is longer than the straight way on some axis.
         let longer = d.straight.total() + DVec3::splat(0.1);
-        assert!(set.iter().all(|w| w.total().cmpgt(longer).any()));
-        // Shortened by a margin: a part by it, an axis of one part by twice it, never below 0.
-        let s = d.clone().shortened(DVec3::new(0.0, 0.05, 0.08));
-        assert!(s.sets[0]
+        assert!(set
+            .alternatives
             .iter()
-            .any(|w| close(w.axes[2], [0.02, 0.02]) && close(w.axes[1], [0.1, 0.0])));
-        assert!(s.sets[0].iter().any(|w| close(w.axes[1], [0.12, 0.32])));
+            .all(|a| a.way.total().cmpgt(longer).any()));
+        // Shortened by a margin: a part by it, an axis of one part by twice it, never below 0;
+        // a distance to or from a face by it, the crossing by twice it.
+        let s = d.clone().shortened(DVec3::new(0.01, 0.05, 0.08));
+        let set = &s.sets[0];
+        assert!((set.crossing - 0.07).abs() < 1e-4, "{set:?}");
+        assert!(set
+            .alternatives
+            .iter()
+            .any(|a| close(a.way.axes[2], [0.02, 0.02])
+                && close(a.way.axes[1], [0.1, 0.0])
+                && (a.to_face - 0.02).abs() < 1e-4));
+        assert!(set
+            .alternatives
+            .iter()
+            .any(|a| close(a.way.axes[1], [0.32, 0.12]) && (a.from_face - 0.12).abs() < 1e-4));
         assert!(close(s.straight.axes[2], [0.0, 0.0]));
     }
 
@@ -210,7 +295,10 @@ mod tests {
             (DVec3::new(0.2, 0.1, 0.3), DVec3::new(0.6, -0.1, 0.3)),
         );
         assert!(!high.sets.is_empty());
-        assert!(high.sets.iter().all(|set| set.contains(&high.straight)));
+        assert!(high
+            .sets
+            .iter()
+            .all(|set| set.alternatives.iter().any(|a| a.way == high.straight)));
     }
 
     #[test]

@@ -10,7 +10,7 @@
 use glam::DVec3;
 
 use super::bounds::{Legs, Splits, StepBounds, SubsetBounds};
-use super::detour::{detours, Detours, Way};
+use super::detour::{detours, Alternative, Detours, Way};
 use crate::geometry::PROOF_SLACK_M;
 use crate::plan::{Action, PlanStep};
 use crate::scene::{grasp_offset_off, Scene};
@@ -319,26 +319,63 @@ impl ScheduleBound {
 
 /// The least J_dist of one leg of one gripper that begins no earlier than step `t0` and takes
 /// at most `steps` steps of at most `step` per axis, over the alternatives of every one of its
-/// `detours` (each bounds alone; the straight way always holds).
+/// `detours` (each set bounds alone; the straight way always holds).
+///
+/// The alternatives of a set are timed: a path is beyond the face of one alternative (R) at
+/// the last step it is on its start's side of the obstacle, beyond that of one (R', maybe R)
+/// at the first step it is on the end's side, and crosses the obstacle's width in between
+/// (`super::detour`). So it takes at least the steps out to R's face, across, and back from
+/// R''s face, and it travels at least the way of R and that of R'. A pair of alternatives
+/// whose steps the leg does not have is no way this plan takes: a way round the end of a wall
+/// that is shorter than the climb over it but needs a step more is not the bound of a leg
+/// that has no step to spare.
 fn leg_cost(scene: &Scene, detours: &[Detours], t0: usize, steps: usize, step: DVec3) -> f64 {
-    let shortened = |w: &Way| w.shortened(DVec3::splat(PROOF_SLACK_M));
-    let fast = step + DVec3::splat(PROOF_SLACK_M);
+    let slack = DVec3::splat(PROOF_SLACK_M);
+    let fast = step + slack;
     let cost = |w: &Way| {
-        let w = shortened(w);
+        let w = w.shortened(slack);
         (0..3)
             .map(|a| way_cost(scene, t0, w.axes[a], (step[a], fast[a])))
             .sum::<f64>()
     };
     let reach = steps as f64 * fast;
-    let fits = |w: &&Way| shortened(w).total().cmple(reach).all();
+    let fits = |w: &Way| w.shortened(slack).total().cmple(reach).all();
+    // The fewest steps that cover `distance` (less the proof slack) along axis `a`.
+    let steps_for = |distance: f64, a: usize| {
+        let d = distance - PROOF_SLACK_M;
+        if d > 0.0 {
+            (d / fast[a]).ceil() as usize
+        } else {
+            0
+        }
+    };
     let mut best = detours
         .iter()
         .map(|d| cost(&d.straight))
         .fold(0.0, f64::max);
     for set in detours.iter().flat_map(|d| &d.sets) {
+        let across = steps_for(set.crossing, set.axis);
+        let fitting: Vec<(&Alternative, f64)> = set
+            .alternatives
+            .iter()
+            .filter(|a| fits(&a.way))
+            .map(|a| (a, cost(&a.way)))
+            .collect();
+        let mut least: Option<f64> = None;
+        for (k, &(r, r_cost)) in fitting.iter().enumerate() {
+            for (k2, &(r2, r2_cost)) in fitting.iter().enumerate() {
+                let timed =
+                    steps_for(r.to_face, r.axis) + across + steps_for(r2.from_face, r2.axis);
+                if timed > steps {
+                    continue;
+                }
+                let c = if k == k2 { r_cost } else { r_cost.max(r2_cost) };
+                least = Some(least.map_or(c, |l| l.min(c)));
+            }
+        }
         // A set none of whose alternatives fits says the leg is impossible; that is for the
         // step bounds to prove, not for a cost bound: it then bounds nothing.
-        if let Some(least) = set.iter().filter(fits).map(cost).reduce(f64::min) {
+        if let Some(least) = least {
             best = best.max(least);
         }
     }

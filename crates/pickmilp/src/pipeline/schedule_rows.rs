@@ -156,6 +156,58 @@ mod tests {
     }
 
     #[test]
+    fn each_pinned_schedules_bound_lies_at_or_below_its_optimum_and_near_it() {
+        // A table of three boxes, one gripper, cut at the step bounds' completion: every
+        // schedule that fits is pinned (each pick and place step known). Each one's restricted
+        // model solved to its optimum: the bound is a bound, and within 1.5 % of that J_dist
+        // (0.7 % on this table). The legs round the wall's end are shorter than the climb over
+        // it but need a step more: timed, they are not the bound of a leg with no step to spare
+        // (without the timing the bound fell to 96.6 % here, and to 92 % on tables of six).
+        let scene = crate::scene::tables::generate(3, 1, 7).expect("a table");
+        let bounds = crate::analysis::bounds::step_bounds(&scene, true);
+        let cut = crate::test_support::tightened_cut(&scene, bounds.completion);
+        let (schedules, slack) = bounds
+            .schedules_that_fit(cut.steps, MAX_LISTED)
+            .expect("schedules");
+        assert_eq!(slack, 0, "pinned");
+        let n = scene.steps();
+        let options = crate::solver::SolveOptions {
+            mip_rel_gap: 1e-9,
+            ..crate::solver::SolveOptions::default()
+        };
+        let mut least_ratio = f64::INFINITY;
+        for s in &schedules {
+            let bound = bounds
+                .schedule_lower_bounds(&scene, s, cut.steps, true)
+                .expect("bounds");
+            let windows = bounds.schedule_windows(s, cut.steps).expect("windows");
+            let milp = restricted(&cut, &windows);
+            let solution = crate::solver::solve_checked(
+                &crate::solver::HighsSolver,
+                &milp,
+                &options,
+                &mut |_| {},
+            )
+            .expect("solves");
+            if solution.status == SolveStatus::Infeasible {
+                continue;
+            }
+            assert_eq!(solution.status, SolveStatus::Optimal, "{s:?}");
+            let optimum = solution.objective.expect("objective");
+            assert!(
+                bound.objective(n) <= optimum + 1e-9,
+                "{s:?}: bound {} above the optimum {optimum}",
+                bound.objective(n)
+            );
+            // Pinned: J_time is the bound's, the rest J_dist.
+            let j_dist = optimum - bound.completion as f64 / (n + 1) as f64;
+            least_ratio = least_ratio.min(bound.distance[0] / j_dist);
+        }
+        assert!(least_ratio.is_finite(), "some schedule has a plan");
+        assert!(least_ratio >= 0.985, "bound at {least_ratio} of J_dist");
+    }
+
+    #[test]
     fn each_orders_own_start_meets_its_groups_rows() {
         // Three deliveries over the wall, two steps past the bound: every order's fastest plan
         // that fits, as the start of that order's group, satisfies the restricted model with
