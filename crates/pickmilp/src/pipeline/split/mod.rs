@@ -374,12 +374,44 @@ impl Run<'_> {
                 }
                 Ended::Unproven => return Ok(Parts::Ended(f64::NEG_INFINITY)),
             };
+            if prune.is_some_and(|p| a.objective >= p.cutoff) {
+                // A plan at or above the cutoff only says that none lies below it (its bound is
+                // capped there): the schedule is settled by the bounds, and its plans, no better
+                // than that one's, are not worth joining or mending (two grippers, four
+                // deliveries: a part solved again from that plan's later completion and mended,
+                // 3 s, for a schedule the cutoff had already pruned).
+                let lower = settled_lower(f, &answers, &a, known);
+                return Ok(Parts::Ended(lower));
+            }
             self.budget -= a.objective - a.bound;
             answers[i] = Some(a);
         }
         Ok(Parts::Solved(answers.into_iter().flatten().collect()))
     }
+}
 
+/// What every plan of the schedule costs at least when the last part (`last`) ended at or
+/// above its cutoff, the others' answers in `answers`: the parts' bounds β_i at the schedule's
+/// earliest completion T, Σ_i β_i − (k − 1) J_time(T) (the module doc), or J_time(T + 1) plus
+/// the distance bounds for the plans completing later.
+fn settled_lower(
+    f: &Formulation,
+    answers: &[Option<PartAnswer>],
+    last: &PartAnswer,
+    known: &ScheduleBounds<'_>,
+) -> f64 {
+    let later = time_term(f, known.completion + 1).map_or(f64::INFINITY, |time| {
+        time + known.distance_lower.iter().sum::<f64>()
+    });
+    let at_completion = time_term(f, known.completion).map_or(f64::INFINITY, |time| {
+        let others = answers.iter().flatten();
+        let k = others.clone().count() as f64;
+        others.map(|a| a.bound).sum::<f64>() + last.bound - k * time
+    });
+    at_completion.min(later)
+}
+
+impl Run<'_> {
     /// The parts that complete before the last one solved again from its step; `None` when
     /// that bounds nothing (a part that never counts itself complete, or one not proven from
     /// there).
@@ -522,6 +554,62 @@ impl Tally {
 mod tests {
     use super::*;
     use crate::solver::{HighsSolver, SolveStatus};
+
+    #[test]
+    fn a_last_part_at_its_cutoff_settles_the_schedule_without_a_join() {
+        // The bench's table of two grippers and four deliveries (`table-g2-d4-i001`), the
+        // schedule [[2, 0], [1, 3]] against the table's optimum: the last
+        // part's plan lies at or above its cutoff, which says no plan of the schedule beats the
+        // incumbent. The split settles the schedule on its two parts (each closes at its root):
+        // no plan, a bound at the incumbent less the gap or above. It used to solve a part
+        // again from that plan's later completion and mend the join: about a hundred nodes.
+        let scene = crate::test_support::test_scene("table-g2-d4-i001");
+        let request = crate::pipeline::SolveRequest::fast(crate::formulation::Model::Hard);
+        let best = crate::pipeline::solve(&scene, &request, &mut |_| {}).expect("solves");
+        assert_eq!(best.status, SolveStatus::Optimal);
+        let incumbent = best.objective.expect("objective");
+        let bounds = crate::analysis::bounds::step_bounds(&scene, true);
+        // Cut where the fast mode cuts it, at its constructive start's completion, two steps
+        // past the bound: every schedule has slack.
+        let cut = crate::test_support::tightened_cut(&scene, bounds.completion + 2);
+        let schedule = vec![vec![2, 0], vec![1, 3]];
+        let windows = bounds.schedule_windows(&schedule, cut.steps).expect("fits");
+        let milp = crate::formulation::restricted(&cut, &windows);
+        let sb = bounds
+            .schedule_lower_bounds(&scene, &schedule, cut.steps, true)
+            .expect("bounds");
+        assert!(
+            sb.objective(scene.steps()) < incumbent,
+            "not pruned by its bound alone"
+        );
+        let model = ScheduleModel {
+            scene: &scene,
+            f: &cut,
+            milp: &milp,
+            schedule: &schedule,
+        };
+        let known = ScheduleBounds {
+            completion: sb.completion,
+            distance_lower: &sb.distance,
+            incumbent: Some(incumbent),
+        };
+        let options = SolveOptions::default();
+        let split = solve(&model, &known, &HighsSolver, &options)
+            .expect("solves")
+            .expect("splits");
+        assert!(split.plan.is_none());
+        let gap = options.mip_rel_gap;
+        assert!(
+            split.lower >= incumbent - gap * incumbent,
+            "{}",
+            split.lower
+        );
+        assert!(
+            split.counts.nodes.is_some_and(|n| n <= 4),
+            "{:?}",
+            split.counts
+        );
+    }
 
     #[test]
     fn each_schedules_split_bound_holds_and_its_joined_plan_is_the_schedules() {
