@@ -19,7 +19,8 @@
 //! J_time(T + 1) plus the schedule's distance bounds, earlier ones are ruled out by the part
 //! that ends last ([`bound::lower_bound`]). With an incumbent, the last part is given as cutoff the
 //! bound it would need for the schedule to be pruned ([`bound::prune_target`]): a part with no plan
-//! below it shows that bound without being solved to its optimum. The parts' plans are joined
+//! below it, or whose plan lands at or above it, shows that bound without being solved to its
+//! optimum, and settles the schedule without a join. The parts' plans are joined
 //! and, where the grippers meet, mended ([`join`]); every joined plan is a solution of the whole
 //! restricted model, so one of the schedule.
 
