@@ -45,6 +45,7 @@ pub use collision::{PairKind, PairVars};
 pub use extract::extract;
 pub(crate) use extract::states;
 pub use start::assignment;
+pub(crate) use start::unchecked_assignment;
 
 /// The largest MILP we build, in columns. A scene that would exceed it is refused before
 /// anything is allocated; past this no backend here solves it in useful time.

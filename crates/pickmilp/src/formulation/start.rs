@@ -29,6 +29,19 @@ pub fn assignment(
     formulation: &Formulation,
     steps: &[PlanStep],
 ) -> Option<Vec<f64>> {
+    let x = unchecked_assignment(scene, formulation, steps)?;
+    let broken = formulation.milp.check(&x, START_CHECK_TOLERANCE);
+    broken.is_empty().then_some(x)
+}
+
+/// The column values [`assignment`] derives, not checked against the model's rows: for states
+/// that are not a whole plan (one gripper's plan alone, the others still), checked by the caller
+/// against the rows that concern it.
+pub(crate) fn unchecked_assignment(
+    scene: &Scene,
+    formulation: &Formulation,
+    steps: &[PlanStep],
+) -> Option<Vec<f64>> {
     if steps.len() != formulation.steps + 1 {
         return None;
     }
@@ -40,8 +53,7 @@ pub fn assignment(
     plan.linked_region_flags(&mut x);
     // Auxiliaries: path (w ≤ z_t, w ≤ z_{t+1}) and link (w = z ∧ θ) columns, by their rows.
     fill_auxiliaries(&formulation.milp, &mut x);
-    let broken = formulation.milp.check(&x, START_CHECK_TOLERANCE);
-    broken.is_empty().then_some(x)
+    Some(x)
 }
 
 /// The plan being turned into column values, with what every part needs to know of it.

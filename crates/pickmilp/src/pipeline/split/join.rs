@@ -229,7 +229,9 @@ mod tests {
         // again, with A and B resting where they start until gripper 2 may grasp them, gives a
         // plan that joins gripper 2's once gripper 1 waits a few steps. The joined plan is one of
         // the schedule's and within the gap of the split's bound, with no gripper planned again
-        // among the others' plans.
+        // among the others' plans. That is with the parts solved without a start: from gripper
+        // 1's fastest plan alone (as `split::solve` starts them) its part's plan joins gripper
+        // 2's after a wait, with no part solved again.
         let scene = crate::test_support::bench_instance(3, 0, 30, 2);
         let bounds = crate::analysis::bounds::step_bounds(&scene, true);
         let cut = crate::test_support::tightened_cut(&scene, bounds.completion);
@@ -260,14 +262,21 @@ mod tests {
             distance_lower: &sb.distance,
             incumbent: None,
         };
-        let split = crate::pipeline::split::solve(&model, &known, &HighsSolver, &options)
+        let split_from = |plans: &[Option<Vec<f64>>]| {
+            let split = super::super::solve_from(&model, &known, &HighsSolver, &options, plans)
+                .expect("solves")
+                .expect("splits");
+            let (objective, values) = split.plan.expect("a joined plan");
+            assert!(milp
+                .check(&values, crate::start::MILP_CHECK_TOLERANCE)
+                .is_empty());
+            assert!(objective - split.lower <= options.mip_rel_gap * objective);
+            split.mends
+        };
+        assert_eq!(split_from(&[None, None]), [Mend::Again, Mend::Waited]);
+        let started = crate::pipeline::split::solve(&model, &known, &HighsSolver, &options)
             .expect("solves")
             .expect("splits");
-        let (objective, values) = split.plan.expect("a joined plan");
-        assert!(milp
-            .check(&values, crate::start::MILP_CHECK_TOLERANCE)
-            .is_empty());
-        assert!(objective - split.lower <= options.mip_rel_gap * objective);
-        assert_eq!(split.mends, [Mend::Again, Mend::Waited]);
+        assert_eq!(started.mends, [Mend::Waited]);
     }
 }

@@ -17,7 +17,9 @@
 //! bounds β_i bound each plan completing at T from below by Σ_i β_i − (k − 1) J_time(T)
 //! (J_time is counted once, J_dist_i once in each part). Plans completing later cost at least
 //! J_time(T + 1) plus the schedule's distance bounds, earlier ones are ruled out by the part
-//! that ends last ([`bound::lower_bound`]). With an incumbent, the last part is given as cutoff the
+//! that ends last ([`bound::lower_bound`]). Each part starts from its gripper's fastest plan
+//! alone where one fits (checked against the part's rows), so a part whose J_dist row is within
+//! its gap closes at its root rather than searching for a plan. With an incumbent, the last part is given as cutoff the
 //! bound it would need for the schedule to be pruned ([`bound::prune_target`]): a part with no plan
 //! below it, or whose plan lands at or above it, shows that bound without being solved to its
 //! optimum, and settles the schedule without a join. The parts' plans are joined
@@ -244,12 +246,27 @@ pub(crate) struct ScheduleBounds<'a> {
 }
 
 /// Solves `model.milp` one gripper at a time; `None` when it cannot be split, a bound of −∞
-/// when a part did not end proven (the caller then solves it whole).
+/// when a part did not end proven (the caller then solves it whole). Each gripper's parts start
+/// from its fastest plan alone ([`gripper_plan`]).
 pub(crate) fn solve(
     model: &ScheduleModel<'_>,
     known: &ScheduleBounds<'_>,
     backend: &dyn MilpSolver,
     options: &SolveOptions,
+) -> Result<Option<Split>, SolverError> {
+    let plans: Vec<Option<Vec<f64>>> = (0..model.f.vars.p_ee.len())
+        .map(|i| gripper_plan(model, i))
+        .collect();
+    solve_from(model, known, backend, options, &plans)
+}
+
+/// [`solve`], gripper i's parts started from `plans[i]` where there is one.
+fn solve_from(
+    model: &ScheduleModel<'_>,
+    known: &ScheduleBounds<'_>,
+    backend: &dyn MilpSolver,
+    options: &SolveOptions,
+    plans: &[Option<Vec<f64>>],
 ) -> Result<Option<Split>, SolverError> {
     let ScheduleModel { f, milp, .. } = *model;
     let Some(parts) = column_parts(f, milp, model.schedule) else {
@@ -273,6 +290,7 @@ pub(crate) fn solve(
         solver: &solver,
         model,
         parts: &parts,
+        plans,
         tally: Tally::new(),
         // The gap the joined plan may leave, shared out as the parts are solved; where the
         // parts use more, the caller's check says so.
@@ -312,6 +330,8 @@ struct Run<'a> {
     solver: &'a PartSolver<'a>,
     model: &'a ScheduleModel<'a>,
     parts: &'a [Part],
+    /// Each gripper's plan alone ([`gripper_plan`]), where one was built.
+    plans: &'a [Option<Vec<f64>>],
     tally: Tally,
     budget: f64,
 }
@@ -361,6 +381,7 @@ impl Run<'_> {
                 not_before: known.completion,
                 share: self.budget / (grippers - k) as f64,
                 cutoff: prune.map(|p| p.cutoff),
+                plan: self.plans[i].as_deref(),
             };
             let a = match self.solver.solve(&ask, &mut self.tally)? {
                 Ended::Optimal(a) => a,
@@ -389,6 +410,19 @@ impl Run<'_> {
         }
         Ok(Parts::Solved(answers.into_iter().flatten().collect()))
     }
+}
+
+/// Gripper `i`'s fastest plan of its order alone, the other grippers still at their starts, as
+/// column values of the schedule's model ([`crate::start::fastest`]): the start of its parts.
+fn gripper_plan(model: &ScheduleModel<'_>, i: usize) -> Option<Vec<f64>> {
+    let ScheduleModel {
+        scene, f, schedule, ..
+    } = *model;
+    let order = schedule.get(i)?;
+    let mut plan =
+        crate::start::fastest::fastest_for(scene, f, i, std::slice::from_ref(order), f.steps)?;
+    crate::plan::pad_to(&mut plan, f.steps);
+    crate::formulation::unchecked_assignment(scene, f, &plan)
 }
 
 /// What every plan of the schedule costs at least when the last part (`last`) ended at or
@@ -443,6 +477,7 @@ impl Run<'_> {
                     not_before: last,
                     share: self.budget,
                     cutoff: None,
+                    plan: self.plans[i].as_deref(),
                 };
                 let Ended::Optimal(a) = self.solver.solve(&ask, &mut self.tally)? else {
                     return Ok(None);
@@ -475,7 +510,7 @@ impl Run<'_> {
             milp,
             schedule,
         } = *model;
-        let solver = self.solver;
+        let (solver, plans) = (self.solver, self.plans);
         let (last, budget) = (aligned.last, self.budget);
         let mut rested: Option<(Milp, Option<Vec<Part>>)> = None;
         let mut again = |i: usize, tally: &mut Tally| {
@@ -494,6 +529,7 @@ impl Run<'_> {
                 not_before: last,
                 share: budget,
                 cutoff: None,
+                plan: plans[i].as_deref(),
             };
             Ok(match solver.solve(&ask, tally)? {
                 Ended::Optimal(a) => Some(a),
@@ -555,6 +591,56 @@ impl Tally {
 mod tests {
     use super::*;
     use crate::solver::{HighsSolver, SolveStatus};
+
+    #[test]
+    fn a_part_with_slack_starts_from_its_grippers_fastest_plan_and_closes_at_its_root() {
+        // The bench's `table-g2-d3-i001` at its completion bound, the schedule [[0], [1, 2]]:
+        // the second gripper is pinned, the first has slack and one delivery. Its part's J_dist
+        // row is within the gap of its optimum, and its fastest plan alone is a start that
+        // HiGHS keeps: the schedule is proven by the split in a few nodes (without the start
+        // its part searched 60–70 nodes for a plan, and again with the resting deliveries).
+        let scene = crate::test_support::test_scene("table-g2-d3-i001");
+        let bounds = crate::analysis::bounds::step_bounds(&scene, true);
+        let cut = crate::test_support::tightened_cut(&scene, bounds.completion);
+        let schedule = vec![vec![0], vec![1, 2]];
+        let windows = bounds.schedule_windows(&schedule, cut.steps).expect("fits");
+        let sb = bounds
+            .schedule_lower_bounds(&scene, &schedule, cut.steps, true)
+            .expect("bounds");
+        // With its J_dist rows, as the decomposition builds it.
+        let mut milp = crate::formulation::restricted(&cut, &windows);
+        crate::pipeline::schedule_rows::add_distance_bounds(&cut, &sb.distance, &mut milp);
+        let model = ScheduleModel {
+            scene: &scene,
+            f: &cut,
+            milp: &milp,
+            schedule: &schedule,
+        };
+        assert!(
+            gripper_plan(&model, 0).is_some(),
+            "the gripper with slack has a plan"
+        );
+        let known = ScheduleBounds {
+            completion: sb.completion,
+            distance_lower: &sb.distance,
+            incumbent: None,
+        };
+        let options = SolveOptions::default();
+        let split = solve(&model, &known, &HighsSolver, &options)
+            .expect("solves")
+            .expect("splits");
+        let (objective, values) = split.plan.expect("a joined plan");
+        assert!(milp
+            .check(&values, crate::start::MILP_CHECK_TOLERANCE)
+            .is_empty());
+        let gap = options.mip_rel_gap;
+        assert!(objective - split.lower <= gap * objective, "not proven");
+        assert!(
+            split.counts.nodes.is_some_and(|n| n <= 6),
+            "{:?}",
+            split.counts
+        );
+    }
 
     #[test]
     fn a_last_part_at_its_cutoff_settles_the_schedule_without_a_join() {

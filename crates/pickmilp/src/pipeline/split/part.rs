@@ -35,6 +35,41 @@ pub(super) fn part_model(
     out
 }
 
+/// `plan` (gripper `i`'s plan alone, the others still) as a start of its part `model` (the
+/// columns labelled by `parts`): the columns of no row of the part within their bounds, the completion
+/// flags C_t set from the first step at or after `not_before` at which every row of the part
+/// holds; `None` when none does. Checked row by row, so a start is a plan of the part.
+///
+/// Why: a part's bound (its J_dist row, [`crate::pipeline::schedule_rows`]) is often within its
+/// gap of its optimum, but without a plan HiGHS searches for one: a gripper with slack and one
+/// delivery took 60–70 nodes (0.7–1.1 s) to a plan its fastest plan was as good as.
+fn part_start(
+    f: &Formulation,
+    model: &Milp,
+    parts: &[Part],
+    i: usize,
+    plan: &[f64],
+    not_before: usize,
+) -> Option<Vec<f64>> {
+    let own = |c: usize| matches!(parts[c], Part::Shared) || parts[c] == Part::Gripper(i);
+    let mut x = plan.to_vec();
+    for (c, col) in model.columns.iter().enumerate() {
+        if !own(c) {
+            x[c] = x[c].clamp(col.lower, col.upper);
+        }
+    }
+    let flags = &f.vars.complete;
+    (not_before..flags.len()).find_map(|from| {
+        for (t, &c) in flags.iter().enumerate() {
+            x[c] = if t >= from { 1.0 } else { 0.0 };
+        }
+        model
+            .check(&x, crate::start::MILP_CHECK_TOLERANCE)
+            .is_empty()
+            .then(|| x.clone())
+    })
+}
+
 /// How a part's solve ended.
 pub(super) enum Ended {
     /// Proven optimal within its gap.
@@ -83,6 +118,9 @@ pub(super) struct PartAsk<'a> {
     pub share: f64,
     /// Only plans below this are worth having.
     pub cutoff: Option<f64>,
+    /// The gripper's plan alone (the others still), as column values of `milp`, where one was
+    /// built: the part's start once its completion flags are set ([`part_start`]).
+    pub plan: Option<&'a [f64]>,
 }
 
 impl PartSolver<'_> {
@@ -96,6 +134,7 @@ impl PartSolver<'_> {
             not_before,
             share,
             cutoff,
+            plan,
         } = *ask;
         let Some(left) = self.clock.left() else {
             return Ok(Ended::Unproven);
@@ -109,6 +148,10 @@ impl PartSolver<'_> {
         let part_options = SolveOptions {
             mip_rel_gap: (share / estimate).clamp(least, gap),
             objective_cutoff: cutoff,
+            // A start at or above the cutoff proves nothing the cutoff does not.
+            mip_start: plan
+                .and_then(|x| part_start(self.f, &model, parts, i, x, not_before))
+                .filter(|x| cutoff.is_none_or(|c| model.objective_value(x) < c)),
             ..left
         };
         let s = self.backend.solve(&model, &part_options, &mut |_| {})?;
