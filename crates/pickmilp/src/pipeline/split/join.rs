@@ -266,11 +266,7 @@ mod tests {
             let split = super::super::solve_from(&model, &known, &HighsSolver, &options, plans)
                 .expect("solves")
                 .expect("splits");
-            let (objective, values) = split.plan.expect("a joined plan");
-            assert!(milp
-                .check(&values, crate::start::MILP_CHECK_TOLERANCE)
-                .is_empty());
-            assert!(objective - split.lower <= options.mip_rel_gap * objective);
+            super::super::tests::proven_plan(&milp, &split, options.mip_rel_gap);
             split.mends
         };
         assert_eq!(split_from(&[None, None]), [Mend::Again, Mend::Waited]);

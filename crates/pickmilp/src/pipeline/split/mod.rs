@@ -592,6 +592,16 @@ mod tests {
     use super::*;
     use crate::solver::{HighsSolver, SolveStatus};
 
+    /// The split's joined plan, asserted a plan of `milp` (the schedule's model) within `gap` of
+    /// the split's bound.
+    pub(super) fn proven_plan(milp: &Milp, split: &Split, gap: f64) {
+        let (objective, values) = split.plan.as_ref().expect("a joined plan");
+        assert!(milp
+            .check(values, crate::start::MILP_CHECK_TOLERANCE)
+            .is_empty());
+        assert!(objective - split.lower <= gap * objective, "not proven");
+    }
+
     #[test]
     fn a_part_with_slack_starts_from_its_grippers_fastest_plan_and_closes_at_its_root() {
         // The bench's `table-g2-d3-i001` at its completion bound, the schedule [[0], [1, 2]]:
@@ -629,12 +639,7 @@ mod tests {
         let split = solve(&model, &known, &HighsSolver, &options)
             .expect("solves")
             .expect("splits");
-        let (objective, values) = split.plan.expect("a joined plan");
-        assert!(milp
-            .check(&values, crate::start::MILP_CHECK_TOLERANCE)
-            .is_empty());
-        let gap = options.mip_rel_gap;
-        assert!(objective - split.lower <= gap * objective, "not proven");
+        proven_plan(&milp, &split, options.mip_rel_gap);
         assert!(
             split.counts.nodes.is_some_and(|n| n <= 6),
             "{:?}",
