@@ -5,24 +5,45 @@ use super::*;
 use crate::solver::HighsSolver;
 use crate::solver::SolveStatus;
 
-/// Solves `cut` whole and one group of `schedules` at a time: both optimal, the same
+/// A scene's step bounds, its model cut `past` steps after their completion bound, and the
+/// schedules the decomposition solves there ([`worth_it`]).
+struct Cut {
+    bounds: StepBounds,
+    f: Formulation,
+    schedules: Vec<Schedule>,
+}
+
+impl Cut {
+    fn of(scene: &Scene, past: usize) -> Cut {
+        let bounds = crate::analysis::bounds::step_bounds(scene, true);
+        let f = crate::test_support::tightened_cut(scene, bounds.completion + past);
+        let schedules = worth_it(&bounds, &f).expect("decomposes");
+        Cut {
+            bounds,
+            f,
+            schedules,
+        }
+    }
+
+    /// The decomposition's problem of `scene`, without a start.
+    fn problem<'a>(&'a self, scene: &'a Scene) -> Problem<'a> {
+        Problem {
+            scene,
+            formulation: &self.f,
+            bounds: &self.bounds,
+            schedules: &self.schedules,
+            start: None,
+        }
+    }
+}
+
+/// Solves the model cut whole and one group of its schedules at a time: both optimal, the same
 /// objective within the gap. Returns the decomposition's solution.
-fn parts_match_whole(
-    scene: &Scene,
-    bounds: &StepBounds,
-    cut: &Formulation,
-    schedules: &[Schedule],
-) -> MilpSolution {
+fn parts_match_whole(scene: &Scene, cut: &Cut) -> MilpSolution {
     let options = SolveOptions::default();
     let whole =
-        solver::solve_checked(&HighsSolver, &cut.milp, &options, &mut |_| {}).expect("solves");
-    let problem = Problem {
-        scene,
-        formulation: cut,
-        bounds,
-        schedules,
-        start: None,
-    };
+        solver::solve_checked(&HighsSolver, &cut.f.milp, &options, &mut |_| {}).expect("solves");
+    let problem = cut.problem(scene);
     let parts = solve(&problem, &HighsSolver, &options, &mut |_| {}).expect("solves");
     assert_eq!(
         (whole.status, parts.status),
@@ -68,23 +89,15 @@ fn a_group_its_split_leaves_open_is_solved_whole_after_the_others() {
     // group is solved whole in the second pass, after every split. The least optimum is the
     // whole model's, to the solver's tolerance, not a joined plan's (within 1e-4 of it).
     let scene = crate::test_support::bench_instance(2, 6, 20, 2);
-    let bounds = crate::analysis::bounds::step_bounds(&scene, true);
-    let cut = crate::test_support::tightened_cut(&scene, bounds.completion + 2);
-    let schedules = worth_it(&bounds, &cut).expect("decomposes with two grippers");
+    let cut = Cut::of(&scene, 2);
     let exact = SolveOptions {
         mip_rel_gap: 0.0,
         ..SolveOptions::default()
     };
     let whole =
-        solver::solve_checked(&HighsSolver, &cut.milp, &exact, &mut |_| {}).expect("solves");
+        solver::solve_checked(&HighsSolver, &cut.f.milp, &exact, &mut |_| {}).expect("solves");
     let optimum = whole.objective.expect("an optimum");
-    let problem = Problem {
-        scene: &scene,
-        formulation: &cut,
-        bounds: &bounds,
-        schedules: &schedules,
-        start: None,
-    };
+    let problem = cut.problem(&scene);
     let parts = solve(&problem, &HighsSolver, &exact, &mut |_| {}).expect("solves");
     assert_eq!(parts.status, SolveStatus::Optimal);
     // The best plan is the whole solve's, not a joined one: no note of a join.
@@ -101,18 +114,18 @@ fn one_schedule_at_a_time_gives_the_whole_models_optimum() {
     // Three deliveries over the wall at the completion bound: several orders fit, each
     // pinned. The least optimum over them must be the model's.
     let scene = crate::test_support::scene("three-deliveries");
-    let bounds = crate::analysis::bounds::step_bounds(&scene, true);
-    let cut = crate::test_support::tightened_cut(&scene, bounds.completion);
-    let schedules = worth_it(&bounds, &cut).expect("several pinned schedules");
+    let cut = Cut::of(&scene, 0);
+    let schedules = &cut.schedules;
     assert!(schedules.len() > 1);
-    let parts = parts_match_whole(&scene, &bounds, &cut, &schedules);
+    let parts = parts_match_whole(&scene, &cut);
     let values = parts.values.expect("values");
     assert!(cut
+        .f
         .milp
         .check(&values, crate::start::MILP_CHECK_TOLERANCE)
         .is_empty());
     // Grouped schedules (the way many are solved) give it too.
-    let grouped = groups(&schedules, 2);
+    let grouped = groups(schedules, 2);
     assert!(grouped.iter().map(Vec::len).sum::<usize>() == schedules.len());
 }
 
@@ -123,18 +136,17 @@ fn two_grippers_decompose_at_any_slack_and_keep_the_optimum() {
     // gripper's rule (slack ≤ 1) would not decompose; with two it does, and the least
     // optimum over the schedules is the model's.
     let scene = crate::test_support::bench_instance(2, 6, 20, 2);
-    let bounds = crate::analysis::bounds::step_bounds(&scene, true);
-    let horizon = bounds.completion + 2;
-    let cut = crate::test_support::tightened_cut(&scene, horizon);
-    let (_, slack) = bounds
-        .schedules_that_fit(cut.steps, MAX_SCHEDULES)
+    let cut = Cut::of(&scene, 2);
+    let horizon = cut.f.steps;
+    let (_, slack) = cut
+        .bounds
+        .schedules_that_fit(horizon, MAX_SCHEDULES)
         .expect("schedules");
     assert!(
         slack > MAX_SLACK_STEPS,
         "slack {slack} at horizon {horizon}"
     );
-    let schedules = worth_it(&bounds, &cut).expect("decomposes with two grippers");
-    let parts = parts_match_whole(&scene, &bounds, &cut, &schedules);
+    let parts = parts_match_whole(&scene, &cut);
     // The answer says how it was reached: a split's joined plan, and how it was mended.
     let message = parts.message.expect("a note on the answer");
     assert!(
@@ -207,16 +219,8 @@ fn a_search_stopped_before_any_plan_still_bounds_every_plan() {
     let request = crate::pipeline::SolveRequest::fast(crate::formulation::Model::Hard);
     let optimum = crate::pipeline::solve(&scene, &request, &mut |_| {}).expect("solves");
     let optimum = optimum.objective.expect("an optimum");
-    let bounds = crate::analysis::bounds::step_bounds(&scene, true);
-    let cut = crate::test_support::tightened_cut(&scene, bounds.completion + 2);
-    let schedules = worth_it(&bounds, &cut).expect("decomposes with two grippers");
-    let problem = Problem {
-        scene: &scene,
-        formulation: &cut,
-        bounds: &bounds,
-        schedules: &schedules,
-        start: None,
-    };
+    let cut = Cut::of(&scene, 2);
+    let problem = cut.problem(&scene);
     let options = SolveOptions {
         cancel: Some(std::sync::Arc::new(std::sync::atomic::AtomicBool::new(
             true,
@@ -238,22 +242,14 @@ fn one_grippers_pinned_schedules_are_solved_each_alone_past_the_usual_cap() {
     // The bench's six-box table `table-g1-d6-i000` at its completion bound: every order that
     // fits ends there (pinned), more than `MAX_SUBPROBLEMS` of them, and each is a group alone.
     let scene = crate::scene::tables::generate(6, 1, 16_665_094_317_260_265_730).expect("a table");
-    let bounds = crate::analysis::bounds::step_bounds(&scene, true);
-    let cut = crate::test_support::tightened_cut(&scene, bounds.completion);
-    let schedules = worth_it(&bounds, &cut).expect("pinned schedules");
+    let cut = Cut::of(&scene, 0);
+    let schedules = &cut.schedules;
     assert!(
         schedules.len() > groups::MAX_SUBPROBLEMS,
         "{}",
         schedules.len()
     );
-    let problem = Problem {
-        scene: &scene,
-        formulation: &cut,
-        bounds: &bounds,
-        schedules: &schedules,
-        start: None,
-    };
-    let ordered = groups::ordered_groups(&problem);
+    let ordered = groups::ordered_groups(&cut.problem(&scene));
     assert_eq!(ordered.len(), schedules.len());
     assert!(ordered.iter().all(|g| g.schedule.is_some()));
 }
